@@ -1,0 +1,12 @@
+# The `ecodrive` command line: one executable, one source file per subcommand.
+file(GLOB ECODRIVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ecodrive/*.cpp)
+add_executable(ecodrive ${ECODRIVE_SOURCES})
+target_link_libraries(ecodrive PRIVATE eco_controller Boost::program_options)
+if(TARGET eco_gpu)
+  target_link_libraries(ecodrive PRIVATE eco_gpu)
+endif()
+if(TARGET eco_cosim)
+  target_link_libraries(ecodrive PRIVATE eco_cosim)
+  target_compile_definitions(ecodrive PRIVATE ECO_HAS_SUMO=1)
+endif()
+target_compile_definitions(ecodrive PRIVATE ECO_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -1,0 +1,48 @@
+// ecodrive: entry point; dispatches to the subcommand named by the first argument.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <map>
+#include <string>
+
+#include "commands.hpp"
+
+namespace {
+
+struct Command {
+  int (*run)(const eco::cli::Args&);
+  const char* summary;
+};
+
+const std::map<std::string, Command>& commands() {
+  static const std::map<std::string, Command> table = {
+      {"cycle", {eco::cli::runCycle, "drive the plant over a speed-vs-time drive cycle (FTP-75, HWFET, ...)"}},
+  };
+  return table;
+}
+
+void printUsage() {
+  std::printf("usage: ecodrive <command> [options]   (ecodrive <command> --help for its options)\n\ncommands:\n");
+  for (const auto& [name, cmd] : commands()) std::printf("  %-8s %s\n", name.c_str(), cmd.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    printUsage();
+    return argc < 2 ? 2 : 0;
+  }
+  const auto it = commands().find(argv[1]);
+  if (it == commands().end()) {
+    std::fprintf(stderr, "ecodrive: unknown command '%s'\n", argv[1]);
+    printUsage();
+    return 2;
+  }
+  try {
+    return it->second.run(eco::cli::Args(argv + 2, argv + argc));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ecodrive %s: error: %s\n", argv[1], e.what());
+    return 1;
+  }
+}
