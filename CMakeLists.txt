@@ -56,7 +56,18 @@ else()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(Boost 1.71 REQUIRED COMPONENTS program_options)
+# Boost.Program_options: from the system, or from an unpacked Boost tree (ECO_BOOST_ROOT, with
+# include/ and lib/) on machines that have Boost's headers but not this library (the GPU machine).
+set(ECO_BOOST_ROOT "" CACHE PATH "Unpacked Boost with include/ and lib/libboost_program_options.a")
+if(ECO_BOOST_ROOT)
+  add_library(Boost::program_options STATIC IMPORTED)
+  set_target_properties(Boost::program_options PROPERTIES
+    IMPORTED_LOCATION "${ECO_BOOST_ROOT}/lib/libboost_program_options.a"
+    INTERFACE_INCLUDE_DIRECTORIES "${ECO_BOOST_ROOT}/include")
+  message(STATUS "ecodrive: Boost.Program_options from ${ECO_BOOST_ROOT}")
+else()
+  find_package(Boost 1.71 REQUIRED COMPONENTS program_options)
+endif()
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
 

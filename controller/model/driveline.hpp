@@ -21,6 +21,14 @@ ECO_HD int gearForSpeed(const VehicleParams& p, float v_mps, float load) {
   return g;
 }
 
+// Equivalent mass [kg] at the wheels of the crank-side inertia (engine, converter impeller, BSG rotor
+// through the belt: eng_inertia_kgm2) with the converter locked in gear: J (ratio / r)^2. Large in the
+// low gears (about 400 kg in first), small in top gear; the energy it stores is lost at each upshift.
+ECO_HD float crankInertiaMass_kg(const VehicleParams& p, int gear) {
+  const float g = overallRatio(p, gear) / p.wheel_radius_m;
+  return p.eng_inertia_kgm2 * g * g;
+}
+
 // Turbine (gearbox input) speed [rad/s] for vehicle speed v_mps in gear.
 ECO_HD float turbineSpeed_radps(const VehicleParams& p, float v_mps, int gear) {
   return v_mps / p.wheel_radius_m * overallRatio(p, gear);
@@ -32,12 +40,20 @@ ECO_HD float crankSpeed_radps(const VehicleParams& p, float v_mps, int gear) {
   return w > p.eng_idle_speed_radps ? w : p.eng_idle_speed_radps;
 }
 
-// Wheel torque [N m] from gearbox input torque: losses reduce driving torque and, when the wheels
-// drive the crank (overrun, regeneration), reduce what reaches the crank.
+// Wheel torque [N m] from gearbox input torque while the car moves forward: the spin loss (pump,
+// open clutches, churning) is a drag at the input; mesh losses reduce driving torque and, when the
+// wheels drive the crank (overrun, regeneration), reduce what reaches the crank.
 ECO_HD float wheelTorque_nm(const VehicleParams& p, float input_torque_nm, int gear) {
   const float ratio = overallRatio(p, gear);
-  return input_torque_nm >= 0.0f ? input_torque_nm * ratio * p.gearbox_efficiency
-                                 : input_torque_nm * ratio / p.gearbox_efficiency;
+  const float net_nm = input_torque_nm - p.gearbox_spin_loss_nm;
+  return net_nm >= 0.0f ? net_nm * ratio * p.gearbox_efficiency : net_nm * ratio / p.gearbox_efficiency;
+}
+
+// Gearbox input torque [N m] that gives wheel torque wheel_nm: the inverse of wheelTorque_nm.
+ECO_HD float inputTorqueForWheel_nm(const VehicleParams& p, float wheel_nm, int gear) {
+  const float ratio = overallRatio(p, gear);
+  const float net_nm = wheel_nm >= 0.0f ? wheel_nm / (ratio * p.gearbox_efficiency) : wheel_nm * p.gearbox_efficiency / ratio;
+  return net_nm + p.gearbox_spin_loss_nm;
 }
 
 }  // namespace eco::model

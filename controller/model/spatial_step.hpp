@@ -62,7 +62,7 @@ ECO_HD StepResult spatialStep(const VehicleParams& p, float v_mps, float t_eng_c
   const float t_input = t_eng + t_bsg_nm * p.bsg_belt_ratio;
   const float t_wheel = wheelTorque_nm(p, t_input, gear) + t_brake_crank * overallRatio(p, gear);
   const float f_tr = t_wheel / p.wheel_radius_m;
-  const float a = (f_tr - roadLoadForce_n(p, v_mps, grade_rad)) / effectiveMass_kg(p);
+  const float a = (f_tr - roadLoadForce_n(p, v_mps, grade_rad)) / (effectiveMass_kg(p) + crankInertiaMass_kg(p, gear));
   float v1_sq = v_mps * v_mps + 2.0f * dd_m * a;
   if (v1_sq < 0.0f) {
     if (!may_stop) return r;

@@ -6,3 +6,4 @@
 #include "model/engine.hpp"
 #include "model/road_load.hpp"
 #include "model/spatial_step.hpp"
+#include "model/torque_converter.hpp"

@@ -20,7 +20,8 @@ constexpr int kTcPts = 21;         // torque-converter speed-ratio axis 0..1
 struct VehicleParams {
   // --- body and road load: F_road = A + B v + C v^2 + m g sin(theta) ---
   float mass_kg;                 // test mass (EPA ETW)
-  float rotating_mass_factor;    // effective inertia = mass_kg * factor (1 = rotating mass off)
+  float rotating_mass_factor;    // wheels and shafts: effective mass = mass_kg * factor (1 = rotating mass off);
+                                 // the crank-side inertia is eng_inertia_kgm2, added per gear
   float road_load_a_n;           // coast-down target A
   float road_load_b_n_per_mps;   // coast-down target B
   float road_load_c_n_per_mps2;  // coast-down target C
@@ -31,7 +32,8 @@ struct VehicleParams {
   int n_gears;
   float gear_ratio[kMaxGears];
   float final_drive_ratio;
-  float gearbox_efficiency;           // gearbox + final drive, applied as T_out = eta T_in when driving
+  float gearbox_efficiency;           // gearbox + final drive mesh efficiency, on the torque after the spin loss
+  float gearbox_spin_loss_nm;         // drag torque at the gearbox input (pump, open clutches, churning)
   float shift_up_light_mps[kMaxGears];  // upshift g -> g+1 above this speed at light load
   float shift_up_full_mps[kMaxGears];   // ... and at full load
   float shift_hysteresis_mps;           // downshift happens this much below the upshift line
@@ -48,7 +50,7 @@ struct VehicleParams {
   Table2D<kEngSpeedPts, kEngTorquePts> eng_fuel_rate_gps;  // fuel rate vs (speed, brake torque)
   float eng_idle_fuel_gps;
   float eng_restart_fuel_g;  // fuel equivalent of one start-stop restart
-  float eng_inertia_kgm2;
+  float eng_inertia_kgm2;     // crank side: engine, impeller, BSG rotor x belt_ratio^2
   float fuel_lhv_j_per_g;
   float fuel_density_g_per_l;
 

@@ -9,5 +9,8 @@ namespace eco::cli {
 using Args = std::vector<std::string>;
 
 int runCycle(const Args& args);  // cmd_cycle.cpp
+int runBench(const Args& args);  // cmd_bench.cpp
+int runRun(const Args& args);      // cmd_run.cpp (co-simulation; needs SUMO)
+int runCompare(const Args& args);  // cmd_compare.cpp (co-simulation; needs SUMO)
 
 }  // namespace eco::cli

@@ -16,6 +16,9 @@ struct Command {
 
 const std::map<std::string, Command>& commands() {
   static const std::map<std::string, Command> table = {
+      {"bench", {eco::cli::runBench, "time the DP backends on a sequence of horizon problems (ms, ns/eval)"}},
+      {"compare", {eco::cli::runCompare, "baseline, glosa and dp-mpc on one corridor, density and seed: the table"}},
+      {"run", {eco::cli::runRun, "one co-simulation: SUMO corridor + ego controller (baseline | glosa | dp-mpc)"}},
       {"cycle", {eco::cli::runCycle, "drive the plant over a speed-vs-time drive cycle (FTP-75, HWFET, ...)"}},
   };
   return table;

@@ -1,0 +1,88 @@
+#include "dp/bench.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <numeric>
+#include <thread>
+
+#include "dp/solver_common.hpp"
+
+namespace eco::dp {
+
+BenchStats benchSolver(DpSolver& solver, const std::vector<HorizonProblem>& problems) {
+  BenchStats st;
+  st.backend = solver.backend();
+  if (problems.empty()) return st;
+  Policy pol;
+  solver.solveInto(problems.front(), &pol);  // warm-up: page in buffers, spin up threads
+  std::vector<double> ms;
+  double evals = 0.0;
+  for (const HorizonProblem& p : problems) {
+    const auto t0 = std::chrono::steady_clock::now();
+    solver.solveInto(p, &pol);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    st.feasible += pol.feasible ? 1 : 0;
+    evals += static_cast<double>(p.n_steps) * p.grid.nStates() * p.grid.nControls();
+  }
+  st.solves = static_cast<int>(ms.size());
+  st.mean_ms = std::accumulate(ms.begin(), ms.end(), 0.0) / st.solves;
+  for (double m : ms) st.var_ms2 += (m - st.mean_ms) * (m - st.mean_ms);
+  st.var_ms2 /= st.solves;
+  std::vector<double> sorted = ms;
+  std::sort(sorted.begin(), sorted.end());
+  st.median_ms = st.solves % 2 ? sorted[st.solves / 2] : 0.5 * (sorted[st.solves / 2 - 1] + sorted[st.solves / 2]);
+  st.max_ms = sorted.back();
+  st.min_ms = sorted.front();
+  st.evals_per_solve = evals / st.solves;
+  st.ns_per_eval = st.mean_ms * 1e6 / st.evals_per_solve;
+  return st;
+}
+
+WorkCount countWork(const HorizonProblem& p, const model::VehicleParams& vp) {
+  const GridSpec& g = p.grid;
+  WorkCount w;
+  for (int k = 0; k < p.n_steps; ++k) {
+    const StepLimits lim = stepLimits(p, k);
+    for (int iv = 0; iv < g.n_v; ++iv) {
+      for (int c = 0; c < g.nControls(); ++c) {
+        const Transition tr = evalTransition(vp, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
+        w.transitions += 1;
+        if (!tr.feasible) continue;
+        w.feasible_transitions += 1;
+        for (int isoc = 0; isoc < g.n_soc; ++isoc) {
+          w.soc_evals += 1;
+          float sn;
+          AxisPos ps;
+          if (!socTransition(vp, g, g.soc(isoc), tr.bat_power_w, tr.dt_s, lim.snap, &sn, &ps)) continue;
+          w.feasible_soc += 1;
+          const int n_out = (lim.end_feature == kEndSignal && tr.stops)
+                                ? g.n_t
+                                : std::max(0, g.n_t - tr.it_shift - (tr.ft_shift > 0.0f ? 1 : 0));
+          w.cell_updates += n_out;
+          w.bytes_read += 4.0 * 4.0 * (n_out + 1);
+        }
+      }
+    }
+    w.bytes_written += static_cast<double>(g.nStates()) * (sizeof(float) + sizeof(std::int16_t));
+  }
+  return w;
+}
+
+std::string machineDescription() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model = "unknown CPU";
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  }
+  char host[256] = {};
+  gethostname(host, sizeof(host) - 1);
+  return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores, host " + host;
+}
+
+}  // namespace eco::dp

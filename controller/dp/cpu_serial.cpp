@@ -1,0 +1,88 @@
+// cpu-serial: the paper's serial architecture (Fig. "Serial DP"), the reference every backend must match.
+// Per step, the 5-deep nested loop v -> T_eng -> T_bsg (powertrain model: dv, dt, P_bat, stage cost) ->
+// xi (battery model: dxi at each SoC node) -> t (time update, interpolation of J_{k+1}, argmin).
+// Break conditions: an infeasible (v, u) skips its SoC and time loops, an infeasible SoC transition skips
+// its time loop, and the time loop stops at the first node whose arrival lies beyond t_f (every later
+// node arrives later still). Each state sees the controls in ascending index order (strict <: ties keep
+// the lowest index). After all controls J_k = best + phi_k (the red-node penalty of position k).
+#include <vector>
+
+#include "dp/cpu_backends.hpp"
+#include "dp/solver_common.hpp"
+
+namespace eco::dp {
+
+namespace {
+
+class CpuSerialSolver final : public DpSolver {
+ public:
+  CpuSerialSolver(const GridSpec& grid, const model::VehicleParams& vp)
+      : grid_(grid), vp_(vp), phi_(grid.n_t), next_green_(grid.n_t + 1) {}
+
+  Backend backend() const override { return Backend::kCpuSerial; }
+
+  void solveInto(const HorizonProblem& p, Policy* out) override {
+    checkProblem(grid_, p);
+    out->resize(p.grid, p.n_steps);
+    initTerminal(p, out);
+    const GridSpec& g = grid_;
+    const int ns = g.nStates();
+    for (int k = p.n_steps - 1; k >= 0; --k) {
+      const float* j_next = out->cost_to_go.data() + static_cast<size_t>(k + 1) * ns;
+      float* j = out->cost_to_go.data() + static_cast<size_t>(k) * ns;
+      std::int16_t* mu = out->control.data() + static_cast<size_t>(k) * ns;
+      for (int s = 0; s < ns; ++s) {
+        j[s] = kInfeasibleCost;
+        mu[s] = kNoControl;
+      }
+      const StepLimits lim = stepLimits(p, k);
+      const bool signal = lim.end_feature == kEndSignal;
+      if (signal) nextGreenNodes(p.green.data() + static_cast<size_t>(k) * g.n_t, g.n_t, next_green_.data());
+      penaltyRow(p, k, phi_.data());
+      for (int iv = 0; iv < g.n_v; ++iv) {
+        for (int ie = 0; ie < g.n_te; ++ie) {
+          for (int ib = 0; ib < g.n_tb; ++ib) {
+            const Transition tr = evalTransition(vp_, g, lim, g.v(iv), g.tEng(ie), g.tBsg(ib));
+            if (!tr.feasible) continue;
+            const auto c = static_cast<std::int16_t>(ie * g.n_tb + ib);
+            for (int isoc = 0; isoc < g.n_soc; ++isoc) {
+              float soc_next = 0.0f;
+              AxisPos ps;
+              if (!socTransition(vp_, g, g.soc(isoc), tr.bat_power_w, tr.dt_s, lim.snap, &soc_next, &ps)) continue;
+              const CellRows rows = cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
+              const bool stop_at_signal = signal && tr.stops;
+              // Moving on: the last node whose arrival stays within t_f (break condition on t).
+              const int it_end = stop_at_signal ? g.n_t : g.n_t - tr.it_shift - (tr.ft_shift > 0.0f ? 1 : 0);
+              for (int it = 0; it < it_end; ++it) {
+                const float f = stop_at_signal
+                                    ? signalStopCandidate(j_next, vp_, g, lim, next_green_.data(), tr, soc_next, it)
+                                    : moveCandidate(j_next, g, tr, rows, it);
+                const int s = g.stateIndex(iv, isoc, it);
+                if (f < j[s]) {
+                  j[s] = f;
+                  mu[s] = c;
+                }
+              }
+            }
+          }
+        }
+      }
+      for (int s = 0; s < ns; ++s) j[s] += phi_[s % g.n_t];
+    }
+    finishPolicy(p, vp_, out);
+  }
+
+ private:
+  GridSpec grid_;
+  model::VehicleParams vp_;
+  std::vector<float> phi_;
+  std::vector<std::int16_t> next_green_;
+};
+
+}  // namespace
+
+std::unique_ptr<DpSolver> makeCpuSerialSolver(const GridSpec& grid, const model::VehicleParams& vp) {
+  return std::make_unique<CpuSerialSolver>(grid, vp);
+}
+
+}  // namespace eco::dp

@@ -1,0 +1,21 @@
+#pragma once
+// The hook through which the CUDA backend (gpu/, library eco_gpu) registers with makeSolver(). It exists
+// only in CUDA builds (eco_gpu puts ECO_HAS_CUDA on eco_controller); gpu/ implements both functions in
+// its .cu/.cpp files. Plain C++: no CUDA header is included by controller/.
+#if defined(ECO_HAS_CUDA)
+#include <memory>
+#include <string>
+
+#include "dp/dp_solver.hpp"
+
+namespace eco::gpu {
+
+// A CUDA DpSolver for grid (buffers allocated once for grid.n_steps steps). Throws std::runtime_error
+// with the CUDA error text when no device is usable (none, driver too old, out of memory).
+std::unique_ptr<dp::DpSolver> makeCudaDpSolver(const dp::GridSpec& grid, const model::VehicleParams& vp);
+
+// True when at least one CUDA device can run the kernels; *why (if not null) gets the reason when not.
+bool cudaDeviceAvailable(std::string* why);
+
+}  // namespace eco::gpu
+#endif

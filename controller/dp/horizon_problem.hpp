@@ -1,0 +1,70 @@
+#pragma once
+// One receding-horizon DP problem (paper eq. 7-9): the grid, the route window of N_H spatial steps, the
+// SPaT indicator vectors, the terminal cost and the initial state. Everything a solver reads is here, in
+// flat buffers owned by the problem (no globals), so a batch of K problems is K of these and a CUDA
+// backend uploads each buffer with one memcpy.
+//
+// Positions and steps. Position k = 0 .. n_steps sits at distance d_s + k * dd from the horizon start
+// d_s (the measured position). Step k = 0 .. n_steps-1 goes from position k to position k+1.
+//
+// Per-position data (n_steps + 1 entries, index k):
+//   v_max_mps[k], v_min_mps[k]  speed limits (eq. 8a). At a stop position v_min does not apply.
+// Per-step data (n_steps entries, index k = data of step k and of the position k+1 it ends at):
+//   grade_rad[k]                road grade over step k
+//   end_feature[k]              route::Feature of position k+1 (0 none, 1 signal, 2 stop sign) as uint8
+//   green[k * n_t + it]         I_G of position k+1 (eq. 9): 1 when t_it = it * dt_grid_s (relative to
+//                               t_s) is green or position k+1 has no signal, 0 when red
+// Terminal data:
+//   terminal_cost[iv * n_soc + isoc]  c_T(v, xi) at position n_steps, the offline full-route DP's value
+//                               function (constant along t: travel time is priced by the stage costs).
+//                               Route-DP nodes without a feasible control hold kInfeasibleCost (transition.hpp).
+// Scalars: gamma, acceleration limits, the start station and time t_s, the measured initial state.
+//
+// n_steps may be below grid.n_steps near the route end (the horizon is cut at the last station).
+#include <cstdint>
+#include <vector>
+
+#include "dp/grid.hpp"
+
+namespace eco::dp {
+
+// Weights of the stage cost and comfort limits; not vehicle data, set by the controller configuration.
+struct DpSettings {
+  float gamma = 0.8f;            // stage cost (gamma * mdot_f + (1 - gamma)) * dt; mdot_f in g/s, dt in s
+  float accel_min_mps2 = -2.5f;  // a_min (comfort), eq. 8d
+  float accel_max_mps2 = 1.5f;   // a_max (comfort)
+  float yellow_decel_mps2 = 3.0f;  // deceleration of the yellow rule (critical braking distance)
+};
+
+// The measured state of the car (off-grid in general).
+struct CarState {
+  float v_mps = 0.0f;
+  float soc = 0.5f;
+  float t_rel_s = 0.0f;  // time since the horizon's start t_s (0 at the measured position)
+};
+
+struct HorizonProblem {
+  GridSpec grid;                 // grid.n_steps is the solver's maximum; n_steps below is this problem's
+  int n_steps = 0;               // steps in this horizon (1 .. grid.n_steps)
+  int start_station = 0;         // route station of position 0 (for messages and the MPC)
+  double t_start_s = 0.0;        // absolute time t_s of position 0
+
+  float gamma = 0.8f;
+  float accel_min_mps2 = -2.5f;
+  float accel_max_mps2 = 1.5f;
+  float snap_fraction = 1.0e-4f;  // = kSnapFraction; 0.5: nearest-neighbour next states (tests only)
+
+  std::vector<float> v_max_mps;         // n_steps + 1
+  std::vector<float> v_min_mps;         // n_steps + 1
+  std::vector<float> grade_rad;         // n_steps
+  std::vector<std::uint8_t> end_feature;  // n_steps
+  std::vector<std::uint8_t> green;      // n_steps * grid.n_t
+  std::vector<float> terminal_cost;     // grid.n_v * grid.n_soc
+
+  CarState initial;                     // measured state at position 0 (initial.t_rel_s is 0)
+
+  // Throws std::invalid_argument naming the field whose size or value is wrong.
+  void validate() const;
+};
+
+}  // namespace eco::dp

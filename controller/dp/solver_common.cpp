@@ -1,0 +1,61 @@
+#include "dp/solver_common.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "dp/policy_use.hpp"
+
+namespace eco::dp {
+
+void checkProblem(const GridSpec& grid, const HorizonProblem& p) {
+  GridSpec a = grid, b = p.grid;
+  a.n_steps = 0;
+  b.n_steps = 0;
+  if (std::memcmp(&a, &b, sizeof(GridSpec)) != 0) {
+    throw std::invalid_argument("DP solver built for grid " + describe(grid) + " got a problem on grid " +
+                                describe(p.grid));
+  }
+  if (p.n_steps > grid.n_steps) {
+    throw std::invalid_argument("DP solver built for " + std::to_string(grid.n_steps) + " steps got a problem of " +
+                                std::to_string(p.n_steps));
+  }
+  p.validate();
+}
+
+void penaltyRow(const HorizonProblem& p, int k, float* phi) {
+  const std::uint8_t* green = greenRow(p, k);
+  for (int it = 0; it < p.grid.n_t; ++it) phi[it] = nodePenalty(green, it);
+}
+
+void initTerminal(const HorizonProblem& p, Policy* out) {
+  const GridSpec& g = p.grid;
+  std::vector<float> phi(g.n_t);
+  penaltyRow(p, p.n_steps, phi.data());
+  float* j = out->cost_to_go.data() + static_cast<size_t>(p.n_steps) * g.nStates();
+  for (int iv = 0; iv < g.n_v; ++iv) {
+    for (int isoc = 0; isoc < g.n_soc; ++isoc) {
+      const float c = p.terminal_cost[iv * g.n_soc + isoc];
+      for (int it = 0; it < g.n_t; ++it) j[g.stateIndex(iv, isoc, it)] = c + phi[it];
+    }
+  }
+}
+
+void finishPolicy(const HorizonProblem& p, const model::VehicleParams& vp, Policy* out) {
+  const GridSpec& g = p.grid;
+  const CarState& x = p.initial;
+  const bool in_grid = x.v_mps >= g.v0_mps && x.v_mps <= g.vMax() && x.soc >= g.soc0 && x.soc <= g.socMax();
+  if (!in_grid) {
+    out->status = SolveStatus::kInitialOutOfGrid;
+    out->feasible = false;
+    out->initial_cost = kInfeasibleCost;
+    return;
+  }
+  const HorizonTrajectory tr = simulateHorizon(p, *out, vp, x);
+  out->feasible = tr.feasible;
+  out->status = tr.feasible ? SolveStatus::kOk : SolveStatus::kInfeasible;
+  out->initial_cost = tr.points.front().cmd.expected_cost;
+}
+
+}  // namespace eco::dp

@@ -1,0 +1,51 @@
+#pragma once
+// Pieces every backend shares on the host: problem checks, the per-step limits, the terminal layer and
+// the policy's final status. A backend's solveInto() is
+//
+//   checkProblem(grid, p); out->resize(p.grid, p.n_steps); initTerminal(p, out);
+//   for k = n_steps-1 .. 0: J_k, mu_k from J_{k+1} (backend specific; same arithmetic everywhere)
+//   finishPolicy(p, vp, out);
+//
+// The node penalty phi_k (transition.hpp: nodePenalty) of position k uses greenRow(p, k); position 0 is
+// where the car is, so it has none.
+#include <cstdint>
+
+#include "dp/horizon_problem.hpp"
+#include "dp/policy.hpp"
+#include "dp/transition.hpp"
+
+namespace eco::dp {
+
+// Throws std::invalid_argument when p does not fit a solver built for grid (any axis differs, or more steps).
+void checkProblem(const GridSpec& grid, const HorizonProblem& p);
+
+inline StepLimits stepLimits(const HorizonProblem& p, int k) {
+  StepLimits s;
+  s.grade_rad = p.grade_rad[k];
+  s.v_min_next_mps = p.v_min_mps[k + 1];
+  s.v_max_next_mps = p.v_max_mps[k + 1];
+  s.end_feature = p.end_feature[k];
+  s.gamma = p.gamma;
+  s.accel_min_mps2 = p.accel_min_mps2;
+  s.accel_max_mps2 = p.accel_max_mps2;
+  s.snap = p.snap_fraction;
+  return s;
+}
+
+// Green row of position k (n_t bytes), null where position k has no signal (position 0 never has one).
+inline const std::uint8_t* greenRow(const HorizonProblem& p, int k) {
+  if (k == 0 || p.end_feature[k - 1] != kEndSignal) return nullptr;
+  return p.green.data() + static_cast<size_t>(k - 1) * p.grid.n_t;
+}
+
+// phi[it] = nodePenalty of position k (n_t floats).
+void penaltyRow(const HorizonProblem& p, int k, float* phi);
+
+// J_N(iv, isoc, it) = terminal_cost(iv, isoc) + phi_N(it).
+void initTerminal(const HorizonProblem& p, Policy* out);
+
+// Sets out->status, feasible and initial_cost: kInitialOutOfGrid outside the grid, else kOk when the forward
+// simulation of the policy from the initial state (simulateHorizon) meets every constraint, else kInfeasible.
+void finishPolicy(const HorizonProblem& p, const model::VehicleParams& vp, Policy* out);
+
+}  // namespace eco::dp

@@ -1,0 +1,282 @@
+#pragma once
+// The DP's transition and cost arithmetic, written once as ECO_HD functions so that cpu-serial,
+// cpu-parallel and the CUDA kernels evaluate the very same code in the very same order.
+//
+// Backward recursion (paper eq. 10), for step k from position k to k+1, state x = (v_i, xi_j, t_l) and
+// control u = (T_eng_e, T_bsg_b):
+//
+//   F_k(x, u) = c_k(x, u) + J_{k+1}(f_k(x, u)),   J_k(x) = min_u F_k(x, u),   mu_k(x) = argmin_u F_k(x, u)
+//
+// 1. Kernel 1, per (v, u) (evalTransition): model::spatialStep gives v_{k+1} (eq. 6a), dt = dd / v_bar,
+//    fuel and battery power; the stage cost is c = gamma * fuel_g + (1 - gamma) * dt (eq. 1, 7:
+//    (gamma * mdot_f + (1 - gamma)) * dt with mdot_f * dt = fuel_g). Constraints checked here:
+//    torque limits vs speed (spatialStep), acceleration a in [a_min, a_max] (8d), v_{k+1} within the
+//    speed limits of position k+1 (8a) and inside the v grid, v_{k+1} = 0 at a stop sign.
+// 2. Per (v, u, xi) (socTransition): I_bat from model::batteryCurrent_a at the SoC node, then
+//    xi_{k+1} = model::socAfter(xi, I_bat, dt) (eq. 6b); infeasible outside the SoC window (8b) or
+//    beyond the current limits.
+// 3. Per t (shared by the whole time axis): t_{k+1} = t_l + dt (eq. 6c), i.e. node l + dt / dt_grid; the
+//    shift (whole nodes + fraction) is the same for every l, so the interpolation weights in (v, xi, t)
+//    are too. J_{k+1} is interpolated trilinearly (interpNext). Beyond the last time node (t_f): infeasible.
+//
+// v -> 0 in the spatial domain. dt = dd / v_bar is singular at rest, so:
+//  * a step may end at v = 0 only where the route allows a stop (a signal or a stop sign at position k+1):
+//    spatialStep's may_stop flag; a deceleration that would stop the car short of the line is taken as the
+//    brakes easing off so that it stops exactly at the line (v_{k+1} = 0 exactly, on node 0, no
+//    interpolation in v). Elsewhere a transition that would stop the car is infeasible.
+//  * a step never starts and ends at rest (v_bar = 0, spatialStep rejects it); leaving from rest is a
+//    normal step (v_bar = v_{k+1} / 2 > 0).
+//  * standing at a signal is the paper's time jump (eq. 6c, first case): on arrival at the stop line at
+//    node position a = l + dt / dt_grid, the car waits until the first green node z >= ceil(a) of the
+//    indicator vector (signalDeparture), so t_{k+1} = z exactly (no interpolation in t). The wait costs
+//    (1 - gamma) * wait plus gamma * the engine restart fuel (start-stop: the engine is off while
+//    standing), and the auxiliary load drains the battery over the wait. At a stop sign the car touches
+//    v = 0 and leaves (no wait).
+//
+// Constraints and penalties (paper eq. 10: F = c + phi + J_{k+1}, "a value orders of magnitude larger
+// than the stage cost", finite: no inf/NaN arithmetic, which differs across compilers and devices).
+//  * Hard: a candidate (x, u) without a defined next state on the grid is not a candidate at all: model
+//    infeasible (torque limits, engine speed), acceleration limits, speed limits of the next position on
+//    the continuous v_{k+1}, v_{k+1} != 0 at a stop sign, v or SoC outside the grid, arrival beyond t_f,
+//    battery current limits. A state with no candidate gets J = kInfeasibleCost and control kNoControl.
+//  * Soft, on the nodes: phi_k(x) = kPenalty at a signal position for time nodes in red (t not in T_G,
+//    eq. 8c/9). J_k = min_u F + phi_k. Interpolating J_{k+1} across a green/red boundary then gives a cost
+//    graded by the weight on the red node, so the argmin steers towards the green set rather than
+//    declaring a cliff: this is why the penalties are finite. A hard cut there would shrink the green set by
+//    up to one time node per step upstream (interpolation reads the red neighbour), which on the paper grid
+//    (shift ~0.4 node per step) would eat ~20 s of a green window 10 steps ahead.
+//  * Feasible cell: J < kPenalty. Feasible horizon: the forward simulation of the policy from the measured
+//    initial state (policy_use.hpp) meets every constraint exactly, crossings in green included (greenAt).
+#include <math.h>
+
+#include <cstdint>
+
+#include "dp/grid.hpp"
+#include "model/battery.hpp"
+#include "model/spatial_step.hpp"
+
+namespace eco::dp {
+
+constexpr float kPenalty = 1.0e6f;          // phi at a red node; stage costs are O(1), a horizon O(10)
+constexpr float kInfeasibleCost = 1.0e7f;   // J of a state without any candidate control
+constexpr float kSnapFraction = 1.0e-4f;    // interpolation fractions below this are 0 (no read of that node)
+constexpr std::int16_t kNoControl = -1;
+
+// Position kinds (route::Feature as a byte).
+constexpr std::uint8_t kEndNone = 0;
+constexpr std::uint8_t kEndSignal = 1;
+constexpr std::uint8_t kEndStopSign = 2;
+
+// Fractional position on a uniform axis: node i and fraction f in {0} U [snap, 1 - snap]. The second corner
+// is i + 1 when f > 0 and i itself when f == 0 (so no neighbour without weight is read). snap is
+// kSnapFraction normally; snap = 0.5 is the nearest-neighbour mode (every next state on a node), used by
+// the exhaustive-enumeration test.
+struct AxisPos {
+  int i;
+  float f;
+  bool inside;  // x within [x0, x0 + (n-1) dx] (after snapping)
+};
+
+ECO_HD AxisPos axisPos(float x, float x0, float dx, int n, float snap) {
+  AxisPos p;
+  const float s = (x - x0) / dx;
+  const float fl = floorf(s);
+  p.i = static_cast<int>(fl);
+  p.f = s - fl;
+  if (p.f < snap) {
+    p.f = 0.0f;
+  } else if (p.f >= 1.0f - snap) {
+    p.f = 0.0f;
+    p.i += 1;
+  }
+  p.inside = p.i >= 0 && (p.i < n - 1 || (p.i == n - 1 && p.f == 0.0f));
+  return p;
+}
+
+// Data of step k that the transition needs (from HorizonProblem's per-step and per-position arrays).
+struct StepLimits {
+  float grade_rad;        // grade over the step
+  float v_min_next_mps;   // speed limits at position k+1
+  float v_max_next_mps;
+  std::uint8_t end_feature;  // kEndNone / kEndSignal / kEndStopSign at position k+1
+  float gamma;
+  float accel_min_mps2;
+  float accel_max_mps2;
+  float snap;  // interpolation snap fraction (axisPos)
+};
+
+// Kernel-1 result for one (v, T_eng, T_bsg).
+struct Transition {
+  float stage_cost;   // gamma * fuel_g + (1 - gamma) * dt_s (a red-light wait is added by signalDeparture)
+  float dt_s;         // time over the step
+  float bat_power_w;  // battery terminal power (> 0 discharge)
+  float v_next_mps;
+  int iv_next;        // v_{k+1} on the v axis (AxisPos)
+  float fv_next;
+  int it_shift;       // dt_s / dt_grid_s = it_shift + ft_shift (snapped)
+  float ft_shift;
+  int feasible;       // 0 / 1
+  int stops;          // 1: v_{k+1} == 0 (at a signal: the time jump applies)
+};
+
+ECO_HD Transition evalTransition(const model::VehicleParams& vp, const GridSpec& g, const StepLimits& s, float v_mps,
+                                 float t_eng_nm, float t_bsg_nm) {
+  Transition tr;
+  tr.stage_cost = kPenalty;
+  tr.dt_s = 0.0f;
+  tr.bat_power_w = 0.0f;
+  tr.v_next_mps = 0.0f;
+  tr.iv_next = 0;
+  tr.fv_next = 0.0f;
+  tr.it_shift = 0;
+  tr.ft_shift = 0.0f;
+  tr.feasible = 0;
+  tr.stops = 0;
+  const bool may_stop = s.end_feature != kEndNone;
+  const model::StepResult r = model::spatialStep(vp, v_mps, t_eng_nm, t_bsg_nm, s.grade_rad, g.dd_m, may_stop);
+  if (!r.feasible) return tr;
+  if (r.accel_mps2 < s.accel_min_mps2 || r.accel_mps2 > s.accel_max_mps2) return tr;
+  const bool stops = r.v_next_mps == 0.0f;
+  if (s.end_feature == kEndStopSign && !stops) return tr;
+  if (r.v_next_mps > s.v_max_next_mps) return tr;
+  if (!stops && r.v_next_mps < s.v_min_next_mps) return tr;
+  const AxisPos pv = axisPos(r.v_next_mps, g.v0_mps, g.dv_mps, g.n_v, s.snap);
+  if (!pv.inside) return tr;
+  const AxisPos pt = axisPos(r.dt_s, 0.0f, g.dt_grid_s, g.n_t, s.snap);
+  if (!pt.inside) return tr;
+  tr.stage_cost = s.gamma * r.fuel_g + (1.0f - s.gamma) * r.dt_s;
+  tr.dt_s = r.dt_s;
+  tr.bat_power_w = r.bat_power_w;
+  tr.v_next_mps = r.v_next_mps;
+  tr.iv_next = pv.i;
+  tr.fv_next = pv.f;
+  tr.it_shift = pt.i;
+  tr.ft_shift = pt.f;
+  tr.stops = stops ? 1 : 0;
+  tr.feasible = 1;
+  return tr;
+}
+
+// SoC at the end of the step from SoC soc at its start (eq. 6b); false outside the SoC window or the
+// battery's current limits. *pos gets the position on the SoC axis.
+ECO_HD bool socTransition(const model::VehicleParams& vp, const GridSpec& g, float soc, float bat_power_w, float dt_s,
+                          float snap, float* soc_next, AxisPos* pos) {
+  float i_a = 0.0f;
+  if (!model::batteryCurrent_a(vp, soc, bat_power_w, &i_a)) return false;
+  *soc_next = model::socAfter(vp, soc, i_a, dt_s);
+  *pos = axisPos(*soc_next, g.soc0, g.dsoc, g.n_soc, snap);
+  return pos->inside;
+}
+
+// The four (v, xi) rows of J_{k+1} around the next state; row r holds J at t = 0 .. n_t-1 at offset r.
+// A corner without weight repeats its neighbour (r10 = r00 when fv == 0, r01 = r00 when fs == 0).
+struct CellRows {
+  int r00, r01, r10, r11;
+  float fv, fs;
+};
+
+ECO_HD CellRows cellRows(const GridSpec& g, int iv, float fv, int isoc, float fs) {
+  CellRows c;
+  const int iv1 = fv > 0.0f ? iv + 1 : iv;
+  const int is1 = fs > 0.0f ? isoc + 1 : isoc;
+  c.r00 = (iv * g.n_soc + isoc) * g.n_t;
+  c.r01 = (iv * g.n_soc + is1) * g.n_t;
+  c.r10 = (iv1 * g.n_soc + isoc) * g.n_t;
+  c.r11 = (iv1 * g.n_soc + is1) * g.n_t;
+  c.fv = fv;
+  c.fs = fs;
+  return c;
+}
+
+// Bilinear J_{k+1} in (v, xi) at time node it: lerp over xi, then over v.
+ECO_HD float bilerp(const float* j_next, const CellRows& c, int it) {
+  const float a0 = j_next[c.r00 + it];
+  const float a1 = j_next[c.r01 + it];
+  const float b0 = j_next[c.r10 + it];
+  const float b1 = j_next[c.r11 + it];
+  const float a = a0 + c.fs * (a1 - a0);
+  const float b = b0 + c.fs * (b1 - b0);
+  return a + c.fv * (b - a);
+}
+
+// Time lerp between two bilinear values (the last of the three axes).
+ECO_HD float tlerp(float j0, float j1, float ft) { return j0 + ft * (j1 - j0); }
+
+// Trilinear J_{k+1} at time position it0 + ft (it0 + 1 is read only when ft > 0).
+ECO_HD float interpNext(const float* j_next, const CellRows& c, int it0, float ft) {
+  const float j0 = bilerp(j_next, c, it0);
+  const float j1 = bilerp(j_next, c, ft > 0.0f ? it0 + 1 : it0);
+  return tlerp(j0, j1, ft);
+}
+
+// next_green[z] = smallest z' >= z with green[z'] = 1, n_t where none; next_green has n_t + 1 entries.
+ECO_HD void nextGreenNodes(const std::uint8_t* green, int n_t, std::int16_t* next_green) {
+  next_green[n_t] = static_cast<std::int16_t>(n_t);
+  for (int z = n_t - 1; z >= 0; --z) next_green[z] = green[z] ? static_cast<std::int16_t>(z) : next_green[z + 1];
+}
+
+// Stop at a red/green signal from time node it with time shift (it_shift, ft_shift): arrival at node
+// position a = it + it_shift + ft_shift, departure at the first green node z >= ceil(a). Returns z
+// (n_t: no green within t_f -> infeasible) and the wait in seconds.
+ECO_HD int signalDeparture(const std::int16_t* next_green, const GridSpec& g, int it, int it_shift, float ft_shift,
+                           float* wait_s) {
+  const int arrive_ceil = it + it_shift + (ft_shift > 0.0f ? 1 : 0);
+  if (arrive_ceil >= g.n_t) return g.n_t;
+  const int z = next_green[arrive_ceil];
+  *wait_s = (static_cast<float>(z - it - it_shift) - ft_shift) * g.dt_grid_s;
+  return z;
+}
+
+// Cost of standing wait_s at a signal: time, plus the start-stop restart fuel.
+ECO_HD float waitCost(const model::VehicleParams& vp, float gamma, float wait_s) {
+  return (1.0f - gamma) * wait_s + gamma * vp.eng_restart_fuel_g;
+}
+
+// SoC after standing wait_s with only the auxiliary load on the battery; false outside the window.
+ECO_HD bool socAfterWait(const model::VehicleParams& vp, const GridSpec& g, float soc, float wait_s, float snap,
+                          AxisPos* pos) {
+  float i_a = 0.0f;
+  if (!model::batteryCurrent_a(vp, soc, vp.aux_power_w, &i_a)) return false;
+  *pos = axisPos(model::socAfter(vp, soc, i_a, wait_s), g.soc0, g.dsoc, g.n_soc, snap);
+  return pos->inside;
+}
+
+// phi_k at time node it of a position with green row `green` (null: no signal): kPenalty in red, else 0.
+ECO_HD float nodePenalty(const std::uint8_t* green, int it) { return green && !green[it] ? kPenalty : 0.0f; }
+
+// Continuous-time green test of the sampled indicator: t_rel_s is green when the time nodes on both sides
+// of it are green (exactly on a node: that node). The exact check of a crossing in forward simulation.
+ECO_HD bool greenAt(const std::uint8_t* green, const GridSpec& g, float t_rel_s) {
+  const AxisPos pt = axisPos(t_rel_s, 0.0f, g.dt_grid_s, g.n_t, kSnapFraction);
+  if (!pt.inside) return false;
+  return green[pt.i] && (pt.f == 0.0f || green[pt.i + 1]);
+}
+
+// Candidates F = c + J_{k+1}(f(x, u)) of the recursion, in the one order of operations every backend uses.
+// Backward recursion per state: best starts at kInfeasibleCost, a candidate replaces it when F < best
+// (controls tried in ascending index: ties keep the lowest index); then J_k = best + nodePenalty, and a
+// state whose best is still kInfeasibleCost keeps control kNoControl.
+
+// Moving on (no stop at a signal) from time node it: F = stage + trilinear J_{k+1}; kInfeasibleCost beyond t_f.
+ECO_HD float moveCandidate(const float* j_next, const GridSpec& g, const Transition& tr, const CellRows& rows, int it) {
+  const int it0 = it + tr.it_shift;
+  if (it0 + (tr.ft_shift > 0.0f ? 1 : 0) > g.n_t - 1) return kInfeasibleCost;
+  return tr.stage_cost + interpNext(j_next, rows, it0, tr.ft_shift);
+}
+
+// Stopping at a signal (tr.stops at a kEndSignal position) from time node it with SoC soc_next on arrival:
+// F = (stage + waitCost) + J_{k+1}(v = 0, SoC after the wait, departure node); kInfeasibleCost when no
+// green comes within t_f or the wait drains the SoC out of the window.
+ECO_HD float signalStopCandidate(const float* j_next, const model::VehicleParams& vp, const GridSpec& g,
+                                 const StepLimits& s, const std::int16_t* next_green, const Transition& tr,
+                                 float soc_next, int it) {
+  float wait_s = 0.0f;
+  const int z = signalDeparture(next_green, g, it, tr.it_shift, tr.ft_shift, &wait_s);
+  if (z >= g.n_t) return kInfeasibleCost;
+  AxisPos ps;
+  if (!socAfterWait(vp, g, soc_next, wait_s, s.snap, &ps)) return kInfeasibleCost;
+  const CellRows rows = cellRows(g, 0, 0.0f, ps.i, ps.f);
+  return (tr.stage_cost + waitCost(vp, s.gamma, wait_s)) + bilerp(j_next, rows, z);
+}
+
+}  // namespace eco::dp

@@ -1,0 +1,87 @@
+#pragma once
+// Receding-horizon DP controller (paper section III): at every station (every dd) re-solve the horizon
+// problem from the measured state with the latest SPaT forecast, apply the policy at the measured state
+// (dp::controlAt, never an open-loop sequence), and move on.
+//
+// DpMpc is the per-step API the co-simulation calls (state in, command out). runRecedingHorizon() is the
+// full-route run without SUMO: fixed-time signals, the model (spatialStep + battery) as the plant, stops
+// at red signals waiting for the true green (continuous time), the run the CUDA issue compares across
+// backends.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dp/dp_solver.hpp"
+#include "dp/policy_use.hpp"
+#include "dp/problem_builder.hpp"
+#include "dp/route_dp.hpp"
+#include "route/route.hpp"
+
+namespace eco::mpc {
+
+struct MpcInput {
+  int station = 0;         // route station the car is at (the MPC runs once per station)
+  double t_s = 0.0;        // absolute time
+  float v_mps = 0.0f;      // measured speed
+  float soc = 0.5f;        // measured SoC
+  route::SpatForecast spat;  // forecast at t_s covering the signals of the next horizon
+};
+
+struct MpcOutput {
+  dp::Command cmd;          // torques to apply over the next dd (cmd.feasible false: horizon infeasible)
+  dp::SolveStatus status = dp::SolveStatus::kInfeasible;
+  double solve_ms = 0.0;    // wall time of the horizon solve
+  float v_target_mps = 0.0f;  // speed at the next station the command leads to (model prediction)
+};
+
+class DpMpc {
+ public:
+  // terminal: the route DP (loadOrSolveRouteDp) for the same route, grid and settings.
+  DpMpc(const route::Route& route, const dp::GridSpec& grid, const model::VehicleParams& vp,
+        const dp::DpSettings& settings, dp::RouteValue terminal, dp::Backend backend);
+  MpcOutput step(const MpcInput& in);
+  const dp::HorizonProblem& lastProblem() const { return problem_; }
+  const dp::Policy& lastPolicy() const { return policy_; }
+  dp::Backend backend() const { return solver_->backend(); }
+
+ private:
+  const route::Route& route_;
+  dp::GridSpec grid_;
+  model::VehicleParams vp_;
+  dp::DpSettings settings_;
+  dp::RouteValue terminal_;
+  std::unique_ptr<dp::DpSolver> solver_;
+  dp::HorizonProblem problem_;
+  dp::Policy policy_;
+};
+
+// One station of the run.
+struct RunPoint {
+  int station = 0;
+  double t_s = 0.0;        // on arrival (after any wait at a signal there)
+  float v_mps = 0.0f;
+  float soc = 0.0f;
+  double fuel_g = 0.0;     // cumulative
+  double wait_s = 0.0;     // stood at this station
+  float t_eng_nm = 0.0f, t_bsg_nm = 0.0f;  // command applied from here
+  double solve_ms = 0.0;
+  bool feasible = true;    // the horizon from here was feasible
+};
+struct RunResult {
+  std::vector<RunPoint> points;
+  double fuel_g = 0.0;
+  double travel_time_s = 0.0;
+  float soc_end = 0.0f;
+  int stops = 0;
+  int red_violations = 0;   // crossings of a signal in red (must be 0)
+  int infeasible_steps = 0; // horizons reported infeasible (fallback command applied)
+  double solve_ms_mean = 0.0, solve_ms_max = 0.0;
+};
+
+// Drives the whole route from rest at station 0 with SoC soc_start. Fallback when a horizon is infeasible:
+// the strongest braking that the model allows (fuel cut, full regeneration), counted in infeasible_steps.
+RunResult runRecedingHorizon(const route::Route& route, const std::vector<route::FixedTimeSignal>& signals,
+                             const dp::GridSpec& grid, const model::VehicleParams& vp, const dp::DpSettings& settings,
+                             const dp::RouteValue& terminal, float soc_start, dp::Backend backend);
+
+}  // namespace eco::mpc

@@ -1,0 +1,221 @@
+#include "cosim/route_geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace eco::cosim {
+namespace {
+
+std::string edgeOfLane(const std::string& lane_id) {
+  const auto us = lane_id.rfind('_');
+  return us == std::string::npos ? lane_id : lane_id.substr(0, us);
+}
+
+}  // namespace
+
+RouteGeometry buildRouteGeometry(TrafficSim& sim, const std::vector<std::string>& edges, double sample_step_m) {
+  if (edges.empty()) throw std::invalid_argument("ego route: no edges");
+  if (!(sample_step_m > 0.0)) throw std::invalid_argument("route geometry: sample_step_m must be > 0");
+  for (const auto& e : edges) {
+    if (e.empty() || e[0] == ':') throw std::invalid_argument("ego route: edge '" + e + "' is an internal edge; give normal edges only");
+    if (!sim.hasEdge(e)) throw std::invalid_argument("ego route: edge '" + e + "' is not in the network");
+  }
+  RouteGeometry g;
+  g.edges = edges;
+  double s = 0.0;
+  auto addSpan = [&](const LaneInfo& li, int route_index) {
+    RouteSpan sp;
+    sp.lane_id = li.lane_id;
+    sp.edge_id = li.edge_id;
+    sp.internal = li.internal;
+    sp.route_index = route_index;
+    sp.start_m = s;
+    sp.length_m = li.length_m;
+    sp.speed_limit_mps = li.max_speed_mps;
+    g.spans.push_back(sp);
+    s += li.length_m;
+  };
+
+  for (int i = 0; i < static_cast<int>(edges.size()); ++i) {
+    const auto lanes = sim.edgeLanes(edges[i]);
+    if (lanes.empty()) throw std::invalid_argument("ego route: edge '" + edges[i] + "' has no lanes");
+    g.edge_start_m.push_back(s);
+    if (i + 1 == static_cast<int>(edges.size())) {
+      addSpan(lanes.front(), i);
+      break;
+    }
+    // The rightmost lane with a link onto the next route edge.
+    const LaneInfo* from = nullptr;
+    LaneLink link;
+    for (const auto& li : lanes) {
+      for (const auto& l : sim.laneLinks(li.lane_id)) {
+        if (edgeOfLane(l.to_lane) == edges[i + 1]) {
+          from = &li;
+          link = l;
+          break;
+        }
+      }
+      if (from) break;
+    }
+    if (!from) {
+      throw std::invalid_argument("ego route: edge '" + edges[i] + "' is not connected to the next route edge '" +
+                                  edges[i + 1] + "' (no lane of it has a link there)");
+    }
+    addSpan(*from, i);
+    const double line_m = s;
+    if (!link.tls_id.empty()) {
+      RouteSignalRef r;
+      r.id = static_cast<int>(g.signals.size());
+      r.tls_id = link.tls_id;
+      r.link_index = link.tls_link_index;
+      r.position_m = line_m;
+      g.signals.push_back(r);
+    } else if (link.state == 's' || link.state == 'w') {
+      g.stop_signs.push_back(RouteStopSign{line_m, from->lane_id, link.state});
+    }
+    // The junction's internal lanes of this connection, then on to the next edge.
+    std::string via = link.via_lane;
+    for (int guard = 0; !via.empty() && guard < 16; ++guard) {
+      const LaneInfo vi = sim.laneInfo(via);
+      addSpan(vi, i);
+      std::string next_via;
+      for (const auto& l : sim.laneLinks(via)) {
+        if (l.to_lane == link.to_lane || edgeOfLane(l.to_lane) == edges[i + 1]) {
+          next_via = (l.via_lane == via) ? "" : l.via_lane;
+          break;
+        }
+      }
+      via = next_via;
+    }
+  }
+  g.length_m = s;
+
+  // Internal lanes: no faster than the faster of the lanes before and after them.
+  for (size_t k = 0; k < g.spans.size(); ++k) {
+    if (!g.spans[k].internal) continue;
+    double before = 0.0, after = 0.0;
+    for (size_t j = k; j-- > 0;) {
+      if (!g.spans[j].internal) {
+        before = g.spans[j].speed_limit_mps;
+        break;
+      }
+    }
+    for (size_t j = k + 1; j < g.spans.size(); ++j) {
+      if (!g.spans[j].internal) {
+        after = g.spans[j].speed_limit_mps;
+        break;
+      }
+    }
+    const double cap = std::max(before, after);
+    if (cap > 0.0) g.spans[k].speed_limit_mps = std::min(g.spans[k].speed_limit_mps, cap);
+  }
+
+  // Elevation samples: span ends and every sample_step_m inside.
+  for (const auto& sp : g.spans) {
+    const int n = std::max(1, static_cast<int>(std::ceil(sp.length_m / sample_step_m)));
+    for (int k = 0; k <= n; ++k) {
+      const double pos = sp.length_m * k / n;
+      const double s_here = sp.start_m + pos;
+      if (!g.sample_s_m.empty() && s_here <= g.sample_s_m.back() + 1e-6) continue;
+      g.sample_s_m.push_back(s_here);
+      g.elevation_m.push_back(sim.lanePoint(sp.lane_id, pos).z);
+    }
+  }
+  if (g.sample_s_m.size() == 1) {  // a zero-length route: keep two samples so gradeAt() has an interval
+    g.sample_s_m.push_back(g.sample_s_m[0] + 1.0);
+    g.elevation_m.push_back(g.elevation_m[0]);
+  }
+  return g;
+}
+
+double RouteGeometry::distanceOf(int route_index, const std::string& lane_id, double lane_pos_m) const {
+  const bool internal = !lane_id.empty() && lane_id[0] == ':';
+  const int n = static_cast<int>(edges.size());
+  route_index = std::clamp(route_index, 0, n - 1);
+  if (!internal) {
+    // The lane's edge, searched from the route index on (a route may pass an edge twice).
+    const std::string e = edgeOfLane(lane_id);
+    for (int i = route_index; i < n; ++i) {
+      if (edges[i] == e) return edge_start_m[i] + lane_pos_m;
+    }
+    for (int i = route_index; i-- > 0;) {
+      if (edges[i] == e) return edge_start_m[i] + lane_pos_m;
+    }
+    return edge_start_m[route_index] + lane_pos_m;
+  }
+  for (const auto& sp : spans) {
+    if (sp.internal && sp.lane_id == lane_id && sp.route_index == route_index) return sp.start_m + lane_pos_m;
+  }
+  for (const auto& sp : spans) {
+    if (sp.internal && sp.lane_id == lane_id) return sp.start_m + lane_pos_m;
+  }
+  // Another connection's internal lane: after the end of the edge it follows.
+  double end = length_m;
+  for (const auto& sp : spans) {
+    if (!sp.internal && sp.route_index == route_index) end = sp.start_m + sp.length_m;
+  }
+  return end + lane_pos_m;
+}
+
+double RouteGeometry::speedLimitAt(double s_m) const {
+  if (spans.empty()) return 0.0;
+  for (const auto& sp : spans) {
+    if (s_m < sp.start_m + sp.length_m) return sp.speed_limit_mps;
+  }
+  return spans.back().speed_limit_mps;
+}
+
+double RouteGeometry::elevationAt(double s_m) const {
+  if (sample_s_m.empty()) return 0.0;
+  if (s_m <= sample_s_m.front()) return elevation_m.front();
+  if (s_m >= sample_s_m.back()) return elevation_m.back();
+  const auto it = std::upper_bound(sample_s_m.begin(), sample_s_m.end(), s_m);
+  const size_t k = static_cast<size_t>(it - sample_s_m.begin());
+  const double f = (s_m - sample_s_m[k - 1]) / (sample_s_m[k] - sample_s_m[k - 1]);
+  return elevation_m[k - 1] + f * (elevation_m[k] - elevation_m[k - 1]);
+}
+
+double RouteGeometry::gradeAt(double s_m) const {
+  if (sample_s_m.size() < 2) return 0.0;
+  auto it = std::upper_bound(sample_s_m.begin(), sample_s_m.end(), s_m);
+  size_t k = static_cast<size_t>(it - sample_s_m.begin());
+  k = std::clamp<size_t>(k, 1, sample_s_m.size() - 1);
+  return (elevation_m[k] - elevation_m[k - 1]) / (sample_s_m[k] - sample_s_m[k - 1]);
+}
+
+int RouteGeometry::matchSignal(const std::string& tls_id, double position_m, double tol_m) const {
+  int best = -1;
+  double best_d = tol_m;
+  for (const auto& r : signals) {
+    const double d = std::fabs(r.position_m - position_m);
+    if (r.tls_id == tls_id && d <= best_d) {
+      best = r.id;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
+eco::route::RouteSpec RouteGeometry::toRouteSpec(const std::string& name, double dd_m) const {
+  eco::route::RouteSpec spec;
+  spec.name = name;
+  spec.length_m = static_cast<float>(length_m);
+  spec.dd_m = static_cast<float>(dd_m);
+  for (const auto& sp : spans) {
+    const float v = static_cast<float>(sp.speed_limit_mps);
+    if (!spec.speed.empty() && spec.speed.back().v_max_mps == v) continue;
+    spec.speed.push_back({static_cast<float>(sp.start_m), v, 0.0f});
+  }
+  for (size_t k = 0; k + 1 < sample_s_m.size(); ++k) {
+    const double ds = sample_s_m[k + 1] - sample_s_m[k];
+    const float theta = static_cast<float>(std::asin(std::clamp((elevation_m[k + 1] - elevation_m[k]) / ds, -1.0, 1.0)));
+    if (!spec.grade.empty() && std::fabs(spec.grade.back().grade_rad - theta) < 1e-5f) continue;
+    spec.grade.push_back({static_cast<float>(sample_s_m[k]), theta});
+  }
+  for (const auto& r : signals) spec.signals.push_back({r.id, static_cast<float>(r.position_m)});
+  for (const auto& st : stop_signs) spec.stop_signs_m.push_back(static_cast<float>(st.position_m));
+  return spec;
+}
+
+}  // namespace eco::cosim

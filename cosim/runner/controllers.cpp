@@ -1,0 +1,232 @@
+#include "cosim/runner/controllers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "dp/grid.hpp"
+#include "dp/route_dp.hpp"
+
+namespace eco::cosim {
+namespace {
+
+constexpr double kSnap_m = 3.0;             // standing this close to the next station counts as being at it
+constexpr double kStandingSpeed_mps = 0.5;  // below this the car is waiting
+constexpr double kStopMargin_m = 0.5;       // a planned stop ends this far before the stop line
+constexpr double kStopSignServed_s = 1.0;   // standing at a stop sign this long serves it
+constexpr double kLeaderStandstillGap_m = 2.5;
+constexpr double kLeaderDecelAssumed_mps2 = 6.0;  // the leader may brake this hard (SUMO's default is 4.5)
+constexpr double kFilterRange_m = 150.0;          // signals farther than this are the DP's business only
+
+class SumoDriverController final : public EgoController {
+ public:
+  explicit SumoDriverController(const char* name) : name_(name) {}
+  const char* name() const override { return name_; }
+  ControlOutput step(const ControlInput&) override { return ControlOutput{}; }
+
+ private:
+  const char* name_;
+};
+
+class DpMpcController final : public EgoController {
+ public:
+  DpMpcController(const RouteGeometry& g, const params::VehicleConfig& cfg, const DpMpcOptions& o)
+      : opt_(o), vp_(cfg.vehicle), route_(eco::route::buildRoute(g.toRouteSpec("ego_route", o.dd_m))) {
+    float v_top = 0.0f;
+    for (float v : route_.v_max_mps) v_top = std::max(v_top, v);
+    dp::GridOptions go;
+    go.sizes = dp::parseGridSizes(o.grid);
+    go.n_steps = o.horizon_steps;
+    go.dd_m = static_cast<float>(o.dd_m);
+    go.tf_s = static_cast<float>(o.tf_s);
+    // The speed grid must cover the fastest limit of the route (mixed reaches 65 mph).
+    go.v_max_mps = std::max(go.v_max_mps, std::ceil(v_top));
+    grid_ = dp::makeGrid(go, vp_);
+    settings_.yellow_decel_mps2 = static_cast<float>(o.filter_decel_mps2);
+    dp::RouteValue terminal = dp::loadOrSolveRouteDp(route_, grid_, vp_, settings_, o.soc_start, o.cache_dir);
+    mpc_ = std::make_unique<mpc::DpMpc>(route_, grid_, vp_, settings_, std::move(terminal), dp::parseBackend(o.backend));
+    for (const auto& s : g.signals) signal_pos_m_.push_back(s.position_m);
+  }
+
+  const char* name() const override { return "dp-mpc"; }
+
+  ControlOutput step(const ControlInput& in) override {
+    ControlOutput out;
+    const int last = route_.stations() - 1;
+    const double dd = route_.dd_m;
+    const double d = in.distance_m;
+    const double v = in.ego.speed_mps;
+    int st = std::clamp(static_cast<int>(std::floor(d / dd + 1e-6)), 0, last);
+    bool hold = false;
+    // Standing just before the next station: the car is there, unless that station holds it (a stop sign
+    // not yet served, a signal not green).
+    if (st < last && (st + 1) * dd - d < kSnap_m && v < kStandingSpeed_mps) {
+      const auto f = route_.feature[st + 1];
+      if (f == eco::route::Feature::kNone) {
+        ++st;
+      } else if (f == eco::route::Feature::kStopSign) {
+        if (served_stop_ == st + 1) {
+          ++st;
+        } else {
+          stop_wait_s_ += in.dt_s;
+          if (stop_wait_s_ >= kStopSignServed_s) {
+            served_stop_ = st + 1;
+            stop_wait_s_ = 0.0;
+            ++st;
+          } else {
+            hold = true;
+          }
+        }
+      } else {
+        const SignalWindows* w = signalAt(in, route_.signal_id[st + 1]);
+        if (w && (isGreenState(w->state_now) || isGreenAt(*w, in.t_s))) {
+          ++st;
+        } else {
+          hold = true;  // wait at the line until the light is green (the DP's time jump)
+        }
+      }
+    }
+    if (st >= last) return out;  // the last metres: SUMO's driver brings it home
+
+    const bool resolve = !have_plan_ || st != station_ || (v < kStandingSpeed_mps && in.t_s - solve_t_s_ >= opt_.resolve_interval_s - 1e-9);
+    if (resolve && !hold) {
+      mpc::MpcInput mi;
+      mi.station = st;
+      mi.t_s = in.t_s;
+      mi.v_mps = static_cast<float>(v);
+      mi.soc = in.soc;
+      mi.spat = forecastFor(in, st);
+      out.solved = true;
+      station_ = st;
+      solve_t_s_ = in.t_s;
+      try {
+        const mpc::MpcOutput mo = mpc_->step(mi);
+        out.solve_ms = mo.solve_ms;
+        infeasible_ = !(mo.status == dp::SolveStatus::kOk && mo.cmd.feasible);
+        if (!infeasible_) {
+          v_target_ = mo.v_target_mps;
+          split_ = SplitCommand{mo.cmd.t_eng_nm, mo.cmd.t_bsg_nm};
+          have_plan_ = true;
+        }
+      } catch (const std::invalid_argument& e) {
+        // A horizon the builder rejects (e.g. a signal of the window without forecast): fall back, say why.
+        infeasible_ = true;
+        if (!warned_) std::fprintf(stderr, "dp-mpc at t=%.1f s, station %d: %s (falling back)\n", in.t_s, st, e.what());
+        warned_ = true;
+      }
+      out.infeasible = infeasible_;
+    }
+    if (infeasible_ && !hold) return out;  // SUMO's driver and the baseline split for this step
+
+    double v_cmd = 0.0;
+    if (!hold) {
+      double s_t = (st + 1) * dd;
+      const double v_t = std::max(0.0, static_cast<double>(v_target_));
+      if (v_t < 0.05 && route_.feature[st + 1] != eco::route::Feature::kNone) s_t -= kStopMargin_m;
+      const double rem = std::max(s_t - d, 0.3);
+      const double a = std::clamp((v_t * v_t - v * v) / (2.0 * rem), -4.5, 3.0);
+      v_cmd = a * in.dt_s + std::sqrt(a * a * in.dt_s * in.dt_s + v * v);
+      if (v_t < 0.05 && s_t - d < 0.3) v_cmd = 0.0;
+      out.v_target_mps = v_t;
+      out.split = split_;
+    }
+    // The route's limit here and one step on.
+    const double lim = std::min(route_.v_max_mps[st], route_.v_max_mps[std::min(st + 1, last)]);
+    v_cmd = std::min(v_cmd, static_cast<double>(lim));
+
+    // Safety filter: leader and signals.
+    const double b = opt_.filter_decel_mps2;
+    if (in.leader.present) {
+      const double vl = in.leader.speed_mps;
+      const double cap = stoppingSpeed(in.leader.gap_m - kLeaderStandstillGap_m + vl * vl / (2.0 * kLeaderDecelAssumed_mps2),
+                                       b, in.dt_s);
+      if (cap < v_cmd) {
+        v_cmd = cap;
+        out.filter = "leader";
+      }
+    }
+    for (const auto& w : in.signals) {
+      if (w.distance_m > kFilterRange_m) break;
+      // Stop unless the car arrives inside a green window at its commanded speed.
+      const double t_arr = in.t_s + w.distance_m / std::max(v_cmd, 0.1);
+      const bool green_now = isGreenState(w.state_now) || (isYellowState(w.state_now) && v * v / (2.0 * b) >= w.distance_m);
+      const bool ok = isGreenAt(w, t_arr) || (green_now && w.distance_m < std::max(v_cmd, v) * in.dt_s * 3.0);
+      if (!ok) {
+        const double cap = stoppingSpeed(w.distance_m - kStopMargin_m, b, in.dt_s);
+        if (cap < v_cmd) {
+          v_cmd = cap;
+          out.filter = "signal";
+        }
+      }
+      break;  // the nearest signal only: the car must stop there first anyway
+    }
+    out.speed_cmd_mps = std::max(0.0, v_cmd);
+    if (hold) out.split.reset();
+    return out;
+  }
+
+ private:
+  const SignalWindows* signalAt(const ControlInput& in, int route_signal_id) const {
+    for (const auto& w : in.signals) {
+      if (w.route_signal_id == route_signal_id) return &w;
+    }
+    return nullptr;
+  }
+
+  // The SPaT forecast for the horizon from station st: every route signal of the window must be in it;
+  // one SUMO did not report (it should not happen) goes in as red, the conservative reading.
+  eco::route::SpatForecast forecastFor(const ControlInput& in, int st) {
+    eco::route::SpatForecast f = toRouteForecast(in.signals, in.t_s, grid_.tf_s());
+    const int end = std::min(st + grid_.n_steps, route_.stations() - 1);
+    for (int k = st + 1; k <= end; ++k) {
+      if (route_.feature[k] != eco::route::Feature::kSignal) continue;
+      if (!f.find(route_.signal_id[k])) {
+        f.signals.push_back(eco::route::SignalForecast{route_.signal_id[k], {}});
+        if (!warned_missing_) {
+          std::fprintf(stderr, "dp-mpc at t=%.1f s: route signal %d (at %.0f m) not reported by SUMO; taken as red\n",
+                       in.t_s, route_.signal_id[k], route_.signal_id[k] < static_cast<int>(signal_pos_m_.size())
+                                                           ? signal_pos_m_[route_.signal_id[k]]
+                                                           : -1.0);
+        }
+        warned_missing_ = true;
+      }
+    }
+    return f;
+  }
+
+  DpMpcOptions opt_;
+  model::VehicleParams vp_;
+  eco::route::Route route_;  // before mpc_: DpMpc keeps a reference to it
+  dp::GridSpec grid_;
+  dp::DpSettings settings_;
+  std::unique_ptr<mpc::DpMpc> mpc_;
+  std::vector<double> signal_pos_m_;
+  int station_ = -1;
+  double solve_t_s_ = -1e9;
+  bool have_plan_ = false;
+  bool infeasible_ = false;
+  float v_target_ = 0.0f;
+  std::optional<SplitCommand> split_;
+  int served_stop_ = -1;
+  double stop_wait_s_ = 0.0;
+  bool warned_ = false, warned_missing_ = false;
+};
+
+}  // namespace
+
+double stoppingSpeed(double dist_m, double b_mps2, double dt_s) {
+  if (dist_m <= 0.0) return 0.0;
+  const double bt = b_mps2 * dt_s;
+  return std::max(0.0, -bt + std::sqrt(bt * bt + 2.0 * b_mps2 * dist_m));
+}
+
+std::unique_ptr<EgoController> makeBaselineController() { return std::make_unique<SumoDriverController>("baseline"); }
+std::unique_ptr<EgoController> makeGlosaController() { return std::make_unique<SumoDriverController>("glosa"); }
+
+std::unique_ptr<EgoController> makeDpMpcController(const RouteGeometry& geometry, const params::VehicleConfig& cfg,
+                                                   const DpMpcOptions& options) {
+  return std::make_unique<DpMpcController>(geometry, cfg, options);
+}
+
+}  // namespace eco::cosim

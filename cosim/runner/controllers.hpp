@@ -1,0 +1,81 @@
+#pragma once
+// The ego's controllers, as the scenario runner calls them once per SUMO step.
+//
+//  baseline  SUMO's own car-following model drives (no speed command); the plant's rule-based energy
+//            management splits the torque.
+//  glosa     the same, with SUMO's GLOSA device on the ego (the runner adds --device.glosa.* to SUMO).
+//  dp-mpc    the receding-horizon DP (controller/mpc DpMpc): re-solved at every station (every dd) and,
+//            while standing, every resolve_interval_s; the policy is applied at the measured state; the
+//            speed it leads to at the next station becomes a speed profile commanded to SUMO every step
+//            (v^2 linear in distance, as the DP's constant-force spatial step), the torques go to the plant.
+//            Before the command leaves, a safety filter caps it: the stopping speed behind the leader
+//            and before a signal showing red (or a yellow it can stop for). In normal mode SUMO's own checks
+//            still apply on top; in strict mode (SUMO's safe-speed and red-light checks off) this filter is
+//            what keeps the car safe. A horizon without a feasible solution hands that step to SUMO's
+//            driver and the baseline split (counted).
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cosim/route_geometry.hpp"
+#include "cosim/runner/ego_plant.hpp"
+#include "cosim/spat_forecast.hpp"
+#include "cosim/traffic_sim.hpp"
+#include "dp/dp_solver.hpp"
+#include "mpc/dp_mpc.hpp"
+
+namespace eco::cosim {
+
+struct ControlInput {
+  double t_s = 0.0;
+  double dt_s = 0.1;
+  double distance_m = 0.0;  // route coordinate of the ego's front
+  EgoState ego;
+  LeaderInfo leader;
+  std::vector<SignalWindows> signals;  // ahead, nearest first, matched to route signal ids
+  float soc = 0.5f;                    // the plant's
+};
+
+struct ControlOutput {
+  double speed_cmd_mps = -1.0;           // < 0: SUMO's driver
+  std::optional<SplitCommand> split;     // absent: the baseline energy management
+  bool solved = false;                   // a horizon was solved this step
+  double solve_ms = 0.0;
+  bool infeasible = false;               // that horizon had no feasible solution (fallback this step)
+  std::string filter;                    // "" or what capped the command: "leader", "signal"
+  double v_target_mps = -1.0;            // the DP's speed at the next station (trace)
+};
+
+class EgoController {
+ public:
+  virtual ~EgoController() = default;
+  virtual const char* name() const = 0;
+  virtual ControlOutput step(const ControlInput& in) = 0;
+};
+
+std::unique_ptr<EgoController> makeBaselineController();
+std::unique_ptr<EgoController> makeGlosaController();
+
+struct DpMpcOptions {
+  std::string backend = "auto";  // auto | cuda | cpu-parallel | cpu-serial
+  std::string grid = "paper";    // paper | coarse | NV,NSOC,NT,NTE,NTB
+  int horizon_steps = 20;        // N_H
+  double dd_m = 10.0;
+  double tf_s = 80.0;
+  double resolve_interval_s = 1.0;  // re-solve while standing (waiting at a signal or behind a car)
+  double filter_decel_mps2 = 3.0;   // the safety filter's braking (the yellow rule's a_comf too)
+  std::string cache_dir;            // route-DP cache ("" = default)
+  float soc_start = 0.5f;           // the SoC neutrality target of the route DP
+};
+
+// Builds the DP-MPC for the route (the Route, the grid, the route DP as terminal cost: loaded from the
+// cache or solved now). Throws std::invalid_argument / std::runtime_error naming what is wrong.
+std::unique_ptr<EgoController> makeDpMpcController(const RouteGeometry& geometry, const params::VehicleConfig& cfg,
+                                                   const DpMpcOptions& options);
+
+// The stopping speed: the highest speed for the next step from which the car still stops within dist_m
+// braking at b_mps2, with SUMO's Euler update (it first moves v dt).
+double stoppingSpeed(double dist_m, double b_mps2, double dt_s);
+
+}  // namespace eco::cosim

@@ -1,0 +1,67 @@
+#include "cosim/runner/ego_plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/vehicle_model.hpp"
+#include "plant/baseline_ems.hpp"
+
+namespace eco::cosim {
+namespace {
+
+constexpr float kForceTolerance_n = 5.0f;  // what counts as "delivered" in the engine correction
+constexpr int kBisections = 14;            // 2000 N m / 2^14 ~ 0.1 N m
+constexpr float kEngineTorqueLow_nm = -1000.0f;  // below any closed-throttle torque: the plant clamps
+constexpr float kEngineTorqueHigh_nm = 1000.0f;  // above any full-load torque: the plant clamps
+
+}  // namespace
+
+EgoPlant::EgoPlant(const params::VehicleConfig& cfg, float soc_start)
+    : cfg_(cfg), plant_(cfg.vehicle, cfg.ems, plant::PlantState{soc_start, 0, true}) {}
+
+plant::PlantStepOutput EgoPlant::step(float v0_mps, float accel_mps2, float grade_rad, float dt_s,
+                                      const std::optional<SplitCommand>& split) {
+  plant::PlantStepInput in{std::max(v0_mps, 0.0f), accel_mps2, grade_rad, dt_s, std::nullopt};
+  if (!split) return plant_.step(in);
+  const auto& p = cfg_.vehicle;
+  const float f_want = model::effectiveMass_kg(p) * accel_mps2 + model::roadLoadForce_n(p, in.speed_mps, grade_rad);
+  const bool standing_braking = in.speed_mps < 0.05f && accel_mps2 <= 0.0f;
+  const bool engine_on = plant::baselineEngineOn(cfg_.ems, in.speed_mps, standing_braking ? 0.0f : f_want, plant_.state().soc);
+  auto trial = [&](float t_eng) {
+    plant::Plant copy = plant_;
+    plant::PlantStepInput t = in;
+    t.split = plant::TorqueSplitRequest{engine_on, t_eng, split->bsg_torque_nm};
+    return copy.step(t);
+  };
+  float t_eng = split->engine_torque_nm;
+  if (engine_on) {
+    const plant::PlantStepOutput first = trial(t_eng);
+    if (!first.demand_met) {
+      // Short of SUMO's acceleration: the least engine torque that delivers it (or full load).
+      float lo = t_eng, hi = kEngineTorqueHigh_nm;
+      if (trial(hi).demand_met) {
+        for (int i = 0; i < kBisections; ++i) {
+          const float mid = 0.5f * (lo + hi);
+          (trial(mid).demand_met ? hi : lo) = mid;
+        }
+      }
+      t_eng = hi;
+    } else if (in.speed_mps > 0.05f && first.brake_force_n < -kForceTolerance_n) {
+      // The brakes would burn powertrain work: the engine torque at which the powertrain just delivers
+      // the wanted force (hi keeps a hair of braking, so the demand stays met; closed throttle if even
+      // that is too much, and then the brakes do work, as they would for any driver).
+      float lo = kEngineTorqueLow_nm, hi = t_eng;
+      for (int i = 0; i < kBisections; ++i) {
+        const float mid = 0.5f * (lo + hi);
+        const plant::PlantStepOutput o = trial(mid);
+        (o.demand_met && o.brake_force_n < -kForceTolerance_n ? hi : lo) = mid;
+      }
+      t_eng = hi;
+    }
+    max_correction_nm_ = std::max(max_correction_nm_, std::fabs(t_eng - split->engine_torque_nm));
+  }
+  in.split = plant::TorqueSplitRequest{engine_on, t_eng, split->bsg_torque_nm};
+  return plant_.step(in);
+}
+
+}  // namespace eco::cosim

@@ -1,0 +1,439 @@
+#include "cosim/runner/scenario.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "cosim/libsumo_sim.hpp"
+#include "cosim/route_geometry.hpp"
+#include "cosim/runner/controllers.hpp"
+#include "cosim/runner/ego_plant.hpp"
+#include "cosim/spat_forecast.hpp"
+#include "cosim/traci_sim.hpp"
+#include "params/vehicle_config.hpp"
+#include "plant/cycle_runner.hpp"
+
+#ifndef ECO_SUMO_HOME
+#define ECO_SUMO_HOME "/usr/share/sumo"
+#endif
+#ifndef ECO_CORRIDORS_DIR
+#define ECO_CORRIDORS_DIR "sumo_networks"
+#endif
+
+namespace eco::cosim {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kLitresPer100kmPerMpg = 235.2146;  // US gallon and mile
+constexpr double kStopBelow_mps = 0.1;              // a stop: below this after having been above kStopArm
+constexpr double kStopArm_mps = 1.0;
+constexpr double kOverrideTolerance_mps = 0.05;     // SUMO's speed differs from the command by more
+constexpr double kInsertTimeout_s = 300.0;          // the ego must find room on its first lane by then
+constexpr double kSignalRangeExtra_m = 50.0;        // signals reported beyond the DP horizon
+constexpr double kWarnEvery_s = 60.0;               // progress line period
+
+std::string jsonString(const std::string& v) {
+  std::string out = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+// Why SUMO applied another speed than the command (normal mode: its checks win).
+std::string overrideCause(const EgoState& s, const LeaderInfo& leader, const std::vector<SignalWindows>& sig,
+                          double v_cmd) {
+  if (s.speed_mps < v_cmd) {
+    if (leader.present && leader.gap_m < 2.0 * s.speed_mps + 15.0) return "leader";
+    if (!sig.empty() && sig.front().distance_m < 60.0 && !isGreenState(sig.front().state_now)) return "signal";
+    if (s.allowed_speed_mps + 1e-6 < v_cmd) return "speed_limit";
+  }
+  return "accel_limits";
+}
+
+struct TraceWriter {
+  std::ofstream f;
+  void open(const fs::path& p) {
+    f.open(p);
+    if (!f) throw ScenarioError(p.string() + ": cannot write the trace");
+    f << "time_s,distance_m,speed_mps,accel_mps2,speed_cmd_mps,v_target_mps,gear,engine_on,engine_speed_rpm,"
+         "engine_torque_nm,bsg_torque_nm,fuel_rate_gps,fuel_cum_g,battery_current_a,soc,grade,solver_ms,"
+         "leader_gap_m,leader_speed_mps,signal_id,signal_dist_m,signal_state,signal_green_now,lane,override,filter\n";
+  }
+};
+
+}  // namespace
+
+std::string defaultCorridorsDir() { return ECO_CORRIDORS_DIR; }
+
+std::string resolveSumocfg(const ScenarioConfig& c) {
+  const std::string& name = c.corridor;
+  if (name.empty()) throw ScenarioError("--corridor: empty (give a corridor name or a PATH.sumocfg)");
+  fs::path p;
+  if (name.size() > 8 && name.substr(name.size() - 8) == ".sumocfg") {
+    p = name;
+  } else {
+    const std::string dir = c.corridors_dir.empty() ? defaultCorridorsDir() : c.corridors_dir;
+    p = fs::path(dir) / name / (name + ".sumocfg");
+  }
+  if (!fs::is_regular_file(p)) {
+    throw ScenarioError("--corridor " + name + ": " + p.string() +
+                        " does not exist (a built corridor name: urban, mixed, smoke; or a path to a .sumocfg)");
+  }
+  return fs::absolute(p).string();
+}
+
+std::string summaryJson(const RunSummary& s) {
+  std::ostringstream o;
+  o << "{\n"
+    << "  \"controller\": " << jsonString(s.controller) << ",\n"
+    << "  \"complete\": " << (s.complete ? "true" : "false") << ",\n"
+    << "  \"error\": " << jsonString(s.error) << ",\n"
+    << "  \"corridor\": " << jsonString(s.corridor) << ",\n"
+    << "  \"sumocfg\": " << jsonString(s.sumocfg) << ",\n"
+    << "  \"density\": " << jsonString(s.density) << ",\n"
+    << "  \"seed\": " << s.seed << ",\n"
+    << "  \"strict\": " << (s.strict ? "true" : "false") << ",\n"
+    << "  \"backend\": " << jsonString(s.backend) << ",\n"
+    << "  \"distance_m\": " << num(s.distance_m) << ",\n"
+    << "  \"fuel_g\": " << num(s.fuel_g) << ",\n"
+    << "  \"fuel_l_per_100km\": " << num(s.fuel_l_per_100km) << ",\n"
+    << "  \"mpg\": " << num(s.mpg) << ",\n"
+    << "  \"fuel_corrected_g\": " << num(s.fuel_corrected_g) << ",\n"
+    << "  \"fuel_corrected_l_per_100km\": " << num(s.fuel_corrected_l_per_100km) << ",\n"
+    << "  \"travel_time_s\": " << num(s.travel_time_s) << ",\n"
+    << "  \"stops\": " << s.stops << ",\n"
+    << "  \"soc_start\": " << num(s.soc_start) << ",\n"
+    << "  \"soc_end\": " << num(s.soc_end) << ",\n"
+    << "  \"soc_min\": " << num(s.soc_min) << ",\n"
+    << "  \"soc_max\": " << num(s.soc_max) << ",\n"
+    << "  \"soc_in_window\": " << (s.soc_in_window ? "true" : "false") << ",\n"
+    << "  \"red_light_violations\": " << s.red_light_violations << ",\n"
+    << "  \"collisions\": " << s.collisions << ",\n"
+    << "  \"teleports\": " << s.teleports << ",\n"
+    << "  \"collisions_all\": " << s.collisions_all << ",\n"
+    << "  \"teleports_all\": " << s.teleports_all << ",\n"
+    << "  \"overrides\": " << s.overrides << ",\n"
+    << "  \"override_causes\": {";
+  bool first = true;
+  for (const auto& [k, v] : s.override_causes) {
+    o << (first ? "" : ", ") << jsonString(k) << ": " << v;
+    first = false;
+  }
+  o << "},\n"
+    << "  \"filter_steps\": " << s.filter_steps << ",\n"
+    << "  \"infeasible_horizons\": " << s.infeasible_horizons << ",\n"
+    << "  \"solves\": " << s.solves << ",\n"
+    << "  \"solver_ms_mean\": " << num(s.solver_ms_mean) << ",\n"
+    << "  \"solver_ms_var\": " << num(s.solver_ms_var) << ",\n"
+    << "  \"solver_ms_max\": " << num(s.solver_ms_max) << ",\n"
+    << "  \"engine_correction_max_nm\": " << num(s.engine_correction_max_nm) << ",\n"
+    << "  \"time_demand_not_met_s\": " << num(s.time_demand_not_met_s) << ",\n"
+    << "  \"sim_end_s\": " << num(s.sim_end_s) << ",\n"
+    << "  \"wall_s\": " << num(s.wall_s) << ",\n"
+    << "  \"real_time_factor\": " << num(s.real_time_factor) << "\n"
+    << "}\n";
+  return o.str();
+}
+
+RunSummary runScenario(const ScenarioConfig& c) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  // SUMO looks for its XML schemas and type maps there; without it every run warns.
+  if (!std::getenv("SUMO_HOME")) setenv("SUMO_HOME", ECO_SUMO_HOME, 0);
+  RunSummary sum;
+  sum.controller = c.controller;
+  sum.corridor = c.corridor;
+  sum.density = c.density;
+  sum.seed = c.seed;
+  sum.strict = c.strict;
+  fs::path out;
+  if (!c.out_dir.empty()) out = fs::path(c.out_dir) / c.controller;
+  auto writeSummary = [&]() {
+    if (out.empty()) return;
+    const fs::path tmp = out / ".summary.json.partial";
+    std::ofstream f(tmp);
+    f << summaryJson(sum);
+    f.close();
+    if (!f) throw ScenarioError((out / "summary.json").string() + ": write failed");
+    fs::rename(tmp, out / "summary.json");
+  };
+  if (!out.empty()) {
+    fs::create_directories(out);
+    fs::remove(out / "summary.json");  // an old complete summary must not survive a failed run
+  }
+
+  std::unique_ptr<TrafficSim> sim;
+  TraceWriter trace;
+  double t_insert = 0.0;
+  try {
+    if (c.controller != "baseline" && c.controller != "glosa" && c.controller != "dp-mpc") {
+      throw ScenarioError("--controller " + c.controller + ": expected baseline, glosa or dp-mpc");
+    }
+    const params::VehicleConfig vcfg =
+        params::loadConfig(c.vehicle_ini.empty() ? params::defaultVehicleIni() : c.vehicle_ini);
+    const float soc0 = vcfg.ems.soc_target;
+
+    SimStartSpec spec;
+    spec.seed = c.seed;
+    spec.host = c.sumo_host;
+    spec.port = c.sumo_port;
+    if (c.sumo_port <= 0) {
+      spec.sumocfg_path = resolveSumocfg(c);
+      sum.sumocfg = spec.sumocfg_path;
+      // The density's demand file next to the config: <stem>.<density>.rou.xml.
+      const fs::path cfgp(spec.sumocfg_path);
+      const fs::path rou = cfgp.parent_path() / (cfgp.stem().string() + "." + c.density + ".rou.xml");
+      if (fs::is_regular_file(rou)) {
+        spec.extra_args.insert(spec.extra_args.end(), {"--route-files", rou.string()});
+      } else if (c.density != "none") {
+        throw ScenarioError("--density " + c.density + ": " + rou.string() + " does not exist");
+      }
+      if (c.controller == "glosa") {
+        spec.extra_args.insert(spec.extra_args.end(), {"--device.glosa.explicit", "ego", "--device.glosa.range",
+                                                       std::to_string(c.glosa_range_m)});
+      }
+      if (c.sumo_output && !out.empty()) {
+        spec.extra_args.insert(spec.extra_args.end(), {"--fcd-output", (out / "fcd.xml").string(), "--tripinfo-output",
+                                                       (out / "tripinfo.xml").string()});
+      }
+      for (const auto& a : c.sumo_args) spec.extra_args.push_back(a);
+      sim = makeLibsumoSim();
+    } else {
+      sum.sumocfg = c.sumo_host + ":" + std::to_string(c.sumo_port);
+      if (c.controller == "glosa") {
+        std::fprintf(stderr, "ecodrive: glosa over --sumo-port: start SUMO with --device.glosa.explicit ego yourself\n");
+      }
+      sim = makeTraciSim();
+    }
+    sim->start(spec);
+
+    // The ego's route, checked against the network before anything runs.
+    std::vector<std::string> edges = c.ego_route;
+    if (edges.empty() && (!c.ego_from.empty() || !c.ego_to.empty())) {
+      if (c.ego_from.empty() || c.ego_to.empty()) throw ScenarioError("--ego-from and --ego-to go together");
+      for (const auto& e : {c.ego_from, c.ego_to}) {
+        if (!sim->hasEdge(e)) throw ScenarioError("--ego-from/--ego-to: edge '" + e + "' is not in the network");
+      }
+      edges = sim->findRoute(c.ego_from, c.ego_to, c.ego_type);
+      if (edges.empty()) throw ScenarioError("--ego-from " + c.ego_from + " --ego-to " + c.ego_to + ": SUMO finds no route");
+    }
+    if (edges.empty()) {
+      try {
+        edges = sim->routeEdges("ego_route");
+      } catch (const SimError&) {
+        throw ScenarioError("the network has no route 'ego_route': give --ego-route \"EDGE EDGE ...\" or --ego-from/--ego-to");
+      }
+    }
+    RouteGeometry geom;
+    try {
+      geom = buildRouteGeometry(*sim, edges, 10.0);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(std::string("--ego-route: ") + e.what());
+    }
+
+    std::unique_ptr<EgoController> ctl;
+    if (c.controller == "baseline") {
+      ctl = makeBaselineController();
+    } else if (c.controller == "glosa") {
+      ctl = makeGlosaController();
+    } else {
+      DpMpcOptions o;
+      o.backend = c.backend;
+      o.grid = c.grid;
+      o.horizon_steps = c.horizon_steps;
+      o.dd_m = c.dd_m;
+      o.tf_s = c.tf_s;
+      o.cache_dir = c.cache_dir;
+      o.soc_start = soc0;
+      ctl = makeDpMpcController(geom, vcfg, o);
+      sum.backend = c.backend;
+    }
+
+    while (sim->time_s() < c.warmup_s - 1e-9) sim->step();
+
+    EgoSpec ego;
+    ego.type_id = c.ego_type;
+    ego.edges = edges;
+    sim->insertEgo(ego);
+    t_insert = sim->time_s();
+    while (!sim->egoInNetwork()) {
+      sim->step();
+      if (sim->time_s() - t_insert > kInsertTimeout_s) {
+        throw ScenarioError("the ego could not enter its first edge '" + edges.front() + "' within " +
+                            std::to_string(static_cast<int>(kInsertTimeout_s)) + " s (lane blocked?)");
+      }
+    }
+    const double t_depart = sim->time_s();
+    const bool commands = c.controller == "dp-mpc";
+    if (commands && c.strict) sim->setEgoSpeedMode(kSpeedModeStrict);
+
+    if (!out.empty()) trace.open(out / "trace.csv");
+    EgoPlant plant(vcfg, soc0);
+    const double dt = sim->stepLength_s();
+    const double signal_range = c.horizon_steps * c.dd_m + kSignalRangeExtra_m;
+    SpatOptions spat;
+    spat.horizon_s = c.tf_s;
+    spat.comfortable_decel_mps2 = 3.0;
+    EgoState s = sim->egoState();
+    double dist = geom.distanceOf(s.route_index, s.lane_id, s.lane_pos_m);
+    const double dist0 = dist;
+    double fuel = 0.0, solve_sum = 0.0, solve_sq = 0.0;
+    bool armed = false;
+    sum.soc_start = sum.soc_min = sum.soc_max = soc0;
+    double next_note = t_depart + kWarnEvery_s;
+    char line[1024];
+    while (true) {
+      ControlInput in;
+      in.t_s = sim->time_s();
+      in.dt_s = dt;
+      in.distance_m = dist;
+      in.ego = s;
+      in.leader = sim->leader(c.leader_range_m);
+      in.signals = forecastSignals(sim->signalsAhead(signal_range), in.t_s, s.speed_mps, spat);
+      for (auto& w : in.signals) w.route_signal_id = geom.matchSignal(w.tls_id, dist + w.distance_m);
+      in.soc = plant.soc();
+      const ControlOutput co = ctl->step(in);
+      if (co.solved) {
+        ++sum.solves;
+        solve_sum += co.solve_ms;
+        solve_sq += co.solve_ms * co.solve_ms;
+        sum.solver_ms_max = std::max(sum.solver_ms_max, co.solve_ms);
+        if (co.infeasible) ++sum.infeasible_horizons;
+      }
+      if (!co.filter.empty()) ++sum.filter_steps;
+      if (commands) sim->setEgoSpeed(co.speed_cmd_mps);
+      const double v_prev = s.speed_mps;
+      sim->step();
+      const StepEvents& ev = sim->lastEvents();
+      for (const auto& col : ev.collisions) {
+        ++sum.collisions_all;
+        if (col.collider == ego.id || col.victim == ego.id) {
+          ++sum.collisions;
+          std::fprintf(stderr, "ecodrive at t=%.1f s: collision of ego: %s -> %s (%s) on %s\n", col.time_s,
+                       col.collider.c_str(), col.victim.c_str(), col.type.c_str(), col.lane_id.c_str());
+        }
+      }
+      for (const auto& id : ev.teleported_ids) {
+        ++sum.teleports_all;
+        if (id == ego.id) ++sum.teleports;
+      }
+      for (const auto& r : ev.ego_red_light) {
+        ++sum.red_light_violations;
+        std::fprintf(stderr, "ecodrive at t=%.1f s: ego crossed signal %s (link %d) in '%c' at %.1f m/s\n", r.time_s,
+                     r.tls_id.c_str(), r.link_index, r.state, r.speed_mps);
+      }
+      if (!sim->egoInNetwork()) break;
+      s = sim->egoState();
+      dist = geom.distanceOf(s.route_index, s.lane_id, s.lane_pos_m);
+      const double accel = (s.speed_mps - v_prev) / dt;
+      const float grade_rad = static_cast<float>(std::atan(s.grade));
+      const plant::PlantStepOutput po = plant.step(static_cast<float>(v_prev), static_cast<float>(accel), grade_rad,
+                                                   static_cast<float>(dt), co.split);
+      fuel += po.fuel_g;
+      if (!po.demand_met) sum.time_demand_not_met_s += dt;
+      sum.soc_min = std::min<double>(sum.soc_min, po.soc);
+      sum.soc_max = std::max<double>(sum.soc_max, po.soc);
+      std::string override_cause;
+      if (commands && co.speed_cmd_mps >= 0.0 && std::fabs(s.speed_mps - co.speed_cmd_mps) > kOverrideTolerance_mps) {
+        override_cause = overrideCause(s, in.leader, in.signals, co.speed_cmd_mps);
+        ++sum.overrides;
+        ++sum.override_causes[override_cause];
+      }
+      if (s.speed_mps > kStopArm_mps) armed = true;
+      if (armed && s.speed_mps < kStopBelow_mps) {
+        ++sum.stops;
+        armed = false;
+      }
+      if (trace.f.is_open()) {
+        const SignalWindows* w = in.signals.empty() ? nullptr : &in.signals.front();
+        std::snprintf(line, sizeof line,
+                      "%.2f,%.3f,%.4f,%.4f,%.4f,%.3f,%d,%d,%.1f,%.3f,%.3f,%.5f,%.4f,%.3f,%.6f,%.5f,%.3f,%s,%s,%s,%s,%c,%d,%s,%s,%s\n",
+                      sim->time_s(), dist, s.speed_mps, accel, co.speed_cmd_mps, co.v_target_mps, po.gear + 1,
+                      po.engine_on ? 1 : 0, po.engine_speed_radps * 60.0 / (2.0 * 3.14159265358979), po.engine_torque_nm,
+                      po.bsg_torque_nm, po.fuel_rate_gps, fuel, po.battery_current_a, po.soc, s.grade,
+                      co.solved ? co.solve_ms : 0.0, in.leader.present ? num(in.leader.gap_m).c_str() : "",
+                      in.leader.present ? num(in.leader.speed_mps).c_str() : "", w ? w->tls_id.c_str() : "",
+                      w ? num(w->distance_m).c_str() : "", w ? w->state_now : '-', w ? (isGreenAt(*w, in.t_s) ? 1 : 0) : 0,
+                      s.lane_id.c_str(), override_cause.c_str(), co.filter.c_str());
+        trace.f << line;
+      }
+      if (!c.quiet && sim->time_s() >= next_note) {
+        std::fprintf(stderr, "  %s: t=%.0f s, %.2f km, %.1f m/s, fuel %.1f g, SoC %.3f\n", c.controller.c_str(),
+                     sim->time_s(), (dist - dist0) / 1000.0, s.speed_mps, fuel, po.soc);
+        next_note += kWarnEvery_s;
+      }
+      if (sim->time_s() - t_depart > c.max_drive_s) {
+        throw ScenarioError("the ego did not arrive within " + std::to_string(static_cast<int>(c.max_drive_s)) +
+                            " s of driving (at " + std::to_string(static_cast<int>(dist)) + " m of " +
+                            std::to_string(static_cast<int>(geom.length_m)) + " m)");
+      }
+    }
+    if (!sim->egoArrived()) throw ScenarioError("the ego left the network without arriving");
+    // Summary.
+    const auto& vp = vcfg.vehicle;
+    sum.complete = true;
+    sum.travel_time_s = sim->time_s() - t_depart;
+    sum.distance_m = geom.length_m - dist0;
+    sum.fuel_g = fuel;
+    sum.soc_end = plant.soc();
+    const double km = sum.distance_m / 1000.0;
+    const double de_j = plant::batteryEnergyBetween_j(vp, sum.soc_start, sum.soc_end);
+    sum.fuel_corrected_g = fuel - de_j / (vp.fuel_lhv_j_per_g * vcfg.plant.soc_correction_efficiency);
+    sum.fuel_l_per_100km = km > 0.0 ? fuel / vp.fuel_density_g_per_l / km * 100.0 : 0.0;
+    sum.fuel_corrected_l_per_100km = km > 0.0 ? sum.fuel_corrected_g / vp.fuel_density_g_per_l / km * 100.0 : 0.0;
+    sum.mpg = sum.fuel_l_per_100km > 0.0 ? kLitresPer100kmPerMpg / sum.fuel_l_per_100km : 0.0;
+    sum.soc_in_window = sum.soc_min >= vp.soc_min - 1e-6 && sum.soc_max <= vp.soc_max + 1e-6;
+    if (sum.solves > 0) {
+      sum.solver_ms_mean = solve_sum / sum.solves;
+      sum.solver_ms_var = std::max(0.0, solve_sq / sum.solves - sum.solver_ms_mean * sum.solver_ms_mean);
+    }
+    sum.engine_correction_max_nm = plant.maxEngineCorrection_nm();
+    sum.sim_end_s = sim->time_s();
+    sim->close();
+  } catch (const std::exception& e) {
+    sum.complete = false;
+    sum.error = e.what();
+    if (sim) {
+      sum.sim_end_s = sim->time_s();
+      sim->close();
+    }
+    if (trace.f.is_open()) trace.f.flush();
+    sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    try {
+      writeSummary();
+    } catch (const std::exception&) {
+    }
+    throw ScenarioError(c.controller + " on " + c.corridor + ": " + e.what());
+  }
+  if (trace.f.is_open()) trace.f.close();
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  sum.real_time_factor = sum.wall_s > 0.0 ? sum.travel_time_s / sum.wall_s : 0.0;
+  writeSummary();
+  return sum;
+}
+
+}  // namespace eco::cosim

@@ -1,0 +1,101 @@
+#pragma once
+// The scenario runner: one co-simulation run of one controller on one corridor, density and seed, from
+// SUMO's start to the ego's arrival, with its outputs in one folder (DIR/CONTROLLER/).
+//
+// Sequence: resolve the corridor (a built corridor NAME, or a user's PATH.sumocfg) and the demand file of
+// the density; start SUMO (libsumo embedded, or libtraci to a running `sumo --remote-port P`); read the
+// ego route's geometry (this also checks the route: edges in the network and connected); build the
+// controller (for dp-mpc: the DP Route, grid and route DP); warm up the background traffic for warmup_s;
+// insert the ego; then every SUMO step: measure (ego, leader, signals ahead + SPaT forecast), control,
+// command SUMO, step, score the step with the plant (EgoPlant), count events, write a trace row.
+//
+// Outputs: DIR/CONTROLLER/summary.json (RunSummary, key names below), DIR/CONTROLLER/trace.csv (one row per
+// step, streamed, so a failed run keeps what it did), and with sumo_output SUMO's fcd.xml and
+// tripinfo.xml. A run that fails (bad input, SUMO failing, the ego never arriving) writes summary.json
+// with "complete": false and the error, and runScenario throws ScenarioError after writing it.
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace eco::cosim {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ScenarioConfig {
+  std::string corridor = "urban";   // NAME (corridors_dir/NAME/NAME.sumocfg) or PATH ending in .sumocfg
+  std::string corridors_dir;        // "" = the build tree's sumo_networks (ECO_CORRIDORS_DIR)
+  std::string density = "none";     // none | light | medium | heavy: route file <stem>.<density>.rou.xml
+  int seed = 42;
+  std::string controller = "baseline";  // baseline | glosa | dp-mpc
+  double warmup_s = 120.0;          // background traffic before the ego enters
+  std::vector<std::string> ego_route;  // edges; else ego_from/ego_to (SUMO routes it); else route 'ego_route'
+  std::string ego_from, ego_to;
+  std::string ego_type = "ego";     // the corridor's ego vType; a user network may use DEFAULT_VEHTYPE
+  std::string sumo_host = "localhost";
+  int sumo_port = 0;                // > 0: connect with libtraci instead of embedding libsumo
+  std::vector<std::string> sumo_args;  // passed to SUMO as they are (--sumo-arg)
+  bool sumo_output = false;         // fcd and tripinfo into the output folder
+  bool strict = false;              // SUMO's safe-speed and red-light checks off for the commanded ego
+  std::string out_dir;              // DIR; the run writes DIR/<controller>/; "" = no files
+  double max_drive_s = 3600.0;      // the ego must arrive within this after insertion
+  double leader_range_m = 150.0;    // sensing range for the leader
+  double glosa_range_m = 200.0;     // SUMO GLOSA device range (= the DP horizon N_H * dd)
+  bool quiet = false;               // no progress lines on stderr
+  // dp-mpc
+  std::string backend = "auto";
+  std::string grid = "paper";
+  int horizon_steps = 20;
+  double dd_m = 10.0;
+  double tf_s = 80.0;
+  std::string vehicle_ini;          // "" = config/vehicle.ini
+  std::string cache_dir;            // route-DP cache
+};
+
+struct RunSummary {
+  std::string controller, corridor, sumocfg, density, backend, error;
+  int seed = 0;
+  bool strict = false;
+  bool complete = false;
+  double distance_m = 0.0;
+  double fuel_g = 0.0, fuel_l_per_100km = 0.0, mpg = 0.0;
+  double fuel_corrected_g = 0.0, fuel_corrected_l_per_100km = 0.0;
+  double travel_time_s = 0.0;
+  int stops = 0;
+  double soc_start = 0.0, soc_end = 0.0, soc_min = 0.0, soc_max = 0.0;
+  bool soc_in_window = true;
+  int red_light_violations = 0;
+  int collisions = 0;      // involving the ego
+  int teleports = 0;       // of the ego
+  int collisions_all = 0;  // anywhere in the network, as SUMO reports them
+  int teleports_all = 0;
+  int overrides = 0;       // steps where SUMO applied a speed other than the command
+  std::map<std::string, int> override_causes;
+  int filter_steps = 0;    // steps where the controller's own safety filter capped its command
+  int infeasible_horizons = 0;
+  int solves = 0;
+  double solver_ms_mean = 0.0, solver_ms_var = 0.0, solver_ms_max = 0.0;
+  double engine_correction_max_nm = 0.0;
+  double time_demand_not_met_s = 0.0;
+  double sim_end_s = 0.0;
+  double wall_s = 0.0;
+  double real_time_factor = 0.0;  // simulated ego drive time / wall time of the whole run
+};
+
+// Runs one scenario. Throws ScenarioError (after writing summary.json with complete = false when an out
+// dir is set) on any failure; the message names the input or the SUMO call and the sim time.
+RunSummary runScenario(const ScenarioConfig& config);
+
+// The .sumocfg a corridor name or path stands for (throws ScenarioError naming the path when missing).
+std::string resolveSumocfg(const ScenarioConfig& config);
+
+// summary.json text (stable key order; numbers with enough digits to compare runs exactly).
+std::string summaryJson(const RunSummary& s);
+
+// The default corridors folder of this build (sumo_networks in the build tree).
+std::string defaultCorridorsDir();
+
+}  // namespace eco::cosim

@@ -1,0 +1,466 @@
+// The body of LibsumoSim and TraciSim, written once over an API traits type.
+//
+// Included ONLY by libsumo_sim.cpp and traci_sim.cpp, after each has included SUMO's headers with its own
+// defines: libsumo.h puts the API classes into namespace libsumo, libtraci.h (LIBTRACI defined) into
+// namespace libtraci. The two APIs have the same static functions, so the code below is instantiated once
+// per API: SumoSimBase<LibsumoApi> and SumoSimBase<TraciApi> are different classes and nothing from the two
+// header sets meets in one translation unit. The data types (libsumo::TraCILogic, libsumo::TraCIException,
+// ...) are in namespace libsumo for both and identical, so that sharing is harmless.
+//
+// Requires: <libsumo/libsumo.h> or <libsumo/libtraci.h> included, and "cosim/traffic_sim.hpp".
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace eco::cosim::detail {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kSameStopLineTolerance_m = 2.0;
+
+// SUMO's sentinel for "no value" in TraCIPhase::minDur/maxDur.
+inline bool validDuration(double d) { return d > 0.0 && d < 1e9; }
+
+template <class Api>
+class SumoSimBase : public TrafficSim {
+ public:
+  explicit SumoSimBase(const char* name) : name_(name) {}
+  ~SumoSimBase() override {
+    try {
+      close();
+    } catch (...) {
+    }
+  }
+
+  double time_s() const override { return time_s_; }
+  double stepLength_s() const override { return step_length_s_; }
+
+  int expectedVehicles() override {
+    return guard("simulation.getMinExpectedNumber", "", [&] { return Api::Simulation::getMinExpectedNumber(); });
+  }
+
+  void step() override {
+    requireRunning("step");
+    events_ = StepEvents{};
+    // Where the ego's next signal was before the step: if it is gone from getNextTLS after the step, the
+    // ego crossed its stop line during the step, and SUMO's state of that link in that step decides.
+    std::vector<libsumo::TraCINextTLSData> before;
+    if (ego_in_network_) before = guard("vehicle.getNextTLS", ego_.id, [&] { return Api::Vehicle::getNextTLS(ego_.id); });
+    guard("simulation.step", "", [&] {
+      Api::Simulation::step();
+      return 0;
+    });
+    time_s_ = guard("simulation.getTime", "", [&] { return Api::Simulation::getTime(); });
+    collectEvents(before);
+    trackPhases();
+  }
+
+  void close() override {
+    if (!running_) return;
+    running_ = false;
+    try {
+      Api::Simulation::close();
+    } catch (const std::exception&) {
+      // SUMO may be gone already (that is often why we close); nothing left to release.
+    }
+  }
+
+  void insertEgo(const EgoSpec& ego) override {
+    requireRunning("insertEgo");
+    ego_ = ego;
+    std::string route_id = ego.route_id;
+    if (!ego.edges.empty()) {
+      route_id = "ecodrive_" + ego.id + "_route";  // not "ego_route": corridors define that one already
+      guard("route.add", route_id, [&] {
+        Api::Route::add(route_id, ego.edges);
+        return 0;
+      });
+    }
+    if (route_id.empty()) throw SimError(msg("insertEgo", ego.id, "needs a route id or a list of edges"));
+    char speed[32], pos[32];
+    std::snprintf(speed, sizeof speed, "%.3f", ego.depart_speed_mps);
+    std::snprintf(pos, sizeof pos, "%.3f", ego.depart_pos_m);
+    guard("vehicle.add", ego.id, [&] {
+      Api::Vehicle::add(ego.id, route_id, ego.type_id, "now", ego.depart_lane, pos, speed);
+      return 0;
+    });
+    ego_inserted_ = true;
+    ego_arrived_ = false;
+    ego_in_network_ = false;
+    min_gap_m_ = -1.0;
+    length_m_ = -1.0;
+  }
+
+  bool egoInNetwork() override { return ego_in_network_; }
+  bool egoArrived() const override { return ego_arrived_; }
+
+  std::vector<std::string> egoRouteEdges() override {
+    requireEgo("egoRouteEdges");
+    return guard("vehicle.getRoute", ego_.id, [&] { return Api::Vehicle::getRoute(ego_.id); });
+  }
+
+  void setEgoSpeed(double speed_mps) override {
+    requireEgo("setEgoSpeed");
+    guard("vehicle.setSpeed", ego_.id, [&] {
+      Api::Vehicle::setSpeed(ego_.id, speed_mps < 0.0 ? -1.0 : speed_mps);
+      return 0;
+    });
+  }
+
+  void setEgoSpeedMode(int mode) override {
+    requireEgo("setEgoSpeedMode");
+    guard("vehicle.setSpeedMode", ego_.id, [&] {
+      Api::Vehicle::setSpeedMode(ego_.id, mode);
+      return 0;
+    });
+  }
+
+  EgoState egoState() override {
+    requireEgo("egoState");
+    const std::string& id = ego_.id;
+    EgoState s;
+    guard("vehicle state", id, [&] {
+      s.speed_mps = Api::Vehicle::getSpeed(id);
+      s.accel_mps2 = Api::Vehicle::getAcceleration(id);
+      s.grade = std::tan(Api::Vehicle::getSlope(id) * kDegToRad);
+      s.lane_id = Api::Vehicle::getLaneID(id);
+      s.lane_pos_m = Api::Vehicle::getLanePosition(id);
+      s.route_index = Api::Vehicle::getRouteIndex(id);
+      s.odometer_m = Api::Vehicle::getDistance(id);
+      s.allowed_speed_mps = Api::Vehicle::getAllowedSpeed(id);
+      s.speed_without_traci_mps = Api::Vehicle::getSpeedWithoutTraCI(id);
+      return 0;
+    });
+    // The route coordinate needs the route's geometry; the bridge (route_geometry.hpp) fills distance_m.
+    s.distance_m = s.odometer_m;
+    return s;
+  }
+
+  LeaderInfo leader(double range_m) override {
+    requireEgo("leader");
+    LeaderInfo info;
+    const auto lead = guard("vehicle.getLeader", ego_.id, [&] { return Api::Vehicle::getLeader(ego_.id, range_m); });
+    if (lead.first.empty()) return info;  // SUMO returns ("", -1) when nobody is within range
+    // SUMO's leader distance is measured from the ego's front plus its minGap; report bumper to bumper.
+    info.gap_m = lead.second + egoMinGap_m();
+    if (info.gap_m > range_m) return info;
+    info.present = true;
+    info.id = lead.first;
+    info.speed_mps = guard("vehicle.getSpeed", lead.first, [&] { return Api::Vehicle::getSpeed(lead.first); });
+    return info;
+  }
+
+  std::vector<SignalAhead> signalsAhead(double range_m) override {
+    requireEgo("signalsAhead");
+    const auto next = guard("vehicle.getNextTLS", ego_.id, [&] { return Api::Vehicle::getNextTLS(ego_.id); });
+    std::vector<SignalAhead> out;
+    for (const auto& n : next) {
+      if (n.dist > range_m) break;  // getNextTLS is ordered by distance
+      SignalAhead a;
+      a.tls_id = n.id;
+      a.link_index = n.tlIndex;
+      a.distance_m = n.dist;
+      a.state = n.state;
+      a.program = program(n.id);
+      out.push_back(std::move(a));
+    }
+    return out;
+  }
+
+  double egoMinGap_m() override {
+    if (min_gap_m_ < 0.0) {
+      min_gap_m_ = guard("vehicletype.getMinGap", ego_.type_id, [&] { return Api::VehicleType::getMinGap(ego_.type_id); });
+    }
+    return min_gap_m_;
+  }
+  double egoLength_m() override {
+    if (length_m_ < 0.0) {
+      length_m_ = guard("vehicletype.getLength", ego_.type_id, [&] { return Api::VehicleType::getLength(ego_.type_id); });
+    }
+    return length_m_;
+  }
+
+  const StepEvents& lastEvents() const override { return events_; }
+
+  bool hasEdge(const std::string& edge_id) override {
+    requireRunning("hasEdge");
+    if (edges_.empty()) {
+      for (const auto& e : guard("edge.getIDList", "", [&] { return Api::Edge::getIDList(); })) edges_.insert(e);
+    }
+    return edges_.count(edge_id) > 0;
+  }
+
+  std::vector<LaneInfo> edgeLanes(const std::string& edge_id) override {
+    const int n = guard("edge.getLaneNumber", edge_id, [&] { return Api::Edge::getLaneNumber(edge_id); });
+    std::vector<LaneInfo> lanes;
+    for (int i = 0; i < n; ++i) lanes.push_back(laneInfo(edge_id + "_" + std::to_string(i)));
+    return lanes;
+  }
+
+  LaneInfo laneInfo(const std::string& lane_id) override {
+    LaneInfo li;
+    li.lane_id = lane_id;
+    guard("lane info", lane_id, [&] {
+      li.edge_id = Api::Lane::getEdgeID(lane_id);
+      li.length_m = Api::Lane::getLength(lane_id);
+      li.max_speed_mps = Api::Lane::getMaxSpeed(lane_id);
+      return 0;
+    });
+    const auto us = lane_id.rfind('_');
+    li.index = us == std::string::npos ? 0 : std::atoi(lane_id.c_str() + us + 1);
+    li.internal = !lane_id.empty() && lane_id[0] == ':';
+    return li;
+  }
+
+  std::vector<LaneLink> laneLinks(const std::string& lane_id) override {
+    buildTlsLinkIndex();
+    const auto links = guard("lane.getLinks", lane_id, [&] { return Api::Lane::getLinks(lane_id); });
+    std::vector<LaneLink> out;
+    for (const auto& c : links) {
+      LaneLink l;
+      l.to_lane = c.approachedLane;
+      l.via_lane = c.approachedInternal;
+      l.state = c.state.empty() ? 'M' : c.state[0];
+      const auto it = tls_links_.find(lane_id + "|" + c.approachedLane);
+      if (it != tls_links_.end()) {
+        l.tls_id = it->second.first;
+        l.tls_link_index = it->second.second;
+      }
+      out.push_back(l);
+    }
+    return out;
+  }
+
+  Point3 lanePoint(const std::string& lane_id, double pos_m) override {
+    const LaneInfo li = laneInfo(lane_id);
+    const auto p = guard("simulation.convert3D", lane_id, [&] {
+      return Api::Simulation::convert3D(li.edge_id, std::clamp(pos_m, 0.0, li.length_m), li.index);
+    });
+    return Point3{p.x, p.y, p.z};
+  }
+
+  std::vector<std::string> findRoute(const std::string& from, const std::string& to, const std::string& type_id) override {
+    requireRunning("findRoute");
+    const auto stage = guard("simulation.findRoute", from + " -> " + to,
+                             [&] { return Api::Simulation::findRoute(from, to, type_id); });
+    return stage.edges;
+  }
+
+  std::vector<std::string> routeEdges(const std::string& route_id) override {
+    requireRunning("routeEdges");
+    return guard("route.getEdges", route_id, [&] { return Api::Route::getEdges(route_id); });
+  }
+
+ protected:
+  // After start: read the step length and the time, and begin watching every signal's phase.
+  void afterStart() {
+    running_ = true;
+    time_s_ = guard("simulation.getTime", "", [&] { return Api::Simulation::getTime(); });
+    step_length_s_ = guard("simulation.getDeltaT", "", [&] { return Api::Simulation::getDeltaT(); });
+    phase_watch_.clear();
+    for (const auto& id : guard("trafficlight.getIDList", "", [&] { return Api::TrafficLight::getIDList(); })) {
+      PhaseWatch w;
+      w.phase = guard("trafficlight.getPhase", id, [&] { return Api::TrafficLight::getPhase(id); });
+      w.program = guard("trafficlight.getProgram", id, [&] { return Api::TrafficLight::getProgram(id); });
+      phase_watch_[id] = w;
+    }
+  }
+
+  // Run f, turning SUMO's exceptions into ours with the call, the object and the sim time in the message.
+  template <class F>
+  auto guard(const char* what, const std::string& object, F&& f) -> decltype(f()) {
+    try {
+      return f();
+    } catch (const libsumo::FatalTraCIError& e) {
+      running_ = false;
+      throw SimFatalError(msg(what, object, e.what()));
+    } catch (const libsumo::TraCIException& e) {
+      throw SimError(msg(what, object, e.what()));
+    } catch (const SimError&) {
+      throw;
+    } catch (const SimFatalError&) {
+      throw;
+    } catch (const std::exception& e) {
+      // libtraci's socket errors (tcpip::SocketException) and SUMO's ProcessError land here: SUMO is gone.
+      running_ = false;
+      throw SimFatalError(msg(what, object, e.what()));
+    }
+  }
+
+  std::string msg(const char* what, const std::string& object, const std::string& detail) const {
+    std::ostringstream os;
+    os << name_ << " at t=" << time_s_ << " s: " << what;
+    if (!object.empty()) os << " '" << object << "'";
+    os << ": " << detail;
+    return os.str();
+  }
+
+  void requireRunning(const char* what) const {
+    if (!running_) throw SimFatalError(msg(what, "", "the simulation is not running (not started, closed, or failed)"));
+  }
+  void requireEgo(const char* what) const {
+    requireRunning(what);
+    if (!ego_in_network_) throw SimError(msg(what, ego_.id, "the ego is not in the network"));
+  }
+
+  std::string name_;
+  bool running_ = false;
+  double time_s_ = 0.0;
+  double step_length_s_ = 0.0;
+
+ private:
+  struct PhaseWatch {
+    int phase = 0;
+    std::string program;
+    double start_s = 0.0;
+    bool known = false;  // false until the first phase change we see
+  };
+  struct LogicCache {
+    std::string program_id;
+    SignalProgramType type = SignalProgramType::kFixedTime;
+    std::vector<SignalPhase> phases;
+  };
+
+  void collectEvents(const std::vector<libsumo::TraCINextTLSData>& before) {
+    for (const auto& c : guard("simulation.getCollisions", "", [&] { return Api::Simulation::getCollisions(); })) {
+      events_.collisions.push_back(CollisionEvent{c.collider, c.victim, c.type, c.lane, time_s_});
+    }
+    events_.teleported_ids = guard("simulation.getStartingTeleportIDList", "",
+                                   [&] { return Api::Simulation::getStartingTeleportIDList(); });
+    if (!ego_inserted_) return;
+    for (const auto& id : guard("simulation.getDepartedIDList", "", [&] { return Api::Simulation::getDepartedIDList(); })) {
+      if (id == ego_.id) {
+        ego_in_network_ = true;
+        events_.ego_departed = true;
+      }
+    }
+    for (const auto& id : guard("simulation.getArrivedIDList", "", [&] { return Api::Simulation::getArrivedIDList(); })) {
+      if (id == ego_.id) {
+        ego_in_network_ = false;
+        ego_arrived_ = true;
+        events_.ego_arrived = true;
+      }
+    }
+    if (before.empty()) return;
+    // Crossed the nearest stop line during this step? Then it is no longer first in getNextTLS (or the
+    // ego arrived right behind it). SUMO's state of the link now is the state during this step's move
+    // (signals switch at the start of a step, before vehicles move).
+    std::vector<libsumo::TraCINextTLSData> after;
+    if (ego_in_network_) after = guard("vehicle.getNextTLS", ego_.id, [&] { return Api::Vehicle::getNextTLS(ego_.id); });
+    for (const auto& b : before) {
+      // Same signal, not farther than before: still ahead. The link index is not compared, as a lane change
+      // moves the ego onto another link of the same stop line; the distance tolerance covers the small
+      // difference between parallel lanes, while a second stop line of the same signal further on (a
+      // joined signal controlling two junctions) is much farther.
+      const bool still_ahead = std::any_of(after.begin(), after.end(), [&](const libsumo::TraCINextTLSData& a) {
+        return a.id == b.id && a.dist <= b.dist + kSameStopLineTolerance_m;
+      });
+      if (still_ahead) break;  // signals further on were not passed either
+      const std::string state = guard("trafficlight.getRedYellowGreenState", b.id,
+                                      [&] { return Api::TrafficLight::getRedYellowGreenState(b.id); });
+      const char s = b.tlIndex >= 0 && b.tlIndex < static_cast<int>(state.size()) ? state[b.tlIndex] : b.state;
+      if (isRedState(s)) {
+        double v = 0.0;
+        if (ego_in_network_) v = guard("vehicle.getSpeed", ego_.id, [&] { return Api::Vehicle::getSpeed(ego_.id); });
+        events_.ego_red_light.push_back(RedLightEvent{b.id, b.tlIndex, s, time_s_, v});
+      }
+    }
+  }
+
+  void trackPhases() {
+    for (auto& [id, w] : phase_watch_) {
+      const int phase = guard("trafficlight.getPhase", id, [&] { return Api::TrafficLight::getPhase(id); });
+      if (phase != w.phase) {
+        // The phase began at the start of this step (SUMO switches before it moves vehicles).
+        w.phase = phase;
+        w.start_s = time_s_ - step_length_s_;
+        w.known = true;
+      }
+    }
+  }
+
+  // The live program of a signal: phases from the (cached) program logic, position from SUMO now.
+  SignalProgram program(const std::string& tls_id) {
+    SignalProgram p;
+    p.tls_id = tls_id;
+    p.program_id = guard("trafficlight.getProgram", tls_id, [&] { return Api::TrafficLight::getProgram(tls_id); });
+    auto& cache = logics_[tls_id];
+    if (cache.program_id != p.program_id || cache.phases.empty()) {
+      const auto logics = guard("trafficlight.getAllProgramLogics", tls_id,
+                                [&] { return Api::TrafficLight::getAllProgramLogics(tls_id); });
+      const auto it = std::find_if(logics.begin(), logics.end(),
+                                   [&](const libsumo::TraCILogic& l) { return l.programID == p.program_id; });
+      if (it == logics.end()) throw SimError(msg("trafficlight program", tls_id, "program '" + p.program_id + "' not found"));
+      cache.program_id = p.program_id;
+      cache.type = it->type == libsumo::TRAFFICLIGHT_TYPE_STATIC     ? SignalProgramType::kFixedTime
+                   : it->type == libsumo::TRAFFICLIGHT_TYPE_ACTUATED ? SignalProgramType::kActuated
+                                                                     : SignalProgramType::kOther;
+      cache.phases.clear();
+      for (const auto& ph : it->phases) {
+        SignalPhase sp;
+        sp.state = ph->state;
+        sp.duration_s = ph->duration;
+        sp.min_duration_s = validDuration(ph->minDur) ? ph->minDur : ph->duration;
+        sp.max_duration_s = validDuration(ph->maxDur) ? ph->maxDur : ph->duration;
+        if (cache.type == SignalProgramType::kFixedTime) sp.min_duration_s = sp.max_duration_s = sp.duration_s;
+        cache.phases.push_back(sp);
+      }
+    }
+    p.type = cache.type;
+    p.phases = cache.phases;
+    p.current_phase = guard("trafficlight.getPhase", tls_id, [&] { return Api::TrafficLight::getPhase(tls_id); });
+    p.time_to_next_switch_s =
+        guard("trafficlight.getNextSwitch", tls_id, [&] { return Api::TrafficLight::getNextSwitch(tls_id); }) - time_s_;
+    const auto w = phase_watch_.find(tls_id);
+    if (w != phase_watch_.end() && w->second.known && w->second.phase == p.current_phase) {
+      p.elapsed_in_phase_s = time_s_ - w->second.start_s;
+      p.elapsed_known = true;
+    }
+    return p;
+  }
+
+  // Which signal link controls each (incoming lane, outgoing lane) pair, built once from every signal's
+  // controlled links, so laneLinks() can say which links a signal controls.
+  void buildTlsLinkIndex() {
+    if (tls_index_built_) return;
+    tls_index_built_ = true;
+    for (const auto& id : guard("trafficlight.getIDList", "", [&] { return Api::TrafficLight::getIDList(); })) {
+      const auto links = guard("trafficlight.getControlledLinks", id, [&] { return Api::TrafficLight::getControlledLinks(id); });
+      for (int i = 0; i < static_cast<int>(links.size()); ++i) {
+        for (const auto& l : links[i]) tls_links_.emplace(l.fromLane + "|" + l.toLane, std::make_pair(id, i));
+      }
+    }
+  }
+
+  EgoSpec ego_;
+  bool ego_inserted_ = false;
+  bool ego_in_network_ = false;
+  bool ego_arrived_ = false;
+  double min_gap_m_ = -1.0;
+  double length_m_ = -1.0;
+  StepEvents events_;
+  std::map<std::string, PhaseWatch> phase_watch_;
+  std::map<std::string, LogicCache> logics_;
+  std::set<std::string> edges_;
+  bool tls_index_built_ = false;
+  std::map<std::string, std::pair<std::string, int>> tls_links_;
+};
+
+// The SUMO command line for a run: ours first, then the user's (so theirs can override ours).
+inline std::vector<std::string> sumoArgs(const std::string& binary, const SimStartSpec& spec) {
+  std::vector<std::string> args{binary, "-c", spec.sumocfg_path, "--seed", std::to_string(spec.seed),
+                                "--no-step-log", "true", "--collision.action", "warn",
+                                "--collision.check-junctions", "true"};
+  if (spec.step_length_s > 0.0) {
+    args.push_back("--step-length");
+    args.push_back(std::to_string(spec.step_length_s));
+  }
+  for (const auto& a : spec.extra_args) args.push_back(a);
+  return args;
+}
+
+}  // namespace eco::cosim::detail

@@ -1,0 +1,473 @@
+// cuda: the DP backward recursion on an NVIDIA GPU (paper section IV, "Parallel DP Architecture").
+//
+// Per step k, for every problem of the batch:
+//   kernel 1 (transitionKernel), one thread per (v, T_eng, T_bsg): dp::evalTransition, the paper's first
+//     kernel (dv, dt, battery power, stage cost, the step's constraints), into a table in global memory;
+//   kernel 2 (relaxKernel), one block per (v, xi): the block first turns its speed's row of the table into
+//     per-control records in shared memory (SoC transition at its xi, the four J_{k+1} rows and the
+//     weights, pruned controls flagged), then its threads, laid out as n_t time nodes x G control groups,
+//     try the controls of their group in ascending index for their time node: the interpolation weights
+//     and the time shift of a control are shared by the whole time axis, and neighbouring threads read
+//     neighbouring J_{k+1} entries (coalesced). The G partial minima per time node are merged in shared
+//     memory (lower cost, then lower control index), so there are no atomics and the argmin is that of
+//     cpu-serial: the lowest index among the minimal costs.
+// Every value comes from the same ECO_HD functions of dp/transition.hpp that the CPU backends call, in
+// the same order, compiled without FMA contraction (-fmad=false; the host uses -ffp-contract=off).
+//
+// Data movement per solve: one host->device copy of the packed problems (pinned staging buffer), the
+// steps as one CUDA graph (no host round trip between steps), one device->host copy of cost-to-go and
+// policy. Device buffers are allocated once per solver and grown only when a batch is larger.
+#include <cuda_runtime.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cuda_check.hpp"
+#include "dp/cuda_hook.hpp"
+#include "dp/solver_common.hpp"
+#include "dp/transition.hpp"
+
+namespace eco::gpu {
+
+namespace {
+
+using dp::AxisPos;
+using dp::CellRows;
+using dp::GridSpec;
+using dp::Transition;
+
+constexpr int kTransitionThreads = 256;
+constexpr int kTargetRelaxThreads = 256;
+
+// Per-problem header at the start of its packed block.
+struct ProblemHeader {
+  int n_steps;
+  float gamma;
+  float accel_min_mps2;
+  float accel_max_mps2;
+};
+
+// Byte offsets of the arrays inside one packed problem block (sized for the solver's grid.n_steps).
+struct PackedLayout {
+  size_t v_max, v_min, grade, terminal, end_feature, green, stride;
+};
+
+size_t align16(size_t x) { return (x + 15) & ~static_cast<size_t>(15); }
+
+PackedLayout packedLayout(const GridSpec& g) {
+  const size_t s = static_cast<size_t>(g.n_steps);
+  PackedLayout l{};
+  size_t at = align16(sizeof(ProblemHeader));
+  l.v_max = at;
+  at = align16(at + (s + 1) * sizeof(float));
+  l.v_min = at;
+  at = align16(at + (s + 1) * sizeof(float));
+  l.grade = at;
+  at = align16(at + s * sizeof(float));
+  l.terminal = at;
+  at = align16(at + static_cast<size_t>(g.nVSoc()) * sizeof(float));
+  l.end_feature = at;
+  at = align16(at + s);
+  l.green = at;
+  at = align16(at + s * static_cast<size_t>(g.n_t));
+  l.stride = at;
+  return l;
+}
+
+// Views of one problem's packed block on the device.
+struct ProblemView {
+  const ProblemHeader* header;
+  const float* v_max;
+  const float* v_min;
+  const float* grade;
+  const float* terminal;
+  const std::uint8_t* end_feature;
+  const std::uint8_t* green;
+};
+
+__device__ ProblemView viewOf(const unsigned char* packed, const PackedLayout& l, int problem) {
+  const unsigned char* b = packed + static_cast<size_t>(problem) * l.stride;
+  ProblemView v;
+  v.header = reinterpret_cast<const ProblemHeader*>(b);
+  v.v_max = reinterpret_cast<const float*>(b + l.v_max);
+  v.v_min = reinterpret_cast<const float*>(b + l.v_min);
+  v.grade = reinterpret_cast<const float*>(b + l.grade);
+  v.terminal = reinterpret_cast<const float*>(b + l.terminal);
+  v.end_feature = b + l.end_feature;
+  v.green = b + l.green;
+  return v;
+}
+
+// Position k's node constraint (solver_common's positionFeature/greenRow, on the device).
+__device__ bool positionAllowed(const ProblemView& pv, const GridSpec& g, int k, int iv, int it) {
+  const std::uint8_t feature = k == 0 ? dp::kEndNone : pv.end_feature[k - 1];
+  const std::uint8_t green = k == 0 ? std::uint8_t{1} : pv.green[static_cast<size_t>(k - 1) * g.n_t + it];
+  return dp::nodeAllowed(g.v(iv), pv.v_min[k], pv.v_max[k], feature, green);
+}
+
+// Output block of one problem: J for positions 0..grid.n_steps, then mu for steps 0..grid.n_steps-1.
+struct OutLayout {
+  size_t j_floats;   // (n_steps + 1) * n_states
+  size_t mu_shorts;  // n_steps * n_states
+  size_t stride;     // bytes per problem
+};
+
+OutLayout outLayout(const GridSpec& g) {
+  OutLayout o{};
+  o.j_floats = static_cast<size_t>(g.n_steps + 1) * g.nStates();
+  o.mu_shorts = static_cast<size_t>(g.n_steps) * g.nStates();
+  o.stride = align16(o.j_floats * sizeof(float) + o.mu_shorts * sizeof(std::int16_t));
+  return o;
+}
+
+__device__ float* jOf(unsigned char* out, const OutLayout& o, int problem, int k, int n_states) {
+  return reinterpret_cast<float*>(out + static_cast<size_t>(problem) * o.stride) + static_cast<size_t>(k) * n_states;
+}
+
+__device__ std::int16_t* muOf(unsigned char* out, const OutLayout& o, int problem, int k, int n_states) {
+  float* j_end = reinterpret_cast<float*>(out + static_cast<size_t>(problem) * o.stride) + o.j_floats;
+  return reinterpret_cast<std::int16_t*>(j_end) + static_cast<size_t>(k) * n_states;
+}
+
+// J_N of each problem at its own n_steps (solver_common's initTerminal).
+__global__ void terminalKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
+                               const unsigned char* __restrict__ packed, unsigned char* __restrict__ out) {
+  const int problem = blockIdx.y;
+  const int s = blockIdx.x * blockDim.x + threadIdx.x;
+  if (s >= g.nStates()) return;
+  const ProblemView pv = viewOf(packed, pl, problem);
+  const int n = pv.header->n_steps;
+  const int it = s % g.n_t;
+  const int pair = s / g.n_t;
+  const int iv = pair / g.n_soc;
+  const float c = pv.terminal[pair];
+  const bool ok = positionAllowed(pv, g, n, iv, it) && c < dp::kInfeasibleThreshold;
+  jOf(out, ol, problem, n, g.nStates())[s] = ok ? c : dp::kPenalty;
+}
+
+// Kernel 1: the transition table of step k over (v, T_eng, T_bsg).
+__global__ void transitionKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, int k,
+                                 const unsigned char* __restrict__ packed, Transition* __restrict__ table) {
+  const int problem = blockIdx.y;
+  const int nc = g.nControls();
+  const int e = blockIdx.x * blockDim.x + threadIdx.x;
+  if (e >= g.n_v * nc) return;
+  const ProblemView pv = viewOf(packed, pl, problem);
+  if (k >= pv.header->n_steps) return;
+  dp::StepLimits lim;
+  lim.grade_rad = pv.grade[k];
+  lim.v_min_next_mps = pv.v_min[k + 1];
+  lim.v_max_next_mps = pv.v_max[k + 1];
+  lim.end_feature = pv.end_feature[k];
+  lim.gamma = pv.header->gamma;
+  lim.accel_min_mps2 = pv.header->accel_min_mps2;
+  lim.accel_max_mps2 = pv.header->accel_max_mps2;
+  const int iv = e / nc, c = e % nc;
+  table[static_cast<size_t>(problem) * g.n_v * nc + e] =
+      dp::evalTransition(*vp, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
+}
+
+// What a (v, xi) block keeps of each control in shared memory.
+struct ControlRecord {
+  CellRows rows;      // J_{k+1} rows and (v, xi) weights of the next state
+  float stage_cost;
+  float ft_shift;
+  float soc_next;
+  std::int16_t it_shift;
+  std::uint8_t feasible;
+  std::uint8_t stops;
+};
+
+// Kernel 2: J_k and mu_k of one (v, xi) pair of one problem. blockDim.x = n_t * groups.
+__global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
+                            int k, int groups, const unsigned char* __restrict__ packed,
+                            const Transition* __restrict__ table, unsigned char* __restrict__ out) {
+  extern __shared__ unsigned char smem[];
+  const int problem = blockIdx.y;
+  const ProblemView pv = viewOf(packed, pl, problem);
+  if (k >= pv.header->n_steps) return;
+  const int nc = g.nControls();
+  const int ns = g.nStates();
+  const int pair = blockIdx.x;
+  const int iv = pair / g.n_soc, isoc = pair % g.n_soc;
+  const float soc = g.soc(isoc);
+  const float gamma = pv.header->gamma;
+  const bool signal = pv.end_feature[k] == dp::kEndSignal;
+
+  ControlRecord* rec = reinterpret_cast<ControlRecord*>(smem);
+  float* best_all = reinterpret_cast<float*>(rec + nc);
+  int* best_c_all = reinterpret_cast<int*>(best_all + groups * g.n_t);
+  std::int16_t* next_green = reinterpret_cast<std::int16_t*>(best_c_all + groups * g.n_t);
+
+  // Phase A: per-control records of this speed row at this SoC.
+  const Transition* row = table + (static_cast<size_t>(problem) * g.n_v + iv) * nc;
+  for (int c = threadIdx.x; c < nc; c += blockDim.x) {
+    const Transition tr = row[c];
+    ControlRecord r;
+    r.feasible = 0;
+    r.stops = static_cast<std::uint8_t>(tr.stops);
+    r.stage_cost = tr.stage_cost;
+    r.ft_shift = tr.ft_shift;
+    r.it_shift = static_cast<std::int16_t>(tr.it_shift);
+    r.soc_next = 0.0f;
+    r.rows = dp::CellRows{0, 0, 0, 0, 0.0f, 0.0f};
+    if (tr.feasible) {
+      AxisPos ps;
+      if (dp::socTransition(*vp, g, soc, tr.bat_power_w, tr.dt_s, &r.soc_next, &ps)) {
+        r.rows = dp::cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
+        r.feasible = 1;
+      }
+    }
+    rec[c] = r;
+  }
+  if (signal && threadIdx.x == 0) dp::nextGreenNodes(pv.green + static_cast<size_t>(k) * g.n_t, g.n_t, next_green);
+  __syncthreads();
+
+  // Phase B: thread (group, it) tries controls group, group + groups, ... in ascending order.
+  const int it = threadIdx.x % g.n_t;
+  const int group = threadIdx.x / g.n_t;
+  const float* j_next = jOf(out, ol, problem, k + 1, ns);
+  float best = dp::kInfeasibleThreshold;
+  int best_c = dp::kNoControl;
+  if (group < groups) {
+    for (int c = group; c < nc; c += groups) {
+      const ControlRecord& r = rec[c];
+      if (!r.feasible) continue;
+      Transition tr;
+      tr.stage_cost = r.stage_cost;
+      tr.it_shift = r.it_shift;
+      tr.ft_shift = r.ft_shift;
+      const float f = (signal && r.stops)
+                          ? dp::signalStopCandidate(j_next, *vp, g, gamma, next_green, tr, r.soc_next, it)
+                          : dp::moveCandidate(j_next, g, tr, r.rows, it);
+      if (f < best) {
+        best = f;
+        best_c = c;
+      }
+    }
+    best_all[group * g.n_t + it] = best;
+    best_c_all[group * g.n_t + it] = best_c;
+  }
+  __syncthreads();
+
+  // Merge the groups: the lowest cost, ties to the lowest control index (cpu-serial's strict < order).
+  if (group == 0) {
+    for (int q = 1; q < groups; ++q) {
+      const float f = best_all[q * g.n_t + it];
+      const int c = best_c_all[q * g.n_t + it];
+      if (f < best || (f == best && c != dp::kNoControl && c < best_c)) {
+        best = f;
+        best_c = c;
+      }
+    }
+    const bool feasible = positionAllowed(pv, g, k, iv, it) && best < dp::kInfeasibleThreshold;
+    const int s = g.stateIndex(iv, isoc, it);
+    jOf(out, ol, problem, k, ns)[s] = feasible ? best : dp::kPenalty;
+    muOf(out, ol, problem, k, ns)[s] = feasible ? static_cast<std::int16_t>(best_c) : dp::kNoControl;
+  }
+}
+
+// Pinned host memory, freed with cudaFreeHost.
+struct PinnedDeleter {
+  void operator()(unsigned char* p) const { cudaFreeHost(p); }
+};
+using PinnedBuffer = std::unique_ptr<unsigned char, PinnedDeleter>;
+
+struct DeviceDeleter {
+  void operator()(void* p) const { cudaFree(p); }
+};
+template <typename T>
+using DeviceBuffer = std::unique_ptr<T, DeviceDeleter>;
+
+template <typename T>
+DeviceBuffer<T> deviceAlloc(size_t bytes) {
+  void* p = nullptr;
+  ECO_CUDA_CHECK(cudaMalloc(&p, bytes));
+  return DeviceBuffer<T>(static_cast<T*>(p));
+}
+
+PinnedBuffer pinnedAlloc(size_t bytes) {
+  void* p = nullptr;
+  ECO_CUDA_CHECK(cudaMallocHost(&p, bytes));
+  return PinnedBuffer(static_cast<unsigned char*>(p));
+}
+
+class CudaDpSolver final : public dp::DpSolver {
+ public:
+  CudaDpSolver(const GridSpec& grid, const model::VehicleParams& vp)
+      : grid_(grid), vp_(vp), packed_layout_(packedLayout(grid)), out_layout_(outLayout(grid)) {
+    std::string why;
+    if (!cudaDeviceAvailable(&why)) throw std::runtime_error("backend cuda: " + why);
+    if (grid.n_t > 1024 || grid.nControls() > 32767) {
+      throw std::invalid_argument("backend cuda: grid " + dp::describe(grid) +
+                                  " has more than 1024 time nodes or 32767 controls");
+    }
+    groups_ = std::max(1, kTargetRelaxThreads / grid.n_t);
+    groups_ = std::min(groups_, std::max(1, 1024 / grid.n_t));
+    smem_bytes_ = static_cast<size_t>(grid.nControls()) * sizeof(ControlRecord) +
+                  static_cast<size_t>(groups_) * grid.n_t * (sizeof(float) + sizeof(int)) +
+                  static_cast<size_t>(grid.n_t + 1) * sizeof(std::int16_t);
+    int device = 0;
+    ECO_CUDA_CHECK(cudaGetDevice(&device));
+    int smem_optin = 0;
+    ECO_CUDA_CHECK(cudaDeviceGetAttribute(&smem_optin, cudaDevAttrMaxSharedMemoryPerBlockOptin, device));
+    if (smem_bytes_ > static_cast<size_t>(smem_optin)) {
+      throw std::invalid_argument("backend cuda: grid " + dp::describe(grid) + " needs " +
+                                  std::to_string(smem_bytes_) + " B of shared memory per block, the device has " +
+                                  std::to_string(smem_optin));
+    }
+    ECO_CUDA_CHECK(cudaFuncSetAttribute(relaxKernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
+                                        static_cast<int>(smem_bytes_)));
+    ECO_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
+    vp_dev_ = deviceAlloc<model::VehicleParams>(sizeof(model::VehicleParams));
+    ECO_CUDA_CHECK(cudaMemcpy(vp_dev_.get(), &vp_, sizeof(model::VehicleParams), cudaMemcpyHostToDevice));
+    reserve(1);
+  }
+
+  ~CudaDpSolver() override {
+    for (auto& [key, exec] : graphs_) cudaGraphExecDestroy(exec);
+    if (stream_) cudaStreamDestroy(stream_);
+  }
+
+  dp::Backend backend() const override { return dp::Backend::kCuda; }
+
+  void solveInto(const dp::HorizonProblem& p, dp::Policy* out) override {
+    dp::checkProblem(grid_, p);
+    solvePacked(&p, 1, out);
+  }
+
+  void solveBatch(const std::vector<dp::HorizonProblem>& problems, std::vector<dp::Policy>* out) override {
+    out->resize(problems.size());
+    if (problems.empty()) return;
+    for (const auto& p : problems) dp::checkProblem(grid_, p);
+    solvePacked(problems.data(), static_cast<int>(problems.size()), out->data());
+  }
+
+ private:
+  void reserve(int batch) {
+    if (batch <= capacity_) return;
+    const size_t nc = static_cast<size_t>(grid_.nControls());
+    packed_dev_ = deviceAlloc<unsigned char>(packed_layout_.stride * batch);
+    out_dev_ = deviceAlloc<unsigned char>(out_layout_.stride * batch);
+    table_dev_ = deviceAlloc<Transition>(sizeof(Transition) * grid_.n_v * nc * batch);
+    packed_host_ = pinnedAlloc(packed_layout_.stride * batch);
+    out_host_ = pinnedAlloc(out_layout_.stride * batch);
+    for (auto& [key, exec] : graphs_) cudaGraphExecDestroy(exec);
+    graphs_.clear();  // they captured the old buffers
+    capacity_ = batch;
+  }
+
+  void pack(const dp::HorizonProblem& p, unsigned char* block) const {
+    std::memset(block, 0, packed_layout_.stride);
+    ProblemHeader h{p.n_steps, p.gamma, p.accel_min_mps2, p.accel_max_mps2};
+    std::memcpy(block, &h, sizeof h);
+    std::memcpy(block + packed_layout_.v_max, p.v_max_mps.data(), p.v_max_mps.size() * sizeof(float));
+    std::memcpy(block + packed_layout_.v_min, p.v_min_mps.data(), p.v_min_mps.size() * sizeof(float));
+    std::memcpy(block + packed_layout_.grade, p.grade_rad.data(), p.grade_rad.size() * sizeof(float));
+    std::memcpy(block + packed_layout_.terminal, p.terminal_cost.data(), p.terminal_cost.size() * sizeof(float));
+    std::memcpy(block + packed_layout_.end_feature, p.end_feature.data(), p.end_feature.size());
+    std::memcpy(block + packed_layout_.green, p.green.data(), p.green.size());
+  }
+
+  // The backward recursion of `batch` problems whose longest horizon has max_steps steps, as launches on
+  // stream_ (captured into a graph by graphFor).
+  void enqueueSteps(int batch, int max_steps) {
+    const GridSpec g = grid_;
+    const dim3 term_grid((g.nStates() + 255) / 256, batch);
+    terminalKernel<<<term_grid, 256, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_, packed_dev_.get(),
+                                                   out_dev_.get());
+    ECO_CUDA_CHECK_LAUNCH();
+    const dim3 tr_grid((g.n_v * g.nControls() + kTransitionThreads - 1) / kTransitionThreads, batch);
+    const dim3 relax_grid(g.nVSoc(), batch);
+    const int relax_threads = g.n_t * groups_;
+    for (int k = max_steps - 1; k >= 0; --k) {
+      transitionKernel<<<tr_grid, kTransitionThreads, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, k,
+                                                                    packed_dev_.get(), table_dev_.get());
+      ECO_CUDA_CHECK_LAUNCH();
+      relaxKernel<<<relax_grid, relax_threads, smem_bytes_, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_,
+                                                                       k, groups_, packed_dev_.get(),
+                                                                       table_dev_.get(), out_dev_.get());
+      ECO_CUDA_CHECK_LAUNCH();
+    }
+  }
+
+  cudaGraphExec_t graphFor(int batch, int max_steps) {
+    const auto key = std::make_pair(batch, max_steps);
+    const auto it = graphs_.find(key);
+    if (it != graphs_.end()) return it->second;
+    cudaGraph_t graph = nullptr;
+    ECO_CUDA_CHECK(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
+    try {
+      enqueueSteps(batch, max_steps);
+    } catch (...) {
+      cudaStreamEndCapture(stream_, &graph);
+      if (graph) cudaGraphDestroy(graph);
+      throw;
+    }
+    ECO_CUDA_CHECK(cudaStreamEndCapture(stream_, &graph));
+    cudaGraphExec_t exec = nullptr;
+    const cudaError_t e = cudaGraphInstantiate(&exec, graph, 0);
+    cudaGraphDestroy(graph);
+    ECO_CUDA_CHECK(e);
+    graphs_.emplace(key, exec);
+    return exec;
+  }
+
+  void solvePacked(const dp::HorizonProblem* problems, int batch, dp::Policy* out) {
+    reserve(batch);
+    int max_steps = 0;
+    for (int i = 0; i < batch; ++i) {
+      pack(problems[i], packed_host_.get() + static_cast<size_t>(i) * packed_layout_.stride);
+      max_steps = std::max(max_steps, problems[i].n_steps);
+    }
+    const cudaGraphExec_t exec = graphFor(batch, max_steps);
+    ECO_CUDA_CHECK(cudaMemcpyAsync(packed_dev_.get(), packed_host_.get(), packed_layout_.stride * batch,
+                                   cudaMemcpyHostToDevice, stream_));
+    ECO_CUDA_CHECK(cudaGraphLaunch(exec, stream_));
+    ECO_CUDA_CHECK(cudaMemcpyAsync(out_host_.get(), out_dev_.get(), out_layout_.stride * batch,
+                                   cudaMemcpyDeviceToHost, stream_));
+    ECO_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    const size_t ns = static_cast<size_t>(grid_.nStates());
+    for (int i = 0; i < batch; ++i) {
+      const dp::HorizonProblem& p = problems[i];
+      dp::Policy& pol = out[i];
+      pol.resize(p.grid, p.n_steps);
+      const unsigned char* block = out_host_.get() + static_cast<size_t>(i) * out_layout_.stride;
+      std::memcpy(pol.cost_to_go.data(), block, (p.n_steps + 1) * ns * sizeof(float));
+      std::memcpy(pol.control.data(), block + out_layout_.j_floats * sizeof(float),
+                  p.n_steps * ns * sizeof(std::int16_t));
+      dp::finishPolicy(p, vp_, &pol);
+    }
+  }
+
+  GridSpec grid_;
+  model::VehicleParams vp_;
+  PackedLayout packed_layout_;
+  OutLayout out_layout_;
+  int groups_ = 1;
+  size_t smem_bytes_ = 0;
+  cudaStream_t stream_ = nullptr;
+  int capacity_ = 0;
+  DeviceBuffer<model::VehicleParams> vp_dev_;
+  DeviceBuffer<unsigned char> packed_dev_;
+  DeviceBuffer<unsigned char> out_dev_;
+  DeviceBuffer<Transition> table_dev_;
+  PinnedBuffer packed_host_;
+  PinnedBuffer out_host_;
+  std::map<std::pair<int, int>, cudaGraphExec_t> graphs_;
+};
+
+}  // namespace
+
+std::unique_ptr<dp::DpSolver> makeCudaDpSolver(const dp::GridSpec& grid, const model::VehicleParams& vp) {
+  return std::make_unique<CudaDpSolver>(grid, vp);
+}
+
+}  // namespace eco::gpu

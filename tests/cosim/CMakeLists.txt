@@ -1,0 +1,33 @@
+# Tests of the SUMO bridge (cosim/). Added from cosim/CMakeLists.txt, so only when SUMO is found.
+#   test_cosim_spat, test_cosim_scripted: no SUMO at run time (eco_cosim_core), label unit and cosim.
+#   test_cosim_sumo: the integration test on tests/data/cosim_straight (libsumo and libtraci), label cosim.
+
+# The tiny test network, built by netconvert into the build tree (generated, never committed).
+set(ECO_COSIM_TEST_NET_SRC ${CMAKE_SOURCE_DIR}/tests/data/cosim_straight)
+set(ECO_COSIM_TEST_NET_DIR ${CMAKE_BINARY_DIR}/tests/data/cosim_straight)
+add_custom_command(
+  OUTPUT ${ECO_COSIM_TEST_NET_DIR}/straight.net.xml ${ECO_COSIM_TEST_NET_DIR}/straight.rou.xml ${ECO_COSIM_TEST_NET_DIR}/straight.sumocfg
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${ECO_COSIM_TEST_NET_DIR}
+  COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=/usr/share/sumo ${ECO_NETCONVERT} --no-warnings
+          -n ${ECO_COSIM_TEST_NET_SRC}/straight.nod.xml -e ${ECO_COSIM_TEST_NET_SRC}/straight.edg.xml
+          -x ${ECO_COSIM_TEST_NET_SRC}/straight.con.xml --tllogic-files ${ECO_COSIM_TEST_NET_SRC}/straight.tll.xml
+          --no-turnarounds -o ${ECO_COSIM_TEST_NET_DIR}/straight.net.xml
+  COMMAND ${CMAKE_COMMAND} -E copy ${ECO_COSIM_TEST_NET_SRC}/straight.rou.xml ${ECO_COSIM_TEST_NET_SRC}/straight.sumocfg
+          ${ECO_COSIM_TEST_NET_DIR}/
+  DEPENDS ${ECO_COSIM_TEST_NET_SRC}/straight.nod.xml ${ECO_COSIM_TEST_NET_SRC}/straight.edg.xml
+          ${ECO_COSIM_TEST_NET_SRC}/straight.con.xml ${ECO_COSIM_TEST_NET_SRC}/straight.tll.xml
+          ${ECO_COSIM_TEST_NET_SRC}/straight.rou.xml ${ECO_COSIM_TEST_NET_SRC}/straight.sumocfg
+  COMMENT "netconvert: cosim test network (tests/data/cosim_straight)")
+add_custom_target(eco_cosim_test_net DEPENDS ${ECO_COSIM_TEST_NET_DIR}/straight.net.xml)
+
+foreach(name test_cosim_spat test_cosim_scripted)
+  add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+  target_link_libraries(${name} PRIVATE eco_cosim_core GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;cosim")
+endforeach()
+
+add_executable(test_cosim_sumo ${CMAKE_CURRENT_SOURCE_DIR}/test_cosim_sumo.cpp)
+target_link_libraries(test_cosim_sumo PRIVATE eco_cosim GTest::gtest_main)
+add_dependencies(test_cosim_sumo eco_cosim_test_net)
+target_compile_definitions(test_cosim_sumo PRIVATE ECO_COSIM_TEST_NET_DIR="${ECO_COSIM_TEST_NET_DIR}")
+gtest_discover_tests(test_cosim_sumo DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cosim ENVIRONMENT SUMO_HOME=/usr/share/sumo)

@@ -1,0 +1,167 @@
+// The scripted traffic sim (no SUMO) and the bridge pieces on top of it: route geometry, the SPaT forecast
+// against what the signals then show, leader reading, speed modes and violations.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cosim/route_geometry.hpp"
+#include "cosim/scripted_sim.hpp"
+#include "cosim/spat_forecast.hpp"
+
+namespace eco::cosim {
+namespace {
+
+ScriptedRoad road() {
+  ScriptedRoad r;
+  r.length_m = 1000.0;
+  r.speed_limit_mps = 13.89;
+  r.grade = 0.02;
+  ScriptedSignal s;
+  s.id = "J1";
+  s.position_m = 400.0;
+  s.phases = {{"G", 30, 30, 30}, {"y", 4, 4, 4}, {"r", 26, 26, 26}};
+  s.offset_s = 10.0;
+  r.signals.push_back(s);
+  r.stop_signs_m = {700.0};
+  return r;
+}
+
+void startWithEgo(ScriptedTrafficSim& sim) {
+  sim.start(SimStartSpec{});
+  EgoSpec e;
+  e.route_id = "ego_route";
+  sim.insertEgo(e);
+  sim.step();
+  ASSERT_TRUE(sim.egoInNetwork());
+}
+
+TEST(ScriptedSim, RouteGeometryFindsSignalsStopSignsGradeAndLimits) {
+  ScriptedTrafficSim sim(road());
+  sim.start(SimStartSpec{});
+  const auto g = buildRouteGeometry(sim, sim.routeEdges("ego_route"), 10.0);
+  EXPECT_NEAR(g.length_m, 1000.0, 1e-9);
+  ASSERT_EQ(g.signals.size(), 1u);
+  EXPECT_EQ(g.signals[0].tls_id, "J1");
+  EXPECT_NEAR(g.signals[0].position_m, 400.0, 1e-9);
+  ASSERT_EQ(g.stop_signs.size(), 1u);
+  EXPECT_NEAR(g.stop_signs[0].position_m, 700.0, 1e-9);
+  EXPECT_NEAR(g.gradeAt(123.0), 0.02, 1e-9);
+  EXPECT_NEAR(g.speedLimitAt(999.0), 13.89, 1e-9);
+  EXPECT_NEAR(g.distanceOf(1, "e1_0", 12.5), 412.5, 1e-9);
+  EXPECT_EQ(g.matchSignal("J1", 395.0), 0);
+  EXPECT_EQ(g.matchSignal("J1", 300.0), -1);
+  // The DP's Route builds from it.
+  const auto route = eco::route::buildRoute(g.toRouteSpec("scripted", 10.0));
+  EXPECT_EQ(route.stations(), 101);
+  EXPECT_EQ(route.feature[40], eco::route::Feature::kSignal);
+  EXPECT_EQ(route.feature[70], eco::route::Feature::kStopSign);
+  EXPECT_NEAR(route.grade_rad[50], std::asin(0.02), 1e-5);
+}
+
+TEST(ScriptedSim, BadRoutesAreNamed) {
+  ScriptedTrafficSim sim(road());
+  sim.start(SimStartSpec{});
+  try {
+    buildRouteGeometry(sim, {"e0", "nope"});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'nope' is not in the network"), std::string::npos) << e.what();
+  }
+  try {
+    buildRouteGeometry(sim, {"e0", "e2"});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not connected"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScriptedSim, OwnDriverStopsAtRedAndStopSignsAndArrives) {
+  ScriptedTrafficSim sim(road());
+  startWithEgo(sim);
+  int red = 0, stops_at_sign = 0;
+  bool was_moving = false;
+  while (!sim.egoArrived() && sim.time_s() < 600.0) {
+    sim.setEgoSpeed(-1.0);
+    sim.step();
+    red += static_cast<int>(sim.lastEvents().ego_red_light.size());
+    if (sim.egoInNetwork()) {
+      const auto s = sim.egoState();
+      if (was_moving && s.speed_mps < 0.01 && std::fabs(s.distance_m - 700.0) < 2.0) ++stops_at_sign;
+      was_moving = s.speed_mps > 0.01;
+    }
+  }
+  EXPECT_TRUE(sim.egoArrived());
+  EXPECT_EQ(red, 0);
+  EXPECT_EQ(stops_at_sign, 1);
+}
+
+TEST(ScriptedSim, StrictModeLetsACommandRunTheRedAndCountsIt) {
+  ScriptedRoad r = road();
+  r.signals[0].phases = {{"r", 1000, 1000, 1000}, {"G", 10, 10, 10}};  // red all the test long
+  r.stop_signs_m.clear();
+  ScriptedTrafficSim sim(r);
+  startWithEgo(sim);
+  sim.setEgoSpeedMode(kSpeedModeStrict);
+  int red = 0;
+  while (!sim.egoArrived() && sim.time_s() < 300.0) {
+    sim.setEgoSpeed(10.0);
+    sim.step();
+    red += static_cast<int>(sim.lastEvents().ego_red_light.size());
+  }
+  EXPECT_EQ(red, 1);
+
+  // The same command in the default mode: SUMO's (here: the script's) red-light check wins.
+  ScriptedTrafficSim sim2(r);
+  startWithEgo(sim2);
+  for (int k = 0; k < 1500; ++k) {
+    sim2.setEgoSpeed(10.0);
+    sim2.step();
+    ASSERT_TRUE(sim2.lastEvents().ego_red_light.empty());
+  }
+  EXPECT_LT(sim2.egoState().distance_m, 400.0);
+  EXPECT_NEAR(sim2.egoState().speed_mps, 0.0, 1e-9);
+}
+
+TEST(ScriptedSim, LeaderReadingAndFollowingWithoutCollision) {
+  ScriptedRoad r = road();
+  r.signals.clear();
+  r.stop_signs_m.clear();
+  r.leader = ScriptedLeader{"lead", 60.0, 6.0, 5.0};
+  ScriptedTrafficSim sim(r);
+  startWithEgo(sim);
+  const auto l0 = sim.leader(100.0);
+  ASSERT_TRUE(l0.present);
+  EXPECT_NEAR(l0.gap_m, 60.0 + 6.0 * sim.time_s() - 5.0 - sim.egoState().distance_m, 1e-9);
+  EXPECT_DOUBLE_EQ(l0.speed_mps, 6.0);
+  EXPECT_FALSE(sim.leader(10.0).present);  // out of range
+  int collisions = 0;
+  for (int k = 0; k < 1200 && sim.egoInNetwork(); ++k) {
+    sim.setEgoSpeed(-1.0);
+    sim.step();
+    collisions += static_cast<int>(sim.lastEvents().collisions.size());
+  }
+  EXPECT_EQ(collisions, 0);
+  const auto l = sim.leader(100.0);
+  ASSERT_TRUE(l.present);
+  EXPECT_GT(l.gap_m, 2.0);
+  EXPECT_NEAR(sim.egoState().speed_mps, 6.0, 0.2);  // caught up and following
+}
+
+TEST(ScriptedSim, ForecastMatchesWhatTheSignalThenShows) {
+  ScriptedTrafficSim sim(road());
+  startWithEgo(sim);
+  const auto ahead = sim.signalsAhead(500.0);
+  ASSERT_EQ(ahead.size(), 1u);
+  const double t0 = sim.time_s();
+  SpatOptions o;
+  o.horizon_s = 80.0;
+  const auto w = forecastSignal(ahead[0].program, ahead[0].link_index, t0, ahead[0].distance_m, 0.0, o);
+  for (double dt = 0.05; dt < 80.0; dt += 0.5) {
+    const auto p = sim.programAt(road().signals[0], t0 + dt);
+    const char st = p.phases[p.current_phase].state[0];
+    EXPECT_EQ(isGreenAt(w, t0 + dt), isGreenState(st)) << "t0 + " << dt;
+  }
+}
+
+}  // namespace
+}  // namespace eco::cosim

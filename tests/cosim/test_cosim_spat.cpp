@@ -1,0 +1,201 @@
+// SPaT forecast (cosim/spat_forecast.*): fixed-time windows are exact, actuated windows are certain, the
+// paper's yellow rule, and the hand-over to the DP's SpatForecast.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "cosim/spat_forecast.hpp"
+
+namespace eco::cosim {
+namespace {
+
+SignalPhase phase(const std::string& state, double d, double mn = -1, double mx = -1) {
+  return SignalPhase{state, d, mn < 0 ? d : mn, mx < 0 ? d : mx};
+}
+
+// 60 s cycle on link 0: 30 s green, 4 s yellow, 26 s red.
+SignalProgram fixedProgram(int current, double to_switch) {
+  SignalProgram p;
+  p.tls_id = "J";
+  p.type = SignalProgramType::kFixedTime;
+  p.phases = {phase("G", 30), phase("y", 4), phase("r", 26)};
+  p.current_phase = current;
+  p.time_to_next_switch_s = to_switch;
+  return p;
+}
+
+SpatOptions opts(double horizon = 80.0) {
+  SpatOptions o;
+  o.horizon_s = horizon;
+  o.comfortable_decel_mps2 = 3.0;
+  return o;
+}
+
+TEST(SpatForecast, FixedTimeWindowsAreTheProgramFromTheLivePhase) {
+  // Green with 10 s left; far from the line, so the coming yellow is red.
+  const auto w = forecastSignal(fixedProgram(0, 10.0), 0, 100.0, 200.0, 10.0, opts());
+  EXPECT_TRUE(w.exact);
+  ASSERT_EQ(w.green.size(), 2u);
+  EXPECT_DOUBLE_EQ(w.green[0].start_s, 100.0);
+  EXPECT_DOUBLE_EQ(w.green[0].end_s, 110.0);
+  EXPECT_DOUBLE_EQ(w.green[1].start_s, 140.0);  // 110 + 4 yellow + 26 red
+  EXPECT_DOUBLE_EQ(w.green[1].end_s, 170.0);
+  // The next green would start at 200 > 180 = t_now + horizon.
+  EXPECT_TRUE(isGreenAt(w, 105.0));
+  EXPECT_FALSE(isGreenAt(w, 112.0));
+  EXPECT_FALSE(isGreenAt(w, 139.9));
+}
+
+TEST(SpatForecast, WindowsAreClippedToTheHorizon) {
+  const auto w = forecastSignal(fixedProgram(2, 5.0), 0, 0.0, 300.0, 10.0, opts(20.0));
+  ASSERT_EQ(w.green.size(), 1u);
+  EXPECT_DOUBLE_EQ(w.green[0].start_s, 5.0);
+  EXPECT_DOUBLE_EQ(w.green[0].end_s, 20.0);
+}
+
+TEST(SpatForecast, RunningYellowIsGreenOnlyWhenTheCarCannotStop) {
+  // Yellow with 3 s left. At 15 m/s the critical braking distance is 15^2 / (2 * 3) = 37.5 m.
+  const auto close = forecastSignal(fixedProgram(1, 3.0), 0, 50.0, 20.0, 15.0, opts());
+  EXPECT_TRUE(close.yellow_as_green);
+  ASSERT_FALSE(close.green.empty());
+  EXPECT_DOUBLE_EQ(close.green[0].start_s, 50.0);
+  EXPECT_DOUBLE_EQ(close.green[0].end_s, 53.0);
+
+  const auto far = forecastSignal(fixedProgram(1, 3.0), 0, 50.0, 60.0, 15.0, opts());
+  EXPECT_FALSE(far.yellow_as_green);
+  ASSERT_FALSE(far.green.empty());
+  EXPECT_DOUBLE_EQ(far.green[0].start_s, 79.0);  // 3 s yellow + 26 s red
+}
+
+TEST(SpatForecast, TheYellowAfterTheRunningGreenCountsWhenTheCarCannotStop) {
+  const auto w = forecastSignal(fixedProgram(0, 2.0), 0, 0.0, 20.0, 15.0, opts());
+  ASSERT_FALSE(w.green.empty());
+  EXPECT_DOUBLE_EQ(w.green[0].end_s, 6.0);  // 2 s green + 4 s yellow
+  // The yellow of the next cycle is red: by then the car could plan a stop.
+  ASSERT_EQ(w.green.size(), 2u);
+  EXPECT_DOUBLE_EQ(w.green[1].start_s, 32.0);
+  EXPECT_DOUBLE_EQ(w.green[1].end_s, 62.0);
+}
+
+TEST(SpatForecast, UsesTheEgosLinkOfAMultiLinkProgram) {
+  SignalProgram p = fixedProgram(0, 10.0);
+  p.phases = {phase("rGG", 30), phase("ryy", 4), phase("rrr", 2), phase("Grr", 20), phase("yrr", 2), phase("rrr", 2)};
+  const auto arterial = forecastSignal(p, 1, 0.0, 200.0, 10.0, opts());
+  ASSERT_GE(arterial.green.size(), 1u);
+  EXPECT_DOUBLE_EQ(arterial.green[0].end_s, 10.0);
+  const auto cross = forecastSignal(p, 0, 0.0, 200.0, 10.0, opts());
+  ASSERT_GE(cross.green.size(), 1u);
+  EXPECT_DOUBLE_EQ(cross.green[0].start_s, 16.0);  // 10 + 4 + 2
+  EXPECT_DOUBLE_EQ(cross.green[0].end_s, 36.0);
+  EXPECT_THROW(forecastSignal(p, 3, 0.0, 200.0, 10.0, opts()), std::invalid_argument);
+}
+
+TEST(SpatForecast, ActuatedIsGreenOnlyWhereGreenIsCertain) {
+  SignalProgram p;
+  p.tls_id = "A";
+  p.type = SignalProgramType::kActuated;
+  p.phases = {phase("G", 20, 10, 40), phase("y", 4), phase("r", 20, 10, 30)};
+  p.current_phase = 0;
+  p.time_to_next_switch_s = 1.0;
+  p.elapsed_in_phase_s = 5.0;
+  p.elapsed_known = true;
+  const auto w = forecastSignal(p, 0, 0.0, 200.0, 10.0, opts(200.0));
+  EXPECT_FALSE(w.exact);
+  ASSERT_FALSE(w.green.empty());
+  EXPECT_DOUBLE_EQ(w.green[0].start_s, 0.0);
+  EXPECT_DOUBLE_EQ(w.green[0].end_s, 5.0);  // min 10 - 5 elapsed
+  // Next green starts in [5 + 4 + 10, 35 + 4 + 30] = [19, 69] and lasts >= 10: it may end at 29 < 69, so
+  // no part of it is certain.
+  EXPECT_EQ(w.green.size(), 1u);
+}
+
+TEST(SpatForecast, ActuatedWithUnknownElapsedTrustsOnlyTheNextSwitch) {
+  SignalProgram p;
+  p.tls_id = "A";
+  p.type = SignalProgramType::kActuated;
+  p.phases = {phase("G", 20, 10, 40), phase("y", 4), phase("r", 20)};
+  p.current_phase = 0;
+  p.time_to_next_switch_s = 2.0;
+  p.elapsed_known = false;
+  const auto w = forecastSignal(p, 0, 0.0, 200.0, 10.0, opts());
+  ASSERT_EQ(w.green.size(), 1u);
+  EXPECT_DOUBLE_EQ(w.green[0].end_s, 2.0);
+}
+
+TEST(SpatForecast, ActuatedWithFixedDurationsEqualsFixedTime) {
+  SignalProgram p = fixedProgram(0, 10.0);
+  p.type = SignalProgramType::kActuated;
+  p.elapsed_in_phase_s = 20.0;
+  p.elapsed_known = true;
+  const auto a = forecastSignal(p, 0, 100.0, 200.0, 10.0, opts());
+  const auto f = forecastSignal(fixedProgram(0, 10.0), 0, 100.0, 200.0, 10.0, opts());
+  ASSERT_EQ(a.green.size(), f.green.size());
+  for (size_t k = 0; k < a.green.size(); ++k) {
+    EXPECT_DOUBLE_EQ(a.green[k].start_s, f.green[k].start_s);
+    EXPECT_DOUBLE_EQ(a.green[k].end_s, f.green[k].end_s);
+  }
+}
+
+// Property: whatever durations an actuated controller picks within [min, max], the light is green at
+// every time the forecast calls green.
+TEST(SpatForecast, ActuatedWindowsHoldForEveryRealization) {
+  std::mt19937 rng(7);
+  SignalProgram p;
+  p.tls_id = "A";
+  p.type = SignalProgramType::kActuated;
+  p.phases = {phase("Gr", 15, 8, 25), phase("yr", 3), phase("rr", 1), phase("rG", 12, 6, 20), phase("ry", 3),
+              phase("rr", 1)};
+  for (int trial = 0; trial < 300; ++trial) {
+    p.current_phase = static_cast<int>(rng() % p.phases.size());
+    const SignalPhase& cur = p.phases[p.current_phase];
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    p.elapsed_in_phase_s = u(rng) * cur.min_duration_s;
+    p.elapsed_known = true;
+    // The real remaining time: between the bounds the forecast assumes.
+    const double rem_lo = std::max(0.0, cur.min_duration_s - p.elapsed_in_phase_s);
+    const double rem_hi = cur.max_duration_s - p.elapsed_in_phase_s;
+    p.time_to_next_switch_s = rem_lo * u(rng);
+    const double rem = rem_lo + (rem_hi - rem_lo) * u(rng);
+    for (int link = 0; link < 2; ++link) {
+      const auto w = forecastSignal(p, link, 0.0, 500.0, 5.0, opts(120.0));
+      // Realize one sequence of durations and check the state at every 0.1 s.
+      std::vector<std::pair<double, char>> ends;  // (end time, state char)
+      double t = rem;
+      ends.emplace_back(t, cur.state[link]);
+      for (int k = 1; t < 130.0; ++k) {
+        const SignalPhase& ph = p.phases[(p.current_phase + k) % p.phases.size()];
+        t += ph.min_duration_s + (ph.max_duration_s - ph.min_duration_s) * u(rng);
+        ends.emplace_back(t, ph.state[link]);
+      }
+      for (double tt = 0.0; tt < 120.0; tt += 0.1) {
+        if (!isGreenAt(w, tt)) continue;
+        char st = 'r';
+        for (const auto& [end, c] : ends) {
+          if (tt < end) {
+            st = c;
+            break;
+          }
+        }
+        ASSERT_TRUE(isGreenState(st)) << "trial " << trial << " link " << link << " t " << tt;
+      }
+    }
+  }
+}
+
+TEST(SpatForecast, ToRouteForecastKeepsMatchedSignalsOnceAndSamplesLikeTheDp) {
+  auto w = forecastSignal(fixedProgram(0, 10.0), 0, 100.0, 200.0, 10.0, opts());
+  w.route_signal_id = 3;
+  auto unmatched = w;
+  unmatched.route_signal_id = -1;
+  auto dup = w;
+  dup.green.clear();
+  const auto f = toRouteForecast({w, unmatched, dup}, 100.0, 80.0);
+  ASSERT_EQ(f.signals.size(), 1u);
+  ASSERT_NE(f.find(3), nullptr);
+  std::vector<std::uint8_t> ind(80);
+  eco::route::sampleGreenIndicator(*f.find(3), 180.0, 100.0, 1.0, 80, ind.data());
+  for (int z = 0; z < 80; ++z) EXPECT_EQ(ind[z] != 0, isGreenAt(w, 100.0 + z)) << z;
+}
+
+}  // namespace
+}  // namespace eco::cosim

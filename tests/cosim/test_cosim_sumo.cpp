@@ -1,0 +1,251 @@
+// Integration test of the SUMO bridge on tests/data/cosim_straight: a 1 km straight road W -> E with one
+// fixed-time signal (60 s cycle, offset 10 s) at ~493 m, a junction with 11.2 m internal lanes, +2 % grade
+// after the signal, and a leader at 8 m/s. Checks, over libsumo and libtraci:
+//  - the route geometry (length, signal position and link, grade, limits) and the distance coordinate
+//    against SUMO's odometer, internal lane included;
+//  - the SPaT forecast made at one instant against the states SUMO then shows for 80 s;
+//  - the leader reading against SUMO's positions;
+//  - red-light violations only in strict mode; a dead TraCI port gives a fatal error.
+#include <gtest/gtest.h>
+#include <libsumo/libsumo.h>
+
+#include <cmath>
+#include <memory>
+
+#include "cosim/libsumo_sim.hpp"
+#include "cosim/route_geometry.hpp"
+#include "cosim/spat_forecast.hpp"
+#include "cosim/traci_sim.hpp"
+
+namespace eco::cosim {
+namespace {
+
+const std::string kCfg = std::string(ECO_COSIM_TEST_NET_DIR) + "/straight.sumocfg";
+
+SimStartSpec spec() {
+  SimStartSpec s;
+  s.sumocfg_path = kCfg;
+  s.seed = 1;
+  return s;
+}
+
+// Start, warm up 5 s (the leader goes first), insert the ego, step until it is in.
+void startWithEgo(TrafficSim& sim, double warmup_s = 5.0) {
+  sim.start(spec());
+  while (sim.time_s() < warmup_s - 1e-9) sim.step();
+  EgoSpec e;
+  e.route_id = "ego_route";
+  e.type_id = "ego";
+  e.depart_lane = "0";
+  sim.insertEgo(e);
+  for (int k = 0; k < 50 && !sim.egoInNetwork(); ++k) sim.step();
+  ASSERT_TRUE(sim.egoInNetwork());
+}
+
+TEST(CosimSumo, RouteGeometryOfTheTestNetwork) {
+  auto sim = makeLibsumoSim();
+  startWithEgo(*sim);
+  const auto g = buildRouteGeometry(*sim, sim->egoRouteEdges(), 10.0);
+  ASSERT_EQ(g.spans.size(), 3u);  // WJ_0, :J_1_0, JE_0
+  EXPECT_TRUE(g.spans[1].internal);
+  EXPECT_NEAR(g.spans[1].length_m, 11.2, 0.05);
+  EXPECT_NEAR(g.length_m, 492.8 + 11.2 + 496.1, 0.1);
+  ASSERT_EQ(g.signals.size(), 1u);
+  EXPECT_EQ(g.signals[0].tls_id, "J");
+  EXPECT_EQ(g.signals[0].link_index, 1);
+  EXPECT_NEAR(g.signals[0].position_m, 492.8, 0.05);
+  EXPECT_TRUE(g.stop_signs.empty());
+  EXPECT_NEAR(g.gradeAt(200.0), 0.0, 1e-6);
+  EXPECT_NEAR(g.gradeAt(800.0), 0.02, 0.001);
+  EXPECT_NEAR(g.speedLimitAt(100.0), 13.89, 1e-6);
+  EXPECT_NEAR(g.speedLimitAt(800.0), 19.44, 1e-6);
+  EXPECT_LE(g.speedLimitAt(498.0), 19.44 + 1e-6);  // internal lane capped at its faster neighbour
+  const auto route = eco::route::buildRoute(g.toRouteSpec("straight", 10.0));
+  EXPECT_EQ(route.feature[route.stationOf(492.8f)], eco::route::Feature::kSignal);
+  EXPECT_THROW(buildRouteGeometry(*sim, {"WJ", "JS"}), std::invalid_argument);  // not connected
+  EXPECT_THROW(buildRouteGeometry(*sim, {"WJ", "XX"}), std::invalid_argument);  // not in the network
+  sim->close();
+}
+
+TEST(CosimSumo, LeaderReadingMatchesSumoPositions) {
+  auto sim = makeLibsumoSim();
+  startWithEgo(*sim);
+  const auto l = sim->leader(100.0);
+  ASSERT_TRUE(l.present);
+  EXPECT_EQ(l.id, "lead");
+  EXPECT_NEAR(l.speed_mps, libsumo::Vehicle::getSpeed("lead"), 1e-9);
+  const double expected_gap = libsumo::Vehicle::getLanePosition("lead") - libsumo::Vehicle::getLength("lead") -
+                              libsumo::Vehicle::getLanePosition("ego");
+  EXPECT_NEAR(l.gap_m, expected_gap, 1e-6);
+  EXPECT_FALSE(sim->leader(expected_gap - 5.0).present);
+  sim->close();
+}
+
+// The forecast made at one instant, for a car that stands still far from the line (so yellow is red),
+// against SUMO's states for the next 80 s. Fixed-time, so it must be exact up to the step granularity.
+void checkForecastAgainstSumo(TrafficSim& sim) {
+  sim.setEgoSpeed(0.0);
+  sim.step();
+  const auto ahead = sim.signalsAhead(1000.0);
+  ASSERT_EQ(ahead.size(), 1u);
+  EXPECT_EQ(ahead[0].tls_id, "J");
+  EXPECT_EQ(ahead[0].program.type, SignalProgramType::kFixedTime);
+  ASSERT_EQ(ahead[0].program.phases.size(), 6u);
+  SpatOptions o;
+  o.horizon_s = 80.0;
+  const double t0 = sim.time_s();
+  const auto w = forecastSignal(ahead[0].program, ahead[0].link_index, t0, ahead[0].distance_m, 0.0, o);
+  ASSERT_FALSE(w.green.empty());
+  int checked = 0, mismatches = 0;
+  while (sim.time_s() < t0 + 80.0 - 1e-9) {
+    sim.step();
+    const auto now = sim.signalsAhead(1000.0);
+    ASSERT_EQ(now.size(), 1u);
+    // SUMO's state read after step k is the state during step k, i.e. over [t - dt, t).
+    const double t_mid = sim.time_s() - 0.5 * sim.stepLength_s();
+    if (isGreenAt(w, t_mid) != isGreenState(now[0].state)) ++mismatches;
+    ++checked;
+  }
+  EXPECT_EQ(mismatches, 0) << "of " << checked << " steps";
+}
+
+TEST(CosimSumo, SpatForecastMatchesWhatSumoThenShows) {
+  auto sim = makeLibsumoSim();
+  startWithEgo(*sim, 5.0);
+  checkForecastAgainstSumo(*sim);
+  sim->close();
+  // And from another phase of the cycle.
+  auto sim2 = makeLibsumoSim();
+  startWithEgo(*sim2, 37.3);
+  checkForecastAgainstSumo(*sim2);
+  sim2->close();
+}
+
+// SUMO's own driver drives the ego to the end: the route coordinate follows SUMO's odometer everywhere,
+// on the internal lane too, and SUMO's driver never runs the red.
+TEST(CosimSumo, DistanceCoordinateFollowsTheOdometerThroughTheJunction) {
+  auto sim = makeLibsumoSim();
+  startWithEgo(*sim);
+  const auto g = buildRouteGeometry(*sim, sim->egoRouteEdges());
+  auto dist = [&](const EgoState& s) { return g.distanceOf(s.route_index, s.lane_id, s.lane_pos_m); };
+  const EgoState s0 = sim->egoState();
+  const double offset = dist(s0) - s0.odometer_m;
+  bool saw_internal = false;
+  double max_err = 0.0, last = -1.0;
+  int red = 0, collisions = 0;
+  while (sim->egoInNetwork() && sim->time_s() < 300.0) {
+    sim->step();
+    red += static_cast<int>(sim->lastEvents().ego_red_light.size());
+    collisions += static_cast<int>(sim->lastEvents().collisions.size());
+    if (!sim->egoInNetwork()) break;
+    const EgoState s = sim->egoState();
+    if (!s.lane_id.empty() && s.lane_id[0] == ':') saw_internal = true;
+    max_err = std::max(max_err, std::fabs(dist(s) - (s.odometer_m + offset)));
+    EXPECT_GE(dist(s), last - 1e-9) << "t " << sim->time_s() << " lane " << s.lane_id;
+    last = dist(s);
+    if (dist(s) > 600.0) {
+      EXPECT_NEAR(s.grade, 0.02, 0.002);
+    }
+  }
+  EXPECT_TRUE(sim->egoArrived());
+  EXPECT_TRUE(saw_internal);
+  EXPECT_LT(max_err, 0.01);
+  EXPECT_GT(last, 990.0);
+  EXPECT_EQ(red, 0);
+  EXPECT_EQ(collisions, 0);
+  sim->close();
+}
+
+// A command through the red: SUMO's checks stop the car in the default mode; in strict mode it runs the
+// red and the bridge counts it.
+TEST(CosimSumo, RedLightViolationsOnlyInStrictMode) {
+  for (const int mode : {kSpeedModeDefault, kSpeedModeStrict}) {
+    auto sim = makeLibsumoSim();
+    // Warm-up 20 s: the ego reaches the line (~36 s later) in the red of the cycle.
+    startWithEgo(*sim, 20.0);
+    sim->setEgoSpeedMode(mode);
+    int red = 0;
+    while (sim->egoInNetwork() && sim->time_s() < 120.0) {
+      sim->setEgoSpeed(12.0);
+      sim->step();
+      red += static_cast<int>(sim->lastEvents().ego_red_light.size());
+    }
+    if (mode == kSpeedModeStrict) {
+      EXPECT_EQ(red, 1);
+    } else {
+      EXPECT_EQ(red, 0);
+    }
+    sim->close();
+  }
+}
+
+TEST(CosimSumo, TwoLibsumoSimsAtOnceAreRefused) {
+  auto a = makeLibsumoSim();
+  a->start(spec());
+  auto b = makeLibsumoSim();
+  EXPECT_THROW(b->start(spec()), SimFatalError);
+  a->close();
+}
+
+// libtraci next to libsumo in one process: a launched SUMO server and the embedded one, in lockstep, see
+// the same ego and the same forecast.
+TEST(CosimSumo, TraciAndLibsumoAgreeInOneProcess) {
+  auto emb = makeLibsumoSim();
+  auto tra = makeTraciSim();
+  startWithEgo(*emb);
+  startWithEgo(*tra);
+  EXPECT_DOUBLE_EQ(emb->time_s(), tra->time_s());
+  const auto ge = buildRouteGeometry(*emb, emb->egoRouteEdges());
+  const auto gt = buildRouteGeometry(*tra, tra->egoRouteEdges());
+  EXPECT_NEAR(ge.length_m, gt.length_m, 1e-6);
+  EXPECT_NEAR(ge.gradeAt(800.0), gt.gradeAt(800.0), 1e-9);
+  for (int k = 0; k < 400 && emb->egoInNetwork(); ++k) {
+    emb->step();
+    tra->step();
+    ASSERT_EQ(emb->egoInNetwork(), tra->egoInNetwork());
+    if (!emb->egoInNetwork()) break;
+    const auto se = emb->egoState(), st = tra->egoState();
+    ASSERT_NEAR(se.odometer_m, st.odometer_m, 1e-6) << "t " << emb->time_s();
+    ASSERT_EQ(se.lane_id, st.lane_id);
+    const auto ae = emb->signalsAhead(1000.0), at = tra->signalsAhead(1000.0);
+    ASSERT_EQ(ae.size(), at.size());
+    if (!ae.empty()) {
+      EXPECT_EQ(ae[0].state, at[0].state);
+      EXPECT_NEAR(ae[0].program.time_to_next_switch_s, at[0].program.time_to_next_switch_s, 1e-6);
+    }
+  }
+  emb->close();
+  tra->close();
+}
+
+TEST(CosimSumo, TraciPortNobodyListensOnIsFatal) {
+  auto tra = makeTraciSim();
+  SimStartSpec s;
+  s.port = 1;  // privileged and unused
+  s.connect_retries = 1;
+  try {
+    tra->start(s);
+    FAIL() << "connected to port 1";
+  } catch (const SimFatalError& e) {
+    EXPECT_NE(std::string(e.what()).find("localhost:1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CosimSumo, MissingConfigIsFatalAndNamed) {
+  auto sim = makeLibsumoSim();
+  SimStartSpec s = spec();
+  s.sumocfg_path = "/nonexistent/x.sumocfg";
+  try {
+    sim->start(s);
+    FAIL();
+  } catch (const SimFatalError& e) {
+    EXPECT_NE(std::string(e.what()).find("x.sumocfg"), std::string::npos) << e.what();
+  }
+  // The failed start released libsumo for the next one.
+  auto ok = makeLibsumoSim();
+  EXPECT_NO_THROW(ok->start(spec()));
+  ok->close();
+}
+
+}  // namespace
+}  // namespace eco::cosim

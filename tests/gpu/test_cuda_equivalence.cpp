@@ -1,0 +1,202 @@
+// The CUDA backend against cpu-serial (the reference) and cpu-parallel: the same argmin control on
+// >= 99.9 % of feasible cells and cost-to-go within 1e-5 relative where both are feasible, on random
+// horizon problems, on the bench sequence, in batches, and over a full-route receding-horizon run.
+// Skips (with the reason) where no CUDA device is usable.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "dp/cuda_hook.hpp"
+#include "dp/dp_solver.hpp"
+#include "dp/problem_builder.hpp"
+#include "dp/route_dp.hpp"
+#include "dp/transition.hpp"
+#include "mpc/dp_mpc.hpp"
+#include "params/vehicle_config.hpp"
+
+namespace eco {
+namespace {
+
+struct Agreement {
+  long feasible_cells = 0;   // cells feasible in the reference
+  long same_control = 0;     // ... where the CUDA control equals the reference's
+  long feasibility_mismatch = 0;
+  long bitwise_equal_cost = 0;
+  double max_rel_cost_diff = 0.0;
+
+  void add(const dp::Policy& ref, const dp::Policy& got) {
+    ASSERT_EQ(ref.cost_to_go.size(), got.cost_to_go.size());
+    ASSERT_EQ(ref.control.size(), got.control.size());
+    for (size_t s = 0; s < ref.control.size(); ++s) {
+      const bool fr = ref.control[s] != dp::kNoControl;
+      const bool fg = got.control[s] != dp::kNoControl;
+      if (fr != fg) ++feasibility_mismatch;
+      if (!fr) continue;
+      ++feasible_cells;
+      if (ref.control[s] == got.control[s]) ++same_control;
+    }
+    for (size_t s = 0; s < ref.cost_to_go.size(); ++s) {
+      const float a = ref.cost_to_go[s], b = got.cost_to_go[s];
+      if (a == b) ++bitwise_equal_cost;
+      if (a >= dp::kInfeasibleThreshold || b >= dp::kInfeasibleThreshold) continue;
+      const double rel = std::fabs(static_cast<double>(a) - b) / std::max(1e-6, std::fabs(static_cast<double>(a)));
+      max_rel_cost_diff = std::max(max_rel_cost_diff, rel);
+    }
+  }
+
+  void expectAgreement(const char* what, size_t n_costs) const {
+    const double share = feasible_cells ? static_cast<double>(same_control) / feasible_cells : 1.0;
+    std::printf("%s: %ld feasible cells, same control %.6f, feasibility mismatches %ld, max rel cost diff %.3g, "
+                "bitwise-equal cost-to-go %ld of %zu\n",
+                what, feasible_cells, share, feasibility_mismatch, max_rel_cost_diff, bitwise_equal_cost, n_costs);
+    EXPECT_GT(feasible_cells, 0) << what << ": no feasible cell, the comparison would be empty";
+    EXPECT_GE(share, 0.999) << what;
+    EXPECT_LE(max_rel_cost_diff, 1e-5) << what;
+    EXPECT_LE(feasibility_mismatch, feasible_cells / 1000) << what;
+  }
+};
+
+class CudaEquivalence : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string why;
+    if (!gpu::cudaDeviceAvailable(&why)) GTEST_SKIP() << "no CUDA device: " << why;
+    vp_ = params::loadVehicle(params::defaultVehicleIni());
+  }
+
+  dp::GridSpec grid(dp::GridSizes sizes) const {
+    dp::GridOptions opt;
+    opt.sizes = sizes;
+    return dp::makeGrid(opt, vp_);
+  }
+
+  // A random horizon: speed limits, grades, a signal with a random red window and a stop sign at random
+  // positions, a random initial state; terminal cost from the bench route's DP (shape of a real one).
+  dp::HorizonProblem randomProblem(const dp::GridSpec& g, const dp::RouteValue& terminal, std::mt19937* rng) const {
+    std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+    dp::HorizonProblem p;
+    p.grid = g;
+    p.n_steps = g.n_steps;
+    p.v_max_mps.assign(p.n_steps + 1, 8.0f + 8.0f * u01(*rng));
+    p.v_min_mps.assign(p.n_steps + 1, 0.0f);
+    p.grade_rad.resize(p.n_steps);
+    for (auto& gr : p.grade_rad) gr = 0.06f * (u01(*rng) - 0.5f);
+    p.end_feature.assign(p.n_steps, dp::kEndNone);
+    p.green.assign(static_cast<size_t>(p.n_steps) * g.n_t, 1);
+    const int k_signal = static_cast<int>(u01(*rng) * (p.n_steps - 1));
+    p.end_feature[k_signal] = dp::kEndSignal;
+    const int red_from = static_cast<int>(u01(*rng) * g.n_t), red_len = 1 + static_cast<int>(u01(*rng) * g.n_t / 2);
+    for (int it = red_from; it < std::min(g.n_t, red_from + red_len); ++it) p.green[k_signal * g.n_t + it] = 0;
+    if (u01(*rng) < 0.5f) {
+      const int k_stop = static_cast<int>(u01(*rng) * (p.n_steps - 1));
+      if (k_stop != k_signal) p.end_feature[k_stop] = dp::kEndStopSign;
+    }
+    const int station = static_cast<int>(u01(*rng) * (terminal.n_stations - 1));
+    p.terminal_cost.assign(terminal.at(station), terminal.at(station) + g.nVSoc());
+    p.initial.v_mps = u01(*rng) * p.v_max_mps[0];
+    p.initial.soc = g.soc0 + u01(*rng) * (g.socMax() - g.soc0);
+    p.initial.t_rel_s = 0.0f;
+    return p;
+  }
+
+  model::VehicleParams vp_{};
+};
+
+TEST_F(CudaEquivalence, RandomProblemsMatchCpuSerial) {
+  const dp::GridSpec g = grid(dp::GridSizes{20, 12, 24, 12, 12});
+  const dp::DpSettings settings;
+  const dp::BenchScenario sc = dp::makeBenchScenario(g, vp_);
+  const dp::RouteValue terminal = dp::loadOrSolveRouteDp(sc.route, g, vp_, settings, sc.soc_start);
+  auto serial = dp::makeSolver(dp::Backend::kCpuSerial, g, vp_);
+  auto cuda = dp::makeSolver(dp::Backend::kCuda, g, vp_);
+  std::mt19937 rng(20261213);
+  Agreement agree;
+  size_t n_costs = 0;
+  dp::Policy ref, got;
+  for (int i = 0; i < 120; ++i) {
+    const dp::HorizonProblem p = randomProblem(g, terminal, &rng);
+    serial->solveInto(p, &ref);
+    cuda->solveInto(p, &got);
+    agree.add(ref, got);
+    n_costs += ref.cost_to_go.size();
+    EXPECT_EQ(ref.status, got.status) << "problem " << i;
+  }
+  agree.expectAgreement("120 random problems vs cpu-serial", n_costs);
+}
+
+TEST_F(CudaEquivalence, BenchSequenceOnPaperGridMatchesCpuSerial) {
+  const dp::GridSpec g = grid(dp::kPaperSizes);
+  const dp::DpSettings settings;
+  const dp::BenchScenario sc = dp::makeBenchScenario(g, vp_);
+  const dp::RouteValue terminal = dp::loadOrSolveRouteDp(sc.route, g, vp_, settings, sc.soc_start);
+  const auto problems = dp::makeBenchProblems(sc, terminal, g, settings, 50);
+  auto serial = dp::makeSolver(dp::Backend::kCpuSerial, g, vp_);
+  auto cuda = dp::makeSolver(dp::Backend::kCuda, g, vp_);
+  Agreement agree;
+  size_t n_costs = 0;
+  dp::Policy ref, got;
+  for (const auto& p : problems) {
+    serial->solveInto(p, &ref);
+    cuda->solveInto(p, &got);
+    agree.add(ref, got);
+    n_costs += ref.cost_to_go.size();
+    EXPECT_EQ(ref.status, got.status);
+  }
+  agree.expectAgreement("bench sequence (paper grid) vs cpu-serial", n_costs);
+}
+
+TEST_F(CudaEquivalence, BatchEqualsOneByOne) {
+  const dp::GridSpec g = grid(dp::kPaperSizes);
+  const dp::DpSettings settings;
+  const dp::BenchScenario sc = dp::makeBenchScenario(g, vp_);
+  const dp::RouteValue terminal = dp::loadOrSolveRouteDp(sc.route, g, vp_, settings, sc.soc_start);
+  auto problems = dp::makeBenchProblems(sc, terminal, g, settings, 12);
+  // A shorter horizon in the batch (as at a route's end): each problem keeps its own step count.
+  problems.back().n_steps = 7;
+  problems.back().v_max_mps.resize(8);
+  problems.back().v_min_mps.resize(8);
+  problems.back().grade_rad.resize(7);
+  problems.back().end_feature.resize(7);
+  problems.back().green.resize(static_cast<size_t>(7) * g.n_t);
+  auto cuda = dp::makeSolver(dp::Backend::kCuda, g, vp_);
+  std::vector<dp::Policy> batch;
+  cuda->solveBatch(problems, &batch);
+  ASSERT_EQ(batch.size(), problems.size());
+  dp::Policy single;
+  for (size_t i = 0; i < problems.size(); ++i) {
+    cuda->solveInto(problems[i], &single);
+    EXPECT_EQ(single.cost_to_go, batch[i].cost_to_go) << "problem " << i;
+    EXPECT_EQ(single.control, batch[i].control) << "problem " << i;
+    EXPECT_EQ(single.status, batch[i].status) << "problem " << i;
+  }
+}
+
+TEST_F(CudaEquivalence, FullRouteRecedingHorizonMatchesCpu) {
+  const dp::GridSpec g = grid(dp::kPaperSizes);
+  const dp::DpSettings settings;
+  const dp::BenchScenario sc = dp::makeBenchScenario(g, vp_);
+  const dp::RouteValue terminal = dp::loadOrSolveRouteDp(sc.route, g, vp_, settings, sc.soc_start);
+  const mpc::RunResult cpu = mpc::runRecedingHorizon(sc.route, sc.signals, g, vp_, settings, terminal, sc.soc_start,
+                                                     dp::Backend::kCpuParallel);
+  const mpc::RunResult gpu = mpc::runRecedingHorizon(sc.route, sc.signals, g, vp_, settings, terminal, sc.soc_start,
+                                                     dp::Backend::kCuda);
+  std::printf("full route: cpu-parallel fuel %.3f g, %.2f s, solve mean %.2f ms; cuda fuel %.3f g, %.2f s, solve "
+              "mean %.3f ms max %.3f ms\n",
+              cpu.fuel_g, cpu.travel_time_s, cpu.solve_ms_mean, gpu.fuel_g, gpu.travel_time_s, gpu.solve_ms_mean,
+              gpu.solve_ms_max);
+  ASSERT_EQ(cpu.points.size(), gpu.points.size());
+  EXPECT_NEAR(gpu.fuel_g, cpu.fuel_g, 0.001 * cpu.fuel_g);
+  EXPECT_NEAR(gpu.travel_time_s, cpu.travel_time_s, 0.001 * cpu.travel_time_s);
+  int same_speed = 0;
+  for (size_t i = 0; i < cpu.points.size(); ++i) same_speed += cpu.points[i].v_mps == gpu.points[i].v_mps;
+  EXPECT_EQ(same_speed, static_cast<int>(cpu.points.size())) << "stations with identical speed";
+  EXPECT_EQ(gpu.red_violations, 0);
+  EXPECT_EQ(cpu.infeasible_steps, gpu.infeasible_steps);
+}
+
+}  // namespace
+}  // namespace eco

@@ -1,0 +1,88 @@
+// ecodrive bench: times the DP backends on the bench sequence of horizon problems (dp/problem_builder.hpp).
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "dp/bench.hpp"
+#include "dp/problem_builder.hpp"
+#include "dp/route_dp.hpp"
+#include "params/vehicle_config.hpp"
+
+namespace eco::cli {
+
+namespace po = boost::program_options;
+
+int runBench(const Args& args) {
+  std::string grid_text, backends_text, json_path, ini, cache_dir;
+  int n_problems = 50;
+  po::options_description desc("ecodrive bench: DP solve times on a realistic sequence of horizon problems");
+  desc.add_options()("help,h", "this help")(
+      "grid", po::value(&grid_text)->default_value("paper"), "paper | coarse | NV,NSOC,NT,NTE,NTB")(
+      "backend", po::value(&backends_text)->default_value("all"),
+      "comma-separated list of cpu-serial, cpu-parallel, cuda, auto; all = every available backend")(
+      "problems", po::value(&n_problems)->default_value(50), "horizon problems in the sequence (>= 1)")(
+      "json", po::value(&json_path), "write the results as JSON to this file")(
+      "config", po::value(&ini)->default_value(params::defaultVehicleIni()), "vehicle parameter file")(
+      "cache-dir", po::value(&cache_dir), "route-DP cache directory (default $XDG_CACHE_HOME/ecodrive)");
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(desc).run(), vm);
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return 0;
+  }
+  po::notify(vm);
+  if (n_problems < 1) throw std::invalid_argument("--problems " + std::to_string(n_problems) + ": expected >= 1");
+
+  const model::VehicleParams vp = params::loadVehicle(ini);
+  dp::GridOptions opt;
+  opt.sizes = dp::parseGridSizes(grid_text);
+  const dp::GridSpec grid = dp::makeGrid(opt, vp);
+  const dp::DpSettings settings;
+  const std::vector<dp::Backend> backends = dp::parseBackendList(backends_text);
+
+  const dp::BenchScenario sc = dp::makeBenchScenario(grid, vp);
+  const dp::RouteValue rv = dp::loadOrSolveRouteDp(sc.route, grid, vp, settings, sc.soc_start, cache_dir);
+  const std::vector<dp::HorizonProblem> problems = dp::makeBenchProblems(sc, rv, grid, settings, n_problems);
+  const dp::WorkCount w = dp::countWork(problems[problems.size() / 2], vp);
+  const std::string machine = dp::machineDescription();
+  std::printf("grid %s\nmachine %s\n%d problems on route '%s' (%d stations, %zu signals, 1 stop sign)\n",
+              dp::describe(grid).c_str(), machine.c_str(), n_problems, sc.route.name.c_str(), sc.route.stations(),
+              sc.signals.size());
+  std::printf("work of one solve (middle problem): %.3g (v,u) transitions (%.0f%% feasible), %.3g SoC evals (%.0f%% "
+              "feasible), %.3g time-cell updates, %.3g MB J read, %.3g MB J/mu written\n",
+              w.transitions, 100.0 * w.feasible_transitions / w.transitions, w.soc_evals,
+              100.0 * w.feasible_soc / std::max(w.soc_evals, 1.0), w.cell_updates, w.bytes_read / 1e6,
+              w.bytes_written / 1e6);
+  std::printf("%-13s %7s %8s %10s %10s %12s %10s %10s %11s\n", "backend", "solves", "feasible", "mean_ms",
+              "median_ms", "var_ms2", "max_ms", "min_ms", "ns/eval");
+  std::vector<dp::BenchStats> all;
+  for (dp::Backend b : backends) {
+    auto solver = dp::makeSolver(b, grid, vp);
+    const dp::BenchStats st = dp::benchSolver(*solver, problems);
+    all.push_back(st);
+    std::printf("%-13s %7d %8d %10.2f %10.2f %12.3f %10.2f %10.2f %11.4f\n", dp::toString(b), st.solves, st.feasible,
+                st.mean_ms, st.median_ms, st.var_ms2, st.max_ms, st.min_ms, st.ns_per_eval);
+    std::fflush(stdout);
+  }
+  if (!json_path.empty()) {
+    std::ofstream js(json_path);
+    if (!js) throw std::runtime_error("--json " + json_path + ": cannot open for writing");
+    js << "{\n  \"backends\": {";
+    for (size_t i = 0; i < all.size(); ++i) {
+      const dp::BenchStats& st = all[i];
+      js << (i ? ",\n" : "\n") << "    \"" << dp::toString(st.backend) << "\": {\"solves\": " << st.solves
+         << ", \"feasible\": " << st.feasible << ", \"mean_ms\": " << st.mean_ms << ", \"median_ms\": " << st.median_ms
+         << ", \"var_ms2\": " << st.var_ms2 << ", \"max_ms\": " << st.max_ms << ", \"min_ms\": " << st.min_ms
+         << ", \"ns_per_eval\": " << st.ns_per_eval << ", \"evals_per_solve\": " << st.evals_per_solve << "}";
+    }
+    js << "\n  },\n  \"grid\": \"" << dp::describe(grid) << "\",\n  \"problems\": " << n_problems
+       << ",\n  \"machine\": \"" << machine << "\"\n}\n";
+    std::printf("wrote %s\n", json_path.c_str());
+  }
+  return 0;
+}
+
+}  // namespace eco::cli

@@ -1,0 +1,77 @@
+// `ecodrive compare`: baseline, glosa and dp-mpc on the same corridor, density and seed, one after the
+// other (each its own SUMO run); prints the comparison table and writes it to DIR/compare.txt with --out.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "commands.hpp"
+
+#ifdef ECO_HAS_SUMO
+#include "scenario_cli.hpp"
+#endif
+
+namespace eco::cli {
+
+int runCompare(const Args& args) {
+#ifndef ECO_HAS_SUMO
+  (void)args;
+  throw std::runtime_error("this ecodrive was built without SUMO (cosim/ off): install sumo and rebuild");
+#else
+  namespace po = boost::program_options;
+  cosim::ScenarioConfig cfg;
+  std::string ego_route, controllers_text;
+  po::options_description desc("ecodrive compare options");
+  desc.add_options()("help,h", "this help")("controllers", po::value(&controllers_text)->default_value("baseline,glosa,dp-mpc"),
+                                            "comma-separated controllers to run");
+  addScenarioOptions(desc, cfg, ego_route);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(desc).run(), vm);
+  if (vm.count("help")) {
+    std::cout << "usage: ecodrive compare --corridor NAME|PATH.sumocfg [--density D] [--seed N] [--out DIR]\n" << desc << "\n";
+    return 0;
+  }
+  po::notify(vm);
+  finishScenarioConfig(cfg, ego_route);
+  std::vector<std::string> controllers;
+  std::stringstream ss(controllers_text);
+  for (std::string c; std::getline(ss, c, ',');) {
+    if (c != "baseline" && c != "glosa" && c != "dp-mpc") {
+      throw std::invalid_argument("--controllers: '" + c + "': expected baseline, glosa or dp-mpc");
+    }
+    controllers.push_back(c);
+  }
+  if (controllers.empty()) throw std::invalid_argument("--controllers: none given");
+  std::vector<cosim::RunSummary> runs;
+  bool failed = false;
+  for (const auto& c : controllers) {
+    cosim::ScenarioConfig one = cfg;
+    one.controller = c;
+    if (!cfg.quiet) std::fprintf(stderr, "ecodrive compare: running %s ...\n", c.c_str());
+    try {
+      runs.push_back(cosim::runScenario(one));
+    } catch (const cosim::ScenarioError& e) {
+      std::fprintf(stderr, "ecodrive compare: error: %s\n", e.what());
+      cosim::RunSummary s;
+      s.controller = c;
+      s.error = e.what();
+      runs.push_back(s);
+      failed = true;
+    }
+  }
+  std::ostringstream head;
+  head << "ecodrive compare: " << cfg.corridor << ", density " << cfg.density << ", seed " << cfg.seed
+       << (cfg.strict ? ", strict" : "") << ", backend " << cfg.backend << ", grid " << cfg.grid << "\n";
+  const std::string table = head.str() + comparisonTable(runs);
+  std::printf("%s", table.c_str());
+  if (!cfg.out_dir.empty()) {
+    std::ofstream f(cfg.out_dir + "/compare.txt");
+    f << table;
+    std::printf("wrote %s/compare.txt and %s/{%s}/\n", cfg.out_dir.c_str(), cfg.out_dir.c_str(), controllers_text.c_str());
+  }
+  return failed ? 1 : 0;
+#endif
+}
+
+}  // namespace eco::cli

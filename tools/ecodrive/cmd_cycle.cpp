@@ -1,0 +1,187 @@
+// `ecodrive cycle`: drive the plant over a speed-vs-time cycle with the PI driver and the baseline
+// energy management; print the summary table; with --out, write summary.json, trace.csv, the
+// effective vehicle.ini and cycle.png. Files are written under temporary names and renamed only
+// once all of them are complete, so a failed run never leaves a set of outputs that looks finished.
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "params/vehicle_config.hpp"
+#include "plant/cycle_runner.hpp"
+
+namespace eco::cli {
+namespace {
+
+namespace fs = std::filesystem;
+namespace po = boost::program_options;
+
+constexpr double kMphPerMps = 1.0 / 0.44704;
+constexpr double kRadpsToRpm = 60.0 / (2.0 * 3.14159265358979);
+
+void printTable(const plant::CycleSummary& s, const std::string& cycle, const std::string& ini, double eta) {
+  std::printf("ecodrive cycle: %s   (vehicle %s)\n", cycle.c_str(), ini.c_str());
+  std::printf("  %-34s %12.1f s\n", "duration", s.duration_s);
+  std::printf("  %-34s %12.3f km\n", "distance", s.distance_m / 1000.0);
+  std::printf("  %-34s %12.1f g\n", "fuel", s.fuel_g);
+  std::printf("  %-34s %12.3f L/100 km\n", "fuel consumption", s.fuel_l_per_100km);
+  std::printf("  %-34s %12.2f mpg (US)\n", "fuel economy", s.mpg);
+  std::printf("  %-34s %12.4f\n", "SoC start", s.soc_start);
+  std::printf("  %-34s %12.4f\n", "SoC end", s.soc_end);
+  std::printf("  %-34s %12.1f kJ\n", "battery energy change", s.battery_energy_change_j / 1000.0);
+  char label[64];
+  std::snprintf(label, sizeof label, "SoC-corrected fuel (eta %.2f)", eta);
+  std::printf("  %-34s %12.1f g  (%.3f L/100 km)\n", label, s.fuel_corrected_g, s.fuel_corrected_l_per_100km);
+  std::printf("  %-34s %12.3f MJ\n", "positive wheel work", s.positive_wheel_work_j / 1e6);
+  std::printf("  %-34s %12.3f m/s (%.2f mph)\n", "max |speed error|", s.max_speed_error_mps,
+              s.max_speed_error_mps * kMphPerMps);
+  std::printf("  %-34s %12.3f m/s (%.2f mph)\n", "max |speed error| where deliverable", s.max_speed_error_tracked_mps,
+              s.max_speed_error_tracked_mps * kMphPerMps);
+  std::printf("  %-34s %12.1f s\n", "time demand not met", s.time_demand_not_met_s);
+  std::printf("  %-34s %12d\n", "engine restarts", s.engine_restarts);
+  std::printf("  %-34s %12.1f s\n", "engine off", s.engine_off_time_s);
+  std::printf("  %-34s %12.1f s\n", "fuel cut", s.fuel_cut_time_s);
+  std::printf("  %-34s %12.1f kJ\n", "BSG regenerated (electrical)", s.regen_energy_j / 1000.0);
+}
+
+void writeSummaryJson(const std::string& path, const plant::CycleSummary& s, const std::string& cycle,
+                      const std::string& cycle_path, const std::string& ini, double eta, bool rotating_mass) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot write");
+  f.precision(10);
+  auto str = [](const std::string& v) {
+    std::string out = "\"";
+    for (char c : v) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    return out + "\"";
+  };
+  f << "{\n"
+    << "  \"cycle\": " << str(cycle) << ",\n"
+    << "  \"cycle_file\": " << str(cycle_path) << ",\n"
+    << "  \"vehicle_ini\": " << str(ini) << ",\n"
+    << "  \"rotating_mass\": " << (rotating_mass ? "true" : "false") << ",\n"
+    << "  \"duration_s\": " << s.duration_s << ",\n"
+    << "  \"distance_m\": " << s.distance_m << ",\n"
+    << "  \"fuel_g\": " << s.fuel_g << ",\n"
+    << "  \"fuel_l_per_100km\": " << s.fuel_l_per_100km << ",\n"
+    << "  \"mpg\": " << s.mpg << ",\n"
+    << "  \"soc_start\": " << s.soc_start << ",\n"
+    << "  \"soc_end\": " << s.soc_end << ",\n"
+    << "  \"battery_energy_change_j\": " << s.battery_energy_change_j << ",\n"
+    << "  \"soc_correction_efficiency\": " << eta << ",\n"
+    << "  \"fuel_corrected_g\": " << s.fuel_corrected_g << ",\n"
+    << "  \"fuel_corrected_l_per_100km\": " << s.fuel_corrected_l_per_100km << ",\n"
+    << "  \"positive_wheel_work_mj\": " << s.positive_wheel_work_j / 1e6 << ",\n"
+    << "  \"max_speed_error_mps\": " << s.max_speed_error_mps << ",\n"
+    << "  \"max_speed_error_deliverable_mps\": " << s.max_speed_error_tracked_mps << ",\n"
+    << "  \"time_demand_not_met_s\": " << s.time_demand_not_met_s << ",\n"
+    << "  \"engine_restarts\": " << s.engine_restarts << ",\n"
+    << "  \"engine_off_s\": " << s.engine_off_time_s << ",\n"
+    << "  \"fuel_cut_s\": " << s.fuel_cut_time_s << ",\n"
+    << "  \"bsg_regenerated_j\": " << s.regen_energy_j << "\n"
+    << "}\n";
+  if (!f) throw std::runtime_error(path + ": write failed");
+}
+
+void writeTraceCsv(const std::string& path, const std::vector<plant::TraceRow>& trace) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot write");
+  f << "time_s,target_mps,speed_mps,accel_mps2,distance_m,gear,tc_locked,engine_on,engine_speed_rpm,"
+       "engine_torque_nm,bsg_torque_nm,fuel_rate_gps,fuel_cum_g,battery_current_a,soc,wheel_force_n,brake_force_n\n";
+  char line[512];
+  for (const auto& r : trace) {
+    const auto& o = r.step;
+    std::snprintf(line, sizeof line, "%.2f,%.4f,%.4f,%.4f,%.2f,%d,%d,%d,%.1f,%.3f,%.3f,%.5f,%.4f,%.3f,%.6f,%.2f,%.2f\n",
+                  r.time_s, r.target_mps, r.speed_mps, o.accel_mps2, r.distance_m, o.gear + 1, o.tc_locked ? 1 : 0,
+                  o.engine_on ? 1 : 0, o.engine_speed_radps * kRadpsToRpm, o.engine_torque_nm, o.bsg_torque_nm,
+                  o.fuel_rate_gps, r.fuel_cum_g, o.battery_current_a, o.soc, o.wheel_force_n, o.brake_force_n);
+    f << line;
+  }
+  if (!f) throw std::runtime_error(path + ": write failed");
+}
+
+const std::vector<std::string>& outputNames() {
+  static const std::vector<std::string> names = {"trace.csv", "summary.json", "vehicle.ini", "cycle.png"};
+  return names;
+}
+
+void clearOutputs(const fs::path& dir) {
+  for (const auto& n : outputNames()) fs::remove(dir / n);
+}
+
+// Writes the outputs under temporary names in dir, then renames them; on failure removes them.
+void writeOutputs(const fs::path& dir, const plant::CycleResult& res, const std::string& cycle,
+                  const std::string& cycle_path, const std::string& ini, double eta, bool rotating_mass, bool plot) {
+  fs::create_directories(dir);
+  const std::vector<std::string>& names = outputNames();
+  auto tmp = [&](const std::string& n) { return (dir / ("." + n + ".partial")).string(); };
+  try {
+    writeTraceCsv(tmp("trace.csv"), res.trace);
+    writeSummaryJson(tmp("summary.json"), res.summary, cycle, cycle_path, ini, eta, rotating_mass);
+    fs::copy_file(ini, tmp("vehicle.ini"), fs::copy_options::overwrite_existing);
+    if (plot) {
+      const char* py = std::getenv("ECO_PYTHON");
+      const std::string cmd = std::string(py ? py : "/usr/bin/python3") + " '" + ECO_TOOLS_DIR + "/plot_cycle.py' '" +
+                              tmp("trace.csv") + "' '" + tmp("cycle.png") + "' --title '" + cycle + "'";
+      if (std::system(cmd.c_str()) != 0) throw std::runtime_error("plot failed: " + cmd);
+    }
+    for (const auto& n : names) {
+      if (n == "cycle.png" && !plot) continue;
+      fs::rename(tmp(n), dir / n);
+    }
+  } catch (...) {
+    for (const auto& n : names) fs::remove(tmp(n));
+    throw;
+  }
+}
+
+}  // namespace
+
+int runCycle(const Args& args) {
+  std::string cycle_name, out_dir, ini = params::defaultVehicleIni();
+  double soc_start = -1.0;
+  po::options_description desc("ecodrive cycle options");
+  desc.add_options()("help,h", "this help")(
+      "cycle", po::value(&cycle_name)->required(),
+      "ftp75 | hwfet | us06 | udds | wltc (class 3b) | FILE (CSV with header time_s,speed_mps)")(
+      "out", po::value(&out_dir), "write summary.json, trace.csv, vehicle.ini and cycle.png into this folder")(
+      "config", po::value(&ini), "vehicle parameter file (default config/vehicle.ini)")(
+      "no-rotating-mass", "rotating_mass_factor = 1 (for the wheel-work check against the EPA road load)")(
+      "soc-start", po::value(&soc_start), "initial SoC (default: the EMS target, ems.soc_target)")(
+      "no-plot", "with --out: skip cycle.png (no matplotlib needed)");
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(desc).run(), vm);
+  if (vm.count("help")) {
+    std::cout << "usage: ecodrive cycle --cycle NAME|FILE [--out DIR] [--config INI] [--no-rotating-mass]\n"
+              << desc << "\n";
+    return 0;
+  }
+  po::notify(vm);
+  if (!out_dir.empty()) clearOutputs(out_dir);  // a failed run must not leave an earlier run's set behind
+
+  params::VehicleConfig cfg = params::loadConfig(ini);
+  const bool rotating_mass = !vm.count("no-rotating-mass");
+  if (!rotating_mass) cfg.vehicle.rotating_mass_factor = 1.0f;
+  if (soc_start < 0.0) soc_start = cfg.ems.soc_target;
+  if (soc_start < cfg.vehicle.soc_min || soc_start > cfg.vehicle.soc_max) {
+    throw std::runtime_error("--soc-start " + std::to_string(soc_start) + ": expected a value in the SoC window [" +
+                             std::to_string(cfg.vehicle.soc_min) + ", " + std::to_string(cfg.vehicle.soc_max) + "]");
+  }
+  const plant::DriveCycle cycle = plant::loadDriveCycle(cycle_name, params::defaultDataDir());
+  const plant::CycleResult res = plant::runDriveCycle(cfg, cycle, static_cast<float>(soc_start));
+  const double eta = cfg.plant.soc_correction_efficiency;
+  printTable(res.summary, cycle_name, ini, eta);
+  if (!out_dir.empty()) {
+    writeOutputs(out_dir, res, cycle_name, cycle.path, ini, eta, rotating_mass, !vm.count("no-plot"));
+    std::printf("wrote %s/{summary.json,trace.csv,vehicle.ini%s}\n", out_dir.c_str(),
+                vm.count("no-plot") ? "" : ",cycle.png");
+  }
+  return 0;
+}
+
+}  // namespace eco::cli

@@ -1,0 +1,56 @@
+// `ecodrive run`: one co-simulation of one controller (baseline | glosa | dp-mpc) on a corridor, density
+// and seed; prints the summary and writes DIR/CONTROLLER/{summary.json,trace.csv} with --out.
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+
+#include "commands.hpp"
+
+#ifdef ECO_HAS_SUMO
+#include "scenario_cli.hpp"
+#endif
+
+namespace eco::cli {
+
+int runRun(const Args& args) {
+#ifndef ECO_HAS_SUMO
+  (void)args;
+  throw std::runtime_error("this ecodrive was built without SUMO (cosim/ off): install sumo and rebuild");
+#else
+  namespace po = boost::program_options;
+  cosim::ScenarioConfig cfg;
+  std::string ego_route;
+  po::options_description desc("ecodrive run options");
+  desc.add_options()("help,h", "this help")("controller", po::value(&cfg.controller)->default_value("baseline"),
+                                            "baseline | glosa | dp-mpc");
+  addScenarioOptions(desc, cfg, ego_route);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(desc).run(), vm);
+  if (vm.count("help")) {
+    std::cout << "usage: ecodrive run --corridor NAME|PATH.sumocfg --controller baseline|glosa|dp-mpc "
+                 "[--density D] [--seed N] [--out DIR]\n"
+              << desc << "\n";
+    return 0;
+  }
+  po::notify(vm);
+  finishScenarioConfig(cfg, ego_route);
+  cosim::RunSummary s;
+  try {
+    s = cosim::runScenario(cfg);
+  } catch (const cosim::ScenarioError& e) {
+    std::fprintf(stderr, "ecodrive run: error: %s\n", e.what());
+    if (!cfg.out_dir.empty()) {
+      std::fprintf(stderr, "ecodrive run: kept %s/%s/ (summary.json says complete: false)\n", cfg.out_dir.c_str(),
+                   cfg.controller.c_str());
+    }
+    return 1;
+  }
+  std::printf("ecodrive run: %s on %s, density %s, seed %d%s\n", cfg.controller.c_str(), cfg.corridor.c_str(),
+              cfg.density.c_str(), cfg.seed, cfg.strict ? ", strict" : "");
+  std::printf("%s", comparisonTable({s}).c_str());
+  if (!cfg.out_dir.empty()) std::printf("wrote %s/%s/{summary.json,trace.csv}\n", cfg.out_dir.c_str(), cfg.controller.c_str());
+  return 0;
+#endif
+}
+
+}  // namespace eco::cli

@@ -1,0 +1,122 @@
+#ifdef ECO_HAS_SUMO
+#include "scenario_cli.hpp"
+
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "dp/dp_solver.hpp"
+#include "dp/grid.hpp"
+
+namespace eco::cli {
+
+namespace po = boost::program_options;
+
+void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c, std::string& ego_route_text) {
+  desc.add_options()("corridor", po::value(&c.corridor)->default_value("urban"),
+                     "urban | mixed | smoke (built corridors) or PATH.sumocfg (any SUMO network)")(
+      "density", po::value(&c.density)->default_value("none"),
+      "background traffic: none | light | medium | heavy (the corridor's <name>.<density>.rou.xml)")(
+      "seed", po::value(&c.seed)->default_value(42), "SUMO's random seed (demand and drivers)")(
+      "out", po::value(&c.out_dir), "write DIR/CONTROLLER/{summary.json,trace.csv} (and SUMO's outputs)")(
+      "warmup-s", po::value(&c.warmup_s)->default_value(120.0), "background traffic simulated before the ego enters [s]")(
+      "ego-route", po::value(&ego_route_text), "the ego's edges, \"EDGE EDGE ...\" (default: the route 'ego_route')")(
+      "ego-from", po::value(&c.ego_from), "with --ego-to: the ego's route as SUMO's router finds it")(
+      "ego-to", po::value(&c.ego_to), "see --ego-from")(
+      "ego-type", po::value(&c.ego_type)->default_value("ego"), "vType of the ego (a user network: DEFAULT_VEHTYPE)")(
+      "sumo-port", po::value(&c.sumo_port)->default_value(0),
+      "connect through libtraci to a running `sumo -c X.sumocfg --remote-port P` instead of embedding libsumo")(
+      "sumo-host", po::value(&c.sumo_host)->default_value("localhost"), "host of --sumo-port")(
+      "sumo-arg", po::value(&c.sumo_args)->composing(),
+      "pass this argument to SUMO as it is (repeatable: --sumo-arg=--additional-files --sumo-arg=extra.add.xml)")(
+      "sumo-output", po::bool_switch(&c.sumo_output), "also write SUMO's fcd.xml and tripinfo.xml (needs --out)")(
+      "strict", po::bool_switch(&c.strict),
+      "switch SUMO's safe-speed and red-light checks off for the commanded ego: the controller alone keeps it safe")(
+      "backend", po::value(&c.backend)->default_value("auto"), "DP backend: auto | cuda | cpu-parallel | cpu-serial")(
+      "grid", po::value(&c.grid)->default_value("paper"), "DP grid: paper | coarse | NV,NSOC,NT,NTE,NTB")(
+      "horizon-steps", po::value(&c.horizon_steps)->default_value(20), "N_H: spatial steps per horizon")(
+      "dd", po::value(&c.dd_m)->default_value(10.0), "spatial step [m]")(
+      "tf", po::value(&c.tf_s)->default_value(80.0), "t_f: the time the horizon may take, and the SPaT window [s]")(
+      "config", po::value(&c.vehicle_ini), "vehicle parameter file (default config/vehicle.ini)")(
+      "cache-dir", po::value(&c.cache_dir), "route-DP cache directory (default $XDG_CACHE_HOME/ecodrive)")(
+      "max-drive-s", po::value(&c.max_drive_s)->default_value(3600.0), "fail when the ego has not arrived after this [s]")(
+      "quiet", po::bool_switch(&c.quiet), "no progress lines");
+}
+
+void finishScenarioConfig(cosim::ScenarioConfig& c, const std::string& ego_route_text) {
+  std::istringstream is(ego_route_text);
+  for (std::string e; is >> e;) c.ego_route.push_back(e);
+  if (!ego_route_text.empty() && c.ego_route.empty()) throw std::invalid_argument("--ego-route: no edges given");
+  if (!c.ego_route.empty() && (!c.ego_from.empty() || !c.ego_to.empty())) {
+    throw std::invalid_argument("--ego-route and --ego-from/--ego-to: give one or the other");
+  }
+  if (c.density != "none" && c.density != "light" && c.density != "medium" && c.density != "heavy") {
+    throw std::invalid_argument("--density " + c.density + ": expected none, light, medium or heavy");
+  }
+  if (!(c.warmup_s >= 0.0)) throw std::invalid_argument("--warmup-s: expected >= 0");
+  if (c.sumo_port < 0 || c.sumo_port > 65535) throw std::invalid_argument("--sumo-port: expected 1..65535");
+  if (c.sumo_output && c.out_dir.empty()) throw std::invalid_argument("--sumo-output needs --out DIR");
+  if (c.horizon_steps < 1) throw std::invalid_argument("--horizon-steps: expected >= 1");
+  if (!(c.dd_m > 0.0)) throw std::invalid_argument("--dd: expected > 0 m");
+  if (!(c.tf_s > 0.0)) throw std::invalid_argument("--tf: expected > 0 s");
+  if (c.backend != "auto") dp::parseBackend(c.backend);  // throws with the name
+  dp::parseGridSizes(c.grid);
+  c.glosa_range_m = c.horizon_steps * c.dd_m;
+}
+
+std::string comparisonTable(const std::vector<cosim::RunSummary>& runs) {
+  const cosim::RunSummary* base = nullptr;
+  for (const auto& r : runs) {
+    if (r.controller == "baseline" && r.complete) base = &r;
+  }
+  std::ostringstream o;
+  char b[256];
+  auto row = [&](const char* label, auto cell) {
+    std::snprintf(b, sizeof b, "  %-28s", label);
+    o << b;
+    for (const auto& r : runs) {
+      o << (r.complete ? cell(r) : std::string("            -"));
+    }
+    o << "\n";
+  };
+  auto f = [&](const char* fmt, double v) {
+    std::snprintf(b, sizeof b, fmt, v);
+    return std::string(b);
+  };
+  std::snprintf(b, sizeof b, "  %-28s", "");
+  o << b;
+  for (const auto& r : runs) {
+    std::snprintf(b, sizeof b, "%13s", r.controller.c_str());
+    o << b;
+  }
+  o << "\n";
+  row("fuel [g]", [&](const auto& r) { return f("%13.1f", r.fuel_g); });
+  row("fuel [L/100 km]", [&](const auto& r) { return f("%13.3f", r.fuel_l_per_100km); });
+  row("SoC-corrected fuel [g]", [&](const auto& r) { return f("%13.1f", r.fuel_corrected_g); });
+  row("saving vs baseline [%]", [&](const auto& r) {
+    return base ? f("%13.1f", 100.0 * (1.0 - r.fuel_corrected_g / base->fuel_corrected_g)) : std::string("            -");
+  });
+  row("travel time [s]", [&](const auto& r) { return f("%13.1f", r.travel_time_s); });
+  row("travel time vs baseline [%]", [&](const auto& r) {
+    return base ? f("%+13.1f", 100.0 * (r.travel_time_s / base->travel_time_s - 1.0)) : std::string("            -");
+  });
+  row("stops", [&](const auto& r) { return f("%13.0f", r.stops); });
+  row("SoC start", [&](const auto& r) { return f("%13.4f", r.soc_start); });
+  row("SoC end", [&](const auto& r) { return f("%13.4f", r.soc_end); });
+  row("red-light violations", [&](const auto& r) { return f("%13.0f", r.red_light_violations); });
+  row("collisions", [&](const auto& r) { return f("%13.0f", r.collisions); });
+  row("teleports", [&](const auto& r) { return f("%13.0f", r.teleports); });
+  row("overrides (SUMO won)", [&](const auto& r) { return f("%13.0f", r.overrides); });
+  row("infeasible horizons", [&](const auto& r) { return f("%13.0f", r.infeasible_horizons); });
+  row("solver ms mean", [&](const auto& r) { return f("%13.2f", r.solver_ms_mean); });
+  row("solver ms variance", [&](const auto& r) { return f("%13.2f", r.solver_ms_var); });
+  row("solver ms max", [&](const auto& r) { return f("%13.2f", r.solver_ms_max); });
+  row("wall time [s]", [&](const auto& r) { return f("%13.1f", r.wall_s); });
+  for (const auto& r : runs) {
+    if (!r.complete) o << "  " << r.controller << " FAILED: " << r.error << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace eco::cli
+#endif  // ECO_HAS_SUMO
