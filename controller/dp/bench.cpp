@@ -85,4 +85,11 @@ std::string machineDescription() {
   return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores, host " + host;
 }
 
+double loadAverage1() {
+  std::ifstream in("/proc/loadavg");
+  double l = -1.0;
+  in >> l;
+  return in ? l : -1.0;
+}
+
 }  // namespace eco::dp

@@ -15,7 +15,7 @@ namespace eco::dp {
 struct BenchStats {
   Backend backend = Backend::kCpuSerial;
   int solves = 0;
-  int feasible = 0;          // problems whose initial state was feasible
+  int feasible = 0;  // problems whose initial state was feasible
   double mean_ms = 0.0, median_ms = 0.0, var_ms2 = 0.0, max_ms = 0.0, min_ms = 0.0;
   double evals_per_solve = 0.0;  // mean over the problems
   double ns_per_eval = 0.0;      // mean_ms / evals_per_solve
@@ -35,5 +35,8 @@ WorkCount countWork(const HorizonProblem& p, const model::VehicleParams& vp);
 
 // "cpu model, N cores, host" from /proc/cpuinfo and the host name.
 std::string machineDescription();
+
+// The 1-minute load average (/proc/loadavg), -1 when unknown: the machine is shared, so say how busy it was.
+double loadAverage1();
 
 }  // namespace eco::dp

@@ -1,9 +1,10 @@
 // cpu-parallel: OpenMP over all cores, the time axis vectorized.
 // Per step k:
-//  1. transition table over (v, T_eng, T_bsg) (the paper's kernel 1), OpenMP over v, with the list of the
-//     feasible controls of each v (typically 15 % of them: the rest is pruned before any SoC work);
-//  2. OpenMP over the (v, xi) pairs; each pair tries the controls in ascending index order and, per
-//     control, computes the SoC transition once, then the whole time axis as a shifted stencil:
+//  1. transition table over (v, T_eng, T_bsg) (the paper's kernel 1), one work item per v, with the list of
+//     the feasible controls of each v (typically 15 % of them: the rest is pruned before any SoC work);
+//  2. one work item per (v, xi) pair; each pair computes the battery current once per distinct battery
+//     power, tries the feasible controls in ascending index order and, per control, computes the SoC
+//     transition once, then the whole time axis as a shifted stencil:
 //     B[l'] = bilerp(J_{k+1}, rows, l') for the nodes the axis reaches, then
 //     F[l] = stage + tlerp(B[l + shift], B[l + shift + 1], ft) and a branch-free argmin update.
 // The values are bit-for-bit those of cpu-serial (same ECO_HD functions, same order, no contraction):
@@ -21,9 +22,10 @@ namespace {
 
 // Time-axis stencil of one (v, xi, control): the inner loop that vectorizes. best/best_c hold the running
 // minimum per time node.
-// Compiled for AVX2 and for the baseline; the loader picks one at run time (same IEEE results: no FMA).
-__attribute__((target_clones("avx2", "default"))) void relaxTimeAxis(const float* __restrict j_next, const CellRows& rows, float stage, int shift, int d1, float ft,
-                   int n_out, int control, float* __restrict b, float* __restrict best, int* __restrict best_c) {
+// Compiled for AVX-512, AVX2 and the baseline; the loader picks one at run time (same IEEE results: no FMA).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void relaxTimeAxis(
+    const float* __restrict j_next, const CellRows& rows, float stage, int shift, int d1, float ft, int n_out,
+    int control, float* __restrict b, float* __restrict best, int* __restrict best_c) {
   const int n_b = n_out + d1;
   const float* a0 = j_next + rows.r00 + shift;
   const float* a1 = j_next + rows.r01 + shift;
@@ -46,92 +48,58 @@ __attribute__((target_clones("avx2", "default"))) void relaxTimeAxis(const float
   }
 }
 
+// State-control evaluations per step below which threads cost more than they save (the coarse test grid
+// has ~1e5; the paper grid 2.5e7).
+constexpr double kMinParallelWork = 2.0e6;
+
 class CpuParallelSolver final : public DpSolver {
  public:
   CpuParallelSolver(const GridSpec& grid, const model::VehicleParams& vp)
       : grid_(grid),
         vp_(vp),
-        table_(static_cast<size_t>(grid.n_v) * grid.nControls()),
-        feasible_(static_cast<size_t>(grid.n_v) * grid.nControls()),
-        n_feasible_(grid.n_v),
-        phi_(grid.n_t),
-        next_green_(grid.n_t + 1),
+        lims_(grid.n_steps),
+        phi_(static_cast<size_t>(grid.n_steps) * grid.n_t),
+        next_green_(static_cast<size_t>(grid.n_steps) * (grid.n_t + 1)),
         n_threads_(omp_get_max_threads()),
+        parallel_(static_cast<double>(grid.nVSoc()) * grid.nControls() * grid.n_t >= kMinParallelWork),
         scratch_(static_cast<size_t>(n_threads_) * 2 * (grid.n_t + 1)),
-        scratch_c_(static_cast<size_t>(n_threads_) * (grid.n_t + 1)) {}
+        scratch_c_(static_cast<size_t>(n_threads_) * (grid.n_t + 1)),
+        current_(static_cast<size_t>(n_threads_) * grid.nControls()),
+        current_ok_(static_cast<size_t>(n_threads_) * grid.nControls()) {
+    for (StepTable& t : tables_) t.resize(grid);
+  }
 
   Backend backend() const override { return Backend::kCpuParallel; }
 
+  // One parallel region per solve and one barrier per step: the work items of step k are the transition
+  // rows of step k-1 (first, so they are handed out first) and the (v, xi) pairs of step k, which read the
+  // rows of step k built during step k+1 (double-buffered tables).
   void solveInto(const HorizonProblem& p, Policy* out) override {
     checkProblem(grid_, p);
     out->resize(p.grid, p.n_steps);
     initTerminal(p, out);
-    const GridSpec g = grid_;
-    const int ns = g.nStates();
-    const int nc = g.nControls();
-    for (int k = p.n_steps - 1; k >= 0; --k) {
-      const float* j_next = out->cost_to_go.data() + static_cast<size_t>(k + 1) * ns;
-      float* j = out->cost_to_go.data() + static_cast<size_t>(k) * ns;
-      std::int16_t* mu = out->control.data() + static_cast<size_t>(k) * ns;
-      const StepLimits lim = stepLimits(p, k);
-      const bool signal = lim.end_feature == kEndSignal;
-      if (signal) nextGreenNodes(p.green.data() + static_cast<size_t>(k) * g.n_t, g.n_t, next_green_.data());
-      penaltyRow(p, k, phi_.data());
-      Transition* table = table_.data();
-#pragma omp parallel num_threads(n_threads_)
-      {
+    const GridSpec& g = grid_;
+    for (int k = 0; k < p.n_steps; ++k) {
+      lims_[k] = stepLimits(p, k);
+      if (lims_[k].end_feature == kEndSignal) {
+        nextGreenNodes(p.green.data() + static_cast<size_t>(k) * g.n_t, g.n_t, nextGreen(k));
+      }
+      penaltyRow(p, k, phi_.data() + static_cast<size_t>(k) * g.n_t);
+    }
+    const int n_last = p.n_steps - 1;
+#pragma omp parallel num_threads(n_threads_) if (parallel_)
+    {
 #pragma omp for schedule(dynamic, 1)
-        for (int iv = 0; iv < g.n_v; ++iv) {
-          // The row of speed iv, and the ascending list of its feasible controls (the pruning).
-          Transition* row = table + static_cast<size_t>(iv) * nc;
-          std::int16_t* list = feasible_.data() + static_cast<size_t>(iv) * nc;
-          int n = 0;
-          for (int c = 0; c < nc; ++c) {
-            row[c] = evalTransition(vp_, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
-            if (row[c].feasible) list[n++] = static_cast<std::int16_t>(c);
-          }
-          n_feasible_[iv] = n;
-        }
-        const int tid = omp_get_thread_num();
-        float* b = scratch_.data() + static_cast<size_t>(tid) * 2 * (g.n_t + 1);
-        float* best = b + (g.n_t + 1);
-        int* best_c = scratch_c_.data() + static_cast<size_t>(tid) * (g.n_t + 1);
-#pragma omp for schedule(dynamic, 4)
-        for (int pair = 0; pair < g.nVSoc(); ++pair) {
-          const int iv = pair / g.n_soc, isoc = pair % g.n_soc;
-          const float soc = g.soc(isoc);
-          for (int it = 0; it < g.n_t; ++it) {
-            best[it] = kInfeasibleCost;
-            best_c[it] = kNoControl;
-          }
-          const Transition* row = table + static_cast<size_t>(iv) * nc;
-          const std::int16_t* list = feasible_.data() + static_cast<size_t>(iv) * nc;
-          for (int i = 0; i < n_feasible_[iv]; ++i) {
-            const int c = list[i];
-            const Transition& tr = row[c];
-            float soc_next = 0.0f;
-            AxisPos ps;
-            if (!socTransition(vp_, g, soc, tr.bat_power_w, tr.dt_s, lim.snap, &soc_next, &ps)) continue;
-            if (signal && tr.stops) {
-              for (int it = 0; it < g.n_t; ++it) {
-                const float f = signalStopCandidate(j_next, vp_, g, lim, next_green_.data(), tr, soc_next, it);
-                if (f < best[it]) {
-                  best[it] = f;
-                  best_c[it] = c;
-                }
-              }
-              continue;
-            }
-            const int d1 = tr.ft_shift > 0.0f ? 1 : 0;
-            const int n_out = g.n_t - tr.it_shift - d1;
-            if (n_out <= 0) continue;
-            const CellRows rows = cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
-            relaxTimeAxis(j_next, rows, tr.stage_cost, tr.it_shift, d1, tr.ft_shift, n_out, c, b, best, best_c);
-          }
-          const int base = g.stateIndex(iv, isoc, 0);
-          for (int it = 0; it < g.n_t; ++it) {
-            j[base + it] = best[it] + phi_[it];
-            mu[base + it] = static_cast<std::int16_t>(best_c[it]);
+      for (int iv = 0; iv < g.n_v; ++iv) buildRow(n_last, iv, &tables_[n_last % 2]);
+      for (int k = n_last; k >= 0; --k) {
+        const int n_rows = k > 0 ? g.n_v : 0;
+        const int n_items = n_rows + g.nVSoc();
+#pragma omp for schedule(dynamic, 1)
+        for (int w = 0; w < n_items; ++w) {
+          if (w < n_rows) {
+            buildRow(k - 1, w, &tables_[(k - 1) % 2]);
+          } else {
+            relaxPair(k, w - n_rows, tables_[k % 2], out);
           }
         }
       }
@@ -140,16 +108,123 @@ class CpuParallelSolver final : public DpSolver {
   }
 
  private:
+  // Kernel 1 of one step: the transition table, and per v the ascending list of its feasible controls (the
+  // pruning, typically 15 % of them) with the slot of each one's battery power (controls that draw the
+  // same power, i.e. the same T_bsg and gear, share one battery-current evaluation per SoC node).
+  struct StepTable {
+    std::vector<Transition> table;   // (v, control)
+    std::vector<std::int16_t> list;  // per v: feasible controls, ascending
+    std::vector<std::int16_t> slot;  // per v and listed control: its power slot
+    std::vector<float> power;        // per v: distinct battery powers
+    std::vector<int> n_listed, n_slots;
+    void resize(const GridSpec& g) {
+      const size_t n = static_cast<size_t>(g.n_v) * g.nControls();
+      table.resize(n);
+      list.resize(n);
+      slot.resize(n);
+      power.resize(n);
+      n_listed.resize(g.n_v);
+      n_slots.resize(g.n_v);
+    }
+  };
+
+  std::int16_t* nextGreen(int k) { return next_green_.data() + static_cast<size_t>(k) * (grid_.n_t + 1); }
+
+  void buildRow(int k, int iv, StepTable* t) {
+    const GridSpec& g = grid_;
+    const int nc = g.nControls();
+    const size_t base = static_cast<size_t>(iv) * nc;
+    Transition* row = t->table.data() + base;
+    std::int16_t* list = t->list.data() + base;
+    std::int16_t* slot = t->slot.data() + base;
+    float* power = t->power.data() + base;
+    int n = 0, n_slots = 0;
+    for (int c = 0; c < nc; ++c) {
+      row[c] = evalTransition(vp_, g, lims_[k], g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
+      if (!row[c].feasible) continue;
+      int sl = 0;
+      while (sl < n_slots && power[sl] != row[c].bat_power_w) ++sl;
+      if (sl == n_slots) power[n_slots++] = row[c].bat_power_w;
+      slot[n] = static_cast<std::int16_t>(sl);
+      list[n++] = static_cast<std::int16_t>(c);
+    }
+    t->n_listed[iv] = n;
+    t->n_slots[iv] = n_slots;
+  }
+
+  // J_k and mu_k of one (v, xi) pair over the whole time axis.
+  void relaxPair(int k, int pair, const StepTable& t, Policy* out) {
+    const GridSpec& g = grid_;
+    const int ns = g.nStates();
+    const int nc = g.nControls();
+    const float* j_next = out->cost_to_go.data() + static_cast<size_t>(k + 1) * ns;
+    const StepLimits& lim = lims_[k];
+    const bool signal = lim.end_feature == kEndSignal;
+    const int tid = omp_get_thread_num();
+    float* b = scratch_.data() + static_cast<size_t>(tid) * 2 * (g.n_t + 1);
+    float* best = b + (g.n_t + 1);
+    int* best_c = scratch_c_.data() + static_cast<size_t>(tid) * (g.n_t + 1);
+    float* cur = current_.data() + static_cast<size_t>(tid) * nc;
+    std::uint8_t* cur_ok = current_ok_.data() + static_cast<size_t>(tid) * nc;
+
+    const int iv = pair / g.n_soc, isoc = pair % g.n_soc;
+    const float soc = g.soc(isoc);
+    for (int it = 0; it < g.n_t; ++it) {
+      best[it] = kInfeasibleCost;
+      best_c[it] = kNoControl;
+    }
+    const size_t base = static_cast<size_t>(iv) * nc;
+    const Transition* row = t.table.data() + base;
+    const std::int16_t* list = t.list.data() + base;
+    const std::int16_t* slot = t.slot.data() + base;
+    const float* power = t.power.data() + base;
+    for (int sl = 0; sl < t.n_slots[iv]; ++sl) cur_ok[sl] = socCurrent(vp_, soc, power[sl], &cur[sl]) ? 1 : 0;
+    for (int i = 0; i < t.n_listed[iv]; ++i) {
+      const int c = list[i];
+      const Transition& tr = row[c];
+      if (!cur_ok[slot[i]]) continue;
+      float soc_next = 0.0f;
+      AxisPos ps;
+      if (!socFromCurrent(vp_, g, soc, cur[slot[i]], tr.dt_s, lim.snap, &soc_next, &ps)) continue;
+      if (signal && tr.stops) {
+        float i_aux = 0.0f;
+        if (!auxCurrent(vp_, soc_next, &i_aux)) continue;
+        for (int it = 0; it < g.n_t; ++it) {
+          const float f = signalStopCandidate(j_next, vp_, g, lim, nextGreen(k), tr, soc_next, i_aux, it);
+          if (f < best[it]) {
+            best[it] = f;
+            best_c[it] = c;
+          }
+        }
+        continue;
+      }
+      const int d1 = tr.ft_shift > 0.0f ? 1 : 0;
+      const int n_out = g.n_t - tr.it_shift - d1;
+      if (n_out <= 0) continue;
+      const CellRows rows = cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
+      relaxTimeAxis(j_next, rows, tr.stage_cost, tr.it_shift, d1, tr.ft_shift, n_out, c, b, best, best_c);
+    }
+    float* j = out->cost_to_go.data() + static_cast<size_t>(k) * ns + g.stateIndex(iv, isoc, 0);
+    std::int16_t* mu = out->control.data() + static_cast<size_t>(k) * ns + g.stateIndex(iv, isoc, 0);
+    const float* phi = phi_.data() + static_cast<size_t>(k) * g.n_t;
+    for (int it = 0; it < g.n_t; ++it) {
+      j[it] = best[it] + phi[it];
+      mu[it] = static_cast<std::int16_t>(best_c[it]);
+    }
+  }
+
   GridSpec grid_;
   model::VehicleParams vp_;
-  std::vector<Transition> table_;        // kernel 1: (v, control)
-  std::vector<std::int16_t> feasible_;   // per v: feasible control indices, ascending
-  std::vector<int> n_feasible_;
-  std::vector<float> phi_;
-  std::vector<std::int16_t> next_green_;
+  StepTable tables_[2];                   // steps of even / odd index
+  std::vector<StepLimits> lims_;          // per step
+  std::vector<float> phi_;                // per step: red-node penalty of its end position
+  std::vector<std::int16_t> next_green_;  // per step: nextGreenNodes of its end position
   int n_threads_;
+  bool parallel_;               // grids too small to pay for a barrier per step run on one thread
   std::vector<float> scratch_;  // per thread: bilinear row B and running minimum
   std::vector<int> scratch_c_;  // per thread: running argmin
+  std::vector<float> current_;  // per thread: battery current of each power slot at this SoC node
+  std::vector<std::uint8_t> current_ok_;
 };
 
 }  // namespace

@@ -51,12 +51,14 @@ class CpuSerialSolver final : public DpSolver {
               if (!socTransition(vp_, g, g.soc(isoc), tr.bat_power_w, tr.dt_s, lim.snap, &soc_next, &ps)) continue;
               const CellRows rows = cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
               const bool stop_at_signal = signal && tr.stops;
+              float i_aux = 0.0f;
+              if (stop_at_signal && !auxCurrent(vp_, soc_next, &i_aux)) continue;
               // Moving on: the last node whose arrival stays within t_f (break condition on t).
               const int it_end = stop_at_signal ? g.n_t : g.n_t - tr.it_shift - (tr.ft_shift > 0.0f ? 1 : 0);
               for (int it = 0; it < it_end; ++it) {
-                const float f = stop_at_signal
-                                    ? signalStopCandidate(j_next, vp_, g, lim, next_green_.data(), tr, soc_next, it)
-                                    : moveCandidate(j_next, g, tr, rows, it);
+                const float f = stop_at_signal ? signalStopCandidate(j_next, vp_, g, lim, next_green_.data(), tr,
+                                                                     soc_next, i_aux, it)
+                                               : moveCandidate(j_next, g, tr, rows, it);
                 const int s = g.stateIndex(iv, isoc, it);
                 if (f < j[s]) {
                   j[s] = f;

@@ -26,8 +26,9 @@ std::unique_ptr<DpSolver> makeSolver(Backend b, const GridSpec& grid, const mode
 #if defined(ECO_HAS_CUDA)
       return gpu::makeCudaDpSolver(grid, vp);
 #else
-      throw std::runtime_error("backend cuda: this build has no CUDA backend (configured without nvcc or with "
-                               "-DECO_ENABLE_CUDA=OFF)");
+      throw std::runtime_error(
+          "backend cuda: this build has no CUDA backend (configured without nvcc or with "
+          "-DECO_ENABLE_CUDA=OFF)");
 #endif
   }
   throw std::invalid_argument("makeSolver: unknown backend");

@@ -38,7 +38,7 @@ struct GridSpec {
   float dt_grid_s = 0.0f;  // time-grid step = t_f / n_t
   float t_eng0_nm = 0.0f, dt_eng_nm = 0.0f;
   float t_bsg0_nm = 0.0f, dt_bsg_nm = 0.0f;
-  float dd_m = 0.0f;       // spatial step (paper: 10 m)
+  float dd_m = 0.0f;  // spatial step (paper: 10 m)
 
   ECO_HD int nControls() const { return n_te * n_tb; }
   ECO_HD int nStates() const { return n_v * n_soc * n_t; }
@@ -60,14 +60,14 @@ struct GridSizes {
   int n_v, n_soc, n_t, n_te, n_tb;
 };
 constexpr GridSizes kPaperSizes{35, 26, 40, 23, 30};  // the paper's (n_x1, n_x2, n_x3, n_u1, n_u2)
-constexpr GridSizes kCoarseSizes{14, 6, 20, 11, 5};    // for fast tests (t_f kept at 80 s -> 4 s step)
+constexpr GridSizes kCoarseSizes{14, 6, 20, 11, 5};   // for fast tests (t_f kept at 80 s -> 4 s step)
 
 struct GridOptions {
   GridSizes sizes = kPaperSizes;
-  int n_steps = 20;           // N_H (paper: 20 steps = 200 m)
-  float dd_m = 10.0f;         // spatial step
-  float tf_s = 80.0f;         // t_f, maximum travel time over the horizon
-  float v_max_mps = 20.0f;    // top of the speed grid (>= every speed limit of the routes driven)
+  int n_steps = 20;         // N_H (paper: 20 steps = 200 m)
+  float dd_m = 10.0f;       // spatial step
+  float tf_s = 80.0f;       // t_f, maximum travel time over the horizon
+  float v_max_mps = 20.0f;  // top of the speed grid (>= every speed limit of the routes driven)
   // Braking capability at the crank expressed as the lowest engine torque command: the friction brakes
   // give T_brake = T_cmd - T_closed_throttle (see spatialStep). Negative, N m.
   float t_eng_min_nm = -400.0f;  // ~ -2.5 m/s^2 at 14 m/s in 5th gear for the 1.8 t car

@@ -30,9 +30,9 @@ namespace eco::dp {
 
 // Weights of the stage cost and comfort limits; not vehicle data, set by the controller configuration.
 struct DpSettings {
-  float gamma = 0.8f;            // stage cost (gamma * mdot_f + (1 - gamma)) * dt; mdot_f in g/s, dt in s
-  float accel_min_mps2 = -2.5f;  // a_min (comfort), eq. 8d
-  float accel_max_mps2 = 1.5f;   // a_max (comfort)
+  float gamma = 0.8f;              // stage cost (gamma * mdot_f + (1 - gamma)) * dt; mdot_f in g/s, dt in s
+  float accel_min_mps2 = -2.5f;    // a_min (comfort), eq. 8d
+  float accel_max_mps2 = 1.5f;     // a_max (comfort)
   float yellow_decel_mps2 = 3.0f;  // deceleration of the yellow rule (critical braking distance)
 };
 
@@ -44,24 +44,24 @@ struct CarState {
 };
 
 struct HorizonProblem {
-  GridSpec grid;                 // grid.n_steps is the solver's maximum; n_steps below is this problem's
-  int n_steps = 0;               // steps in this horizon (1 .. grid.n_steps)
-  int start_station = 0;         // route station of position 0 (for messages and the MPC)
-  double t_start_s = 0.0;        // absolute time t_s of position 0
+  GridSpec grid;           // grid.n_steps is the solver's maximum; n_steps below is this problem's
+  int n_steps = 0;         // steps in this horizon (1 .. grid.n_steps)
+  int start_station = 0;   // route station of position 0 (for messages and the MPC)
+  double t_start_s = 0.0;  // absolute time t_s of position 0
 
   float gamma = 0.8f;
   float accel_min_mps2 = -2.5f;
   float accel_max_mps2 = 1.5f;
   float snap_fraction = 1.0e-4f;  // = kSnapFraction; 0.5: nearest-neighbour next states (tests only)
 
-  std::vector<float> v_max_mps;         // n_steps + 1
-  std::vector<float> v_min_mps;         // n_steps + 1
-  std::vector<float> grade_rad;         // n_steps
+  std::vector<float> v_max_mps;           // n_steps + 1
+  std::vector<float> v_min_mps;           // n_steps + 1
+  std::vector<float> grade_rad;           // n_steps
   std::vector<std::uint8_t> end_feature;  // n_steps
-  std::vector<std::uint8_t> green;      // n_steps * grid.n_t
-  std::vector<float> terminal_cost;     // grid.n_v * grid.n_soc
+  std::vector<std::uint8_t> green;        // n_steps * grid.n_t
+  std::vector<float> terminal_cost;       // grid.n_v * grid.n_soc
 
-  CarState initial;                     // measured state at position 0 (initial.t_rel_s is 0)
+  CarState initial;  // measured state at position 0 (initial.t_rel_s is 0)
 
   // Throws std::invalid_argument naming the field whose size or value is wrong.
   void validate() const;

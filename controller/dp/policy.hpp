@@ -20,19 +20,19 @@ namespace eco::dp {
 
 enum class SolveStatus : std::uint8_t {
   kOk = 0,
-  kInfeasible = 1,           // no control sequence from the initial state meets every constraint
-  kInitialOutOfGrid = 2,     // the measured state lies outside the grid (speed or SoC window)
+  kInfeasible = 1,        // no control sequence from the initial state meets every constraint
+  kInitialOutOfGrid = 2,  // the measured state lies outside the grid (speed or SoC window)
 };
 const char* toString(SolveStatus s);
 
 struct Policy {
   GridSpec grid;
   int n_steps = 0;
-  std::vector<float> cost_to_go;        // (n_steps + 1) * n_states
-  std::vector<std::int16_t> control;    // n_steps * n_states
+  std::vector<float> cost_to_go;      // (n_steps + 1) * n_states
+  std::vector<std::int16_t> control;  // n_steps * n_states
   SolveStatus status = SolveStatus::kInfeasible;
-  bool feasible = false;                // status == kOk
-  float initial_cost = 0.0f;            // F of the control chosen at the initial state (controlAt)
+  bool feasible = false;      // status == kOk
+  float initial_cost = 0.0f;  // F of the control chosen at the initial state (controlAt)
 
   // Sizes the tables for grid g and n steps (keeps capacity: no reallocation when reused).
   void resize(const GridSpec& g, int n);

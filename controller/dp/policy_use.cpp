@@ -46,7 +46,9 @@ Command controlAt(const HorizonProblem& p, const Policy& pol, const model::Vehic
       if (!socTransition(vp, g, x.soc, tr.bat_power_w, tr.dt_s, lim.snap, &soc_next, &ps)) continue;
       float f;
       if (signal && tr.stops) {
-        f = signalStopCandidate(j_next, vp, g, lim, next_green.data(), tr, soc_next, 0);
+        float i_aux = 0.0f;
+        if (!auxCurrent(vp, soc_next, &i_aux)) continue;
+        f = signalStopCandidate(j_next, vp, g, lim, next_green.data(), tr, soc_next, i_aux, 0);
       } else {
         f = moveCandidate(j_next, g, tr, cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f), 0);
       }
@@ -112,7 +114,7 @@ HorizonTrajectory simulateHorizon(const HorizonProblem& p, const Policy& pol, co
       const float t_dep = g.t(next_green[arrive_ceil]);
       nx.wait_s = t_dep - nx.t_rel_s;
       float i_aux = 0.0f;
-      if (!model::batteryCurrent_a(vp, nx.soc, vp.aux_power_w, &i_aux)) {
+      if (!auxCurrent(vp, nx.soc, &i_aux)) {
         out.violation = "battery cannot supply the auxiliary load at position " + std::to_string(k + 1);
         return out;
       }

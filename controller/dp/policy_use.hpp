@@ -20,31 +20,30 @@
 namespace eco::dp {
 
 struct Command {
-  bool feasible = false;   // false: no control keeps the state feasible (the caller falls back)
-  int control = -1;        // control index ie * n_tb + ib, -1 when none
-  float t_eng_nm = 0.0f;   // engine torque command (below closed throttle: fuel cut + brakes)
+  bool feasible = false;  // false: no control keeps the state feasible (the caller falls back)
+  int control = -1;       // control index ie * n_tb + ib, -1 when none
+  float t_eng_nm = 0.0f;  // engine torque command (below closed throttle: fuel cut + brakes)
   float t_bsg_nm = 0.0f;
   float expected_cost = 0.0f;  // F of the chosen control
 };
 
 // The control at step k (0 .. n_steps-1) for measured state x (x.t_rel_s relative to the horizon start).
-Command controlAt(const HorizonProblem& p, const Policy& pol, const model::VehicleParams& vp, int k,
-                  const CarState& x);
+Command controlAt(const HorizonProblem& p, const Policy& pol, const model::VehicleParams& vp, int k, const CarState& x);
 
 // One point per position of the horizon forward simulation.
 struct HorizonPoint {
-  int k = 0;               // position
+  int k = 0;  // position
   float v_mps = 0.0f;
   float soc = 0.0f;
-  float t_rel_s = 0.0f;    // after any wait at position k
-  float wait_s = 0.0f;     // time stood at position k's signal
-  float fuel_g = 0.0f;     // cumulative from position 0
-  float accel_mps2 = 0.0f; // over the step that ended here
-  Command cmd;             // command applied from this position (not set at the last one)
+  float t_rel_s = 0.0f;     // after any wait at position k
+  float wait_s = 0.0f;      // time stood at position k's signal
+  float fuel_g = 0.0f;      // cumulative from position 0
+  float accel_mps2 = 0.0f;  // over the step that ended here
+  Command cmd;              // command applied from this position (not set at the last one)
 };
 struct HorizonTrajectory {
-  bool feasible = false;   // every step had a feasible command and every signal was crossed in green
-  std::string violation;   // what went wrong first, empty when feasible
+  bool feasible = false;             // every step had a feasible command and every signal was crossed in green
+  std::string violation;             // what went wrong first, empty when feasible
   std::vector<HorizonPoint> points;  // n_steps + 1 when feasible
 };
 

@@ -89,7 +89,8 @@ BenchScenario makeBenchScenario(const GridSpec& grid, const model::VehicleParams
   spec.stop_signs_m = {780.0f};
   BenchScenario sc;
   sc.route = route::buildRoute(spec);
-  sc.signals = {{1, 0.0, 30.0, 3.0, 27.0}, {2, 10.0, 25.0, 3.0, 32.0}, {3, 20.0, 35.0, 4.0, 31.0}, {4, 5.0, 20.0, 3.0, 37.0}};
+  sc.signals = {
+      {1, 0.0, 30.0, 3.0, 27.0}, {2, 10.0, 25.0, 3.0, 32.0}, {3, 20.0, 35.0, 4.0, 31.0}, {4, 5.0, 20.0, 3.0, 37.0}};
   sc.soc_start = 0.5f * (vp.soc_min + vp.soc_max);
   return sc;
 }

@@ -36,7 +36,7 @@ BenchScenario makeBenchScenario(const GridSpec& grid, const model::VehicleParams
 // n horizon problems along the scenario as a car advances: problem i starts at station
 // i * (stations - 2) / n at the time and speed of a nominal drive (speed limit cruise, slowing for the stop
 // sign), with the SPaT forecast at that time, SoC wandering in the window. Deterministic.
-std::vector<HorizonProblem> makeBenchProblems(const BenchScenario& sc, const RouteValue& terminal,
-                                              const GridSpec& grid, const DpSettings& settings, int n);
+std::vector<HorizonProblem> makeBenchProblems(const BenchScenario& sc, const RouteValue& terminal, const GridSpec& grid,
+                                              const DpSettings& settings, int n);
 
 }  // namespace eco::dp

@@ -110,7 +110,7 @@ RouteValue solveRouteDp(const route::Route& route, const GridSpec& grid, const m
     lim.accel_min_mps2 = settings.accel_min_mps2;
     lim.accel_max_mps2 = settings.accel_max_mps2;
     lim.snap = kSnapFraction;
-#pragma omp parallel
+#pragma omp parallel if (static_cast <double>(nvs) * nc >= 2.0e5)
     {
 #pragma omp for schedule(static)
       for (int e = 0; e < grid.n_v * nc; ++e) {
@@ -135,8 +135,7 @@ RouteValue solveRouteDp(const route::Route& route, const GridSpec& grid, const m
     }
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (el > 1.0 && (s % 10 == 0 || s == 0)) {
-      std::fprintf(stderr, "\rroute DP '%s': station %d of %d left, %.1f s", route.name.c_str(), s, rv.n_stations,
-                   el);
+      std::fprintf(stderr, "\rroute DP '%s': station %d of %d left, %.1f s", route.name.c_str(), s, rv.n_stations, el);
       progress = true;
     }
   }

@@ -29,8 +29,8 @@ struct RouteValue {
   int n_v = 0;
   int n_soc = 0;
   float soc_target = 0.0f;
-  std::uint64_t key = 0;      // hash of route, grid axes, vehicle and settings (the cache key)
-  std::vector<float> value;   // n_stations * n_v * n_soc
+  std::uint64_t key = 0;     // hash of route, grid axes, vehicle and settings (the cache key)
+  std::vector<float> value;  // n_stations * n_v * n_soc
 
   const float* at(int station) const { return value.data() + static_cast<size_t>(station) * n_v * n_soc; }
 };

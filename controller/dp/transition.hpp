@@ -5,19 +5,21 @@
 // Backward recursion (paper eq. 10), for step k from position k to k+1, state x = (v_i, xi_j, t_l) and
 // control u = (T_eng_e, T_bsg_b):
 //
-//   F_k(x, u) = c_k(x, u) + J_{k+1}(f_k(x, u)),   J_k(x) = min_u F_k(x, u),   mu_k(x) = argmin_u F_k(x, u)
+//   F_k(x, u) = c_k(x, u) + J_{k+1}(f_k(x, u)),   J_k(x) = min_u F_k(x, u) + phi_k(x),
+//   mu_k(x) = argmin_u F_k(x, u),                  J_N(x) = c_T(v, xi) + phi_N(x)
 //
 // 1. Kernel 1, per (v, u) (evalTransition): model::spatialStep gives v_{k+1} (eq. 6a), dt = dd / v_bar,
 //    fuel and battery power; the stage cost is c = gamma * fuel_g + (1 - gamma) * dt (eq. 1, 7:
 //    (gamma * mdot_f + (1 - gamma)) * dt with mdot_f * dt = fuel_g). Constraints checked here:
 //    torque limits vs speed (spatialStep), acceleration a in [a_min, a_max] (8d), v_{k+1} within the
 //    speed limits of position k+1 (8a) and inside the v grid, v_{k+1} = 0 at a stop sign.
-// 2. Per (v, u, xi) (socTransition): I_bat from model::batteryCurrent_a at the SoC node, then
-//    xi_{k+1} = model::socAfter(xi, I_bat, dt) (eq. 6b); infeasible outside the SoC window (8b) or
-//    beyond the current limits.
+// 2. Per (v, u, xi) (socTransition = socCurrent + socFromCurrent): I_bat from model::batteryCurrent_a at
+//    the SoC node, then xi_{k+1} = model::socAfter(xi, I_bat, dt) (eq. 6b); infeasible outside the SoC
+//    window (8b) or beyond the current limits.
 // 3. Per t (shared by the whole time axis): t_{k+1} = t_l + dt (eq. 6c), i.e. node l + dt / dt_grid; the
 //    shift (whole nodes + fraction) is the same for every l, so the interpolation weights in (v, xi, t)
-//    are too. J_{k+1} is interpolated trilinearly (interpNext). Beyond the last time node (t_f): infeasible.
+//    are too. J_{k+1} is interpolated trilinearly (interpNext: bilinear in (v, xi) at the two time nodes,
+//    then linear in t). Arrival beyond the last time node (t_f): not a candidate.
 //
 // v -> 0 in the spatial domain. dt = dd / v_bar is singular at rest, so:
 //  * a step may end at v = 0 only where the route allows a stop (a signal or a stop sign at position k+1):
@@ -57,9 +59,9 @@
 
 namespace eco::dp {
 
-constexpr float kPenalty = 1.0e6f;          // phi at a red node; stage costs are O(1), a horizon O(10)
-constexpr float kInfeasibleCost = 1.0e7f;   // J of a state without any candidate control
-constexpr float kSnapFraction = 1.0e-4f;    // interpolation fractions below this are 0 (no read of that node)
+constexpr float kPenalty = 1.0e6f;         // phi at a red node; stage costs are O(1), a horizon O(10)
+constexpr float kInfeasibleCost = 1.0e7f;  // J of a state without any candidate control
+constexpr float kSnapFraction = 1.0e-4f;   // interpolation fractions below this are 0 (no read of that node)
 constexpr std::int16_t kNoControl = -1;
 
 // Position kinds (route::Feature as a byte).
@@ -95,8 +97,8 @@ ECO_HD AxisPos axisPos(float x, float x0, float dx, int n, float snap) {
 
 // Data of step k that the transition needs (from HorizonProblem's per-step and per-position arrays).
 struct StepLimits {
-  float grade_rad;        // grade over the step
-  float v_min_next_mps;   // speed limits at position k+1
+  float grade_rad;       // grade over the step
+  float v_min_next_mps;  // speed limits at position k+1
   float v_max_next_mps;
   std::uint8_t end_feature;  // kEndNone / kEndSignal / kEndStopSign at position k+1
   float gamma;
@@ -111,12 +113,12 @@ struct Transition {
   float dt_s;         // time over the step
   float bat_power_w;  // battery terminal power (> 0 discharge)
   float v_next_mps;
-  int iv_next;        // v_{k+1} on the v axis (AxisPos)
+  int iv_next;  // v_{k+1} on the v axis (AxisPos)
   float fv_next;
-  int it_shift;       // dt_s / dt_grid_s = it_shift + ft_shift (snapped)
+  int it_shift;  // dt_s / dt_grid_s = it_shift + ft_shift (snapped)
   float ft_shift;
-  int feasible;       // 0 / 1
-  int stops;          // 1: v_{k+1} == 0 (at a signal: the time jump applies)
+  int feasible;  // 0 / 1
+  int stops;     // 1: v_{k+1} == 0 (at a signal: the time jump applies)
 };
 
 ECO_HD Transition evalTransition(const model::VehicleParams& vp, const GridSpec& g, const StepLimits& s, float v_mps,
@@ -157,15 +159,28 @@ ECO_HD Transition evalTransition(const model::VehicleParams& vp, const GridSpec&
   return tr;
 }
 
-// SoC at the end of the step from SoC soc at its start (eq. 6b); false outside the SoC window or the
-// battery's current limits. *pos gets the position on the SoC axis.
-ECO_HD bool socTransition(const model::VehicleParams& vp, const GridSpec& g, float soc, float bat_power_w, float dt_s,
-                          float snap, float* soc_next, AxisPos* pos) {
-  float i_a = 0.0f;
-  if (!model::batteryCurrent_a(vp, soc, bat_power_w, &i_a)) return false;
+// SoC at the end of the step from SoC soc at its start (eq. 6b), in two halves so that a backend can
+// reuse the current of one battery power for every control that draws it (the current depends on the
+// control only through P_bat, i.e. through (T_bsg, gear)):
+//   socCurrent:     I_bat = model::batteryCurrent_a(soc, P_bat); false beyond the current limits
+//   socFromCurrent: xi_{k+1} = model::socAfter(soc, I_bat, dt); false outside the SoC window (8b)
+// socTransition = both. *pos gets the position on the SoC axis.
+ECO_HD bool socCurrent(const model::VehicleParams& vp, float soc, float bat_power_w, float* i_a) {
+  return model::batteryCurrent_a(vp, soc, bat_power_w, i_a);
+}
+
+ECO_HD bool socFromCurrent(const model::VehicleParams& vp, const GridSpec& g, float soc, float i_a, float dt_s,
+                           float snap, float* soc_next, AxisPos* pos) {
   *soc_next = model::socAfter(vp, soc, i_a, dt_s);
   *pos = axisPos(*soc_next, g.soc0, g.dsoc, g.n_soc, snap);
   return pos->inside;
+}
+
+ECO_HD bool socTransition(const model::VehicleParams& vp, const GridSpec& g, float soc, float bat_power_w, float dt_s,
+                          float snap, float* soc_next, AxisPos* pos) {
+  float i_a = 0.0f;
+  if (!socCurrent(vp, soc, bat_power_w, &i_a)) return false;
+  return socFromCurrent(vp, g, soc, i_a, dt_s, snap, soc_next, pos);
 }
 
 // The four (v, xi) rows of J_{k+1} around the next state; row r holds J at t = 0 .. n_t-1 at offset r.
@@ -232,13 +247,10 @@ ECO_HD float waitCost(const model::VehicleParams& vp, float gamma, float wait_s)
   return (1.0f - gamma) * wait_s + gamma * vp.eng_restart_fuel_g;
 }
 
-// SoC after standing wait_s with only the auxiliary load on the battery; false outside the window.
-ECO_HD bool socAfterWait(const model::VehicleParams& vp, const GridSpec& g, float soc, float wait_s, float snap,
-                          AxisPos* pos) {
-  float i_a = 0.0f;
-  if (!model::batteryCurrent_a(vp, soc, vp.aux_power_w, &i_a)) return false;
-  *pos = axisPos(model::socAfter(vp, soc, i_a, wait_s), g.soc0, g.dsoc, g.n_soc, snap);
-  return pos->inside;
+// Battery current of the auxiliary load alone at SoC soc (the wait at a signal), computed once per
+// (v, u, xi) for every time node; false where the battery cannot supply it.
+ECO_HD bool auxCurrent(const model::VehicleParams& vp, float soc, float* i_aux_a) {
+  return model::batteryCurrent_a(vp, soc, vp.aux_power_w, i_aux_a);
 }
 
 // phi_k at time node it of a position with green row `green` (null: no signal): kPenalty in red, else 0.
@@ -264,17 +276,18 @@ ECO_HD float moveCandidate(const float* j_next, const GridSpec& g, const Transit
   return tr.stage_cost + interpNext(j_next, rows, it0, tr.ft_shift);
 }
 
-// Stopping at a signal (tr.stops at a kEndSignal position) from time node it with SoC soc_next on arrival:
-// F = (stage + waitCost) + J_{k+1}(v = 0, SoC after the wait, departure node); kInfeasibleCost when no
-// green comes within t_f or the wait drains the SoC out of the window.
+// Stopping at a signal (tr.stops at a kEndSignal position) from time node it with SoC soc_next on arrival
+// and auxiliary current i_aux_a (auxCurrent at soc_next): F = (stage + waitCost) + J_{k+1}(v = 0, SoC after
+// the wait, departure node); kInfeasibleCost when no green comes within t_f or the wait drains the SoC out
+// of the window.
 ECO_HD float signalStopCandidate(const float* j_next, const model::VehicleParams& vp, const GridSpec& g,
                                  const StepLimits& s, const std::int16_t* next_green, const Transition& tr,
-                                 float soc_next, int it) {
+                                 float soc_next, float i_aux_a, int it) {
   float wait_s = 0.0f;
   const int z = signalDeparture(next_green, g, it, tr.it_shift, tr.ft_shift, &wait_s);
   if (z >= g.n_t) return kInfeasibleCost;
-  AxisPos ps;
-  if (!socAfterWait(vp, g, soc_next, wait_s, s.snap, &ps)) return kInfeasibleCost;
+  const AxisPos ps = axisPos(model::socAfter(vp, soc_next, i_aux_a, wait_s), g.soc0, g.dsoc, g.n_soc, s.snap);
+  if (!ps.inside) return kInfeasibleCost;
   const CellRows rows = cellRows(g, 0, 0.0f, ps.i, ps.f);
   return (tr.stage_cost + waitCost(vp, s.gamma, wait_s)) + bilerp(j_next, rows, z);
 }

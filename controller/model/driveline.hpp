@@ -52,7 +52,8 @@ ECO_HD float wheelTorque_nm(const VehicleParams& p, float input_torque_nm, int g
 // Gearbox input torque [N m] that gives wheel torque wheel_nm: the inverse of wheelTorque_nm.
 ECO_HD float inputTorqueForWheel_nm(const VehicleParams& p, float wheel_nm, int gear) {
   const float ratio = overallRatio(p, gear);
-  const float net_nm = wheel_nm >= 0.0f ? wheel_nm / (ratio * p.gearbox_efficiency) : wheel_nm * p.gearbox_efficiency / ratio;
+  const float net_nm =
+      wheel_nm >= 0.0f ? wheel_nm / (ratio * p.gearbox_efficiency) : wheel_nm * p.gearbox_efficiency / ratio;
   return net_nm + p.gearbox_spin_loss_nm;
 }
 

@@ -27,26 +27,9 @@ ECO_HD float tcTurbineTorque_nm(const VehicleParams& p, float w_imp_radps, float
   return tcTorqueRatio(p, tcSpeedRatio(w_imp_radps, w_turb_radps)) * tcImpellerTorque_nm(p, w_imp_radps, w_turb_radps);
 }
 
-// Impeller speed in [w_lo, w_hi] at which the impeller absorbs exactly t_imp_nm (turbine at
-// w_turb_radps), by bisection: T_imp rises monotonically with w_imp because K falls as SR falls.
-// Returns w_lo or w_hi where the target lies outside the bracket.
-ECO_HD float tcImpellerSpeedForImpellerTorque_radps(const VehicleParams& p, float w_turb_radps, float t_imp_nm,
-                                                    float w_lo, float w_hi) {
-  if (tcImpellerTorque_nm(p, w_lo, w_turb_radps) >= t_imp_nm) return w_lo;
-  if (tcImpellerTorque_nm(p, w_hi, w_turb_radps) <= t_imp_nm) return w_hi;
-  for (int it = 0; it < 40; ++it) {
-    const float mid = 0.5f * (w_lo + w_hi);
-    if (tcImpellerTorque_nm(p, mid, w_turb_radps) < t_imp_nm) {
-      w_lo = mid;
-    } else {
-      w_hi = mid;
-    }
-  }
-  return 0.5f * (w_lo + w_hi);
-}
-
-// Impeller speed in [w_lo, w_hi] at which the turbine delivers t_turb_nm, by bisection (turbine
-// torque also rises monotonically with impeller speed, TR rising as SR falls).
+// Impeller speed in [w_lo, w_hi] at which the turbine delivers t_turb_nm, by bisection: turbine
+// torque rises monotonically with impeller speed (K falls and TR rises as SR falls). Returns w_lo
+// or w_hi where the target lies outside the bracket.
 ECO_HD float tcImpellerSpeedForTurbineTorque_radps(const VehicleParams& p, float w_turb_radps, float t_turb_nm,
                                                    float w_lo, float w_hi) {
   if (tcTurbineTorque_nm(p, w_lo, w_turb_radps) >= t_turb_nm) return w_lo;

@@ -118,8 +118,8 @@ RunResult runRecedingHorizon(const route::Route& route, const std::vector<route:
     const model::StepResult r =
         model::spatialStep(vp, pt.v_mps, cmd.t_eng_nm, cmd.t_bsg_nm, route.grade_rad[s], grid.dd_m, may_stop);
     float i_a = 0.0f;
-    if (!model::batteryCurrent_a(vp, pt.soc, r.bat_power_w, &i_a)) i_a = r.bat_power_w > 0 ? vp.bat_max_discharge_a
-                                                                                            : -vp.bat_max_charge_a;
+    if (!model::batteryCurrent_a(vp, pt.soc, r.bat_power_w, &i_a))
+      i_a = r.bat_power_w > 0 ? vp.bat_max_discharge_a : -vp.bat_max_charge_a;
     RunPoint nx;
     nx.station = s + 1;
     nx.v_mps = r.v_next_mps;

@@ -20,17 +20,17 @@
 namespace eco::mpc {
 
 struct MpcInput {
-  int station = 0;         // route station the car is at (the MPC runs once per station)
-  double t_s = 0.0;        // absolute time
-  float v_mps = 0.0f;      // measured speed
-  float soc = 0.5f;        // measured SoC
+  int station = 0;           // route station the car is at (the MPC runs once per station)
+  double t_s = 0.0;          // absolute time
+  float v_mps = 0.0f;        // measured speed
+  float soc = 0.5f;          // measured SoC
   route::SpatForecast spat;  // forecast at t_s covering the signals of the next horizon
 };
 
 struct MpcOutput {
-  dp::Command cmd;          // torques to apply over the next dd (cmd.feasible false: horizon infeasible)
+  dp::Command cmd;  // torques to apply over the next dd (cmd.feasible false: horizon infeasible)
   dp::SolveStatus status = dp::SolveStatus::kInfeasible;
-  double solve_ms = 0.0;    // wall time of the horizon solve
+  double solve_ms = 0.0;      // wall time of the horizon solve
   float v_target_mps = 0.0f;  // speed at the next station the command leads to (model prediction)
 };
 
@@ -45,7 +45,7 @@ class DpMpc {
   dp::Backend backend() const { return solver_->backend(); }
 
  private:
-  const route::Route& route_;
+  route::Route route_;
   dp::GridSpec grid_;
   model::VehicleParams vp_;
   dp::DpSettings settings_;
@@ -58,14 +58,14 @@ class DpMpc {
 // One station of the run.
 struct RunPoint {
   int station = 0;
-  double t_s = 0.0;        // on arrival (after any wait at a signal there)
+  double t_s = 0.0;  // on arrival (after any wait at a signal there)
   float v_mps = 0.0f;
   float soc = 0.0f;
-  double fuel_g = 0.0;     // cumulative
-  double wait_s = 0.0;     // stood at this station
+  double fuel_g = 0.0;                     // cumulative
+  double wait_s = 0.0;                     // stood at this station
   float t_eng_nm = 0.0f, t_bsg_nm = 0.0f;  // command applied from here
   double solve_ms = 0.0;
-  bool feasible = true;    // the horizon from here was feasible
+  bool feasible = true;  // the horizon from here was feasible
 };
 struct RunResult {
   std::vector<RunPoint> points;
@@ -73,8 +73,8 @@ struct RunResult {
   double travel_time_s = 0.0;
   float soc_end = 0.0f;
   int stops = 0;
-  int red_violations = 0;   // crossings of a signal in red (must be 0)
-  int infeasible_steps = 0; // horizons reported infeasible (fallback command applied)
+  int red_violations = 0;    // crossings of a signal in red (must be 0)
+  int infeasible_steps = 0;  // horizons reported infeasible (fallback command applied)
   double solve_ms_mean = 0.0, solve_ms_max = 0.0;
 };
 

@@ -72,13 +72,6 @@ CsvTable CsvTable::read(const std::string& path) {
   return t;
 }
 
-bool CsvTable::hasColumn(const std::string& name) const {
-  for (const auto& n : names_) {
-    if (n == name) return true;
-  }
-  return false;
-}
-
 const std::vector<double>& CsvTable::column(const std::string& name) const {
   for (std::size_t c = 0; c < names_.size(); ++c) {
     if (names_[c] == name) return columns_[c];

@@ -14,7 +14,6 @@ class CsvTable {
 
   // The column named name; throws naming the file and the column if there is none.
   const std::vector<double>& column(const std::string& name) const;
-  bool hasColumn(const std::string& name) const;
   std::size_t rows() const { return rows_; }
   const std::string& path() const { return path_; }
   // 1-based line number in the file of data row i (the header is line 1), for error messages.

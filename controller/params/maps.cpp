@@ -200,8 +200,8 @@ void fillBsgMaps(const BsgMapSpec& spec, model::VehicleParams* p) {
     const double src_w = p->bsg_max_torque_nm.x(i) / spec.speed_scale;
     p->bsg_max_torque_nm.y[i] = static_cast<float>(spec.torque_scale * interpClamped(t_max, src_w));
     p->bsg_min_torque_nm.y[i] = static_cast<float>(spec.torque_scale * interpClamped(t_min, src_w));
-    peak_nm = std::max({peak_nm, static_cast<double>(p->bsg_max_torque_nm.y[i]),
-                        -static_cast<double>(p->bsg_min_torque_nm.y[i])});
+    peak_nm = std::max(
+        {peak_nm, static_cast<double>(p->bsg_max_torque_nm.y[i]), -static_cast<double>(p->bsg_min_torque_nm.y[i])});
   }
   auto& map = p->bsg_efficiency;
   map.x0 = 0.0f;

@@ -21,8 +21,8 @@ struct RawConfig {
       battery_capacity, torque_converter;
   double mass_kg, rotating_mass_factor, road_load_a_n, road_load_b, road_load_c, wheel_radius_m, gravity_mps2;
   std::string gear_ratios;
-  double final_drive_ratio, gearbox_efficiency, gearbox_spin_loss_nm, upshift_light_rpm, upshift_min_after_rpm, upshift_full_rpm,
-      shift_hysteresis_mps, tc_lockup_speed_mps;
+  double final_drive_ratio, gearbox_efficiency, gearbox_spin_loss_nm, upshift_light_rpm, upshift_min_after_rpm,
+      upshift_full_rpm, shift_hysteresis_mps, tc_lockup_speed_mps;
   double source_displacement_l, ct_source_displacement_l, displacement_l, map_speed_min_rpm, map_speed_max_rpm,
       idle_speed_rpm, max_speed_rpm, min_fire_speed_rpm, idle_fuel_gps, restart_fuel_g, eng_inertia_kgm2,
       fuel_lhv_mj_per_kg, fuel_density_g_per_l;
@@ -31,8 +31,8 @@ struct RawConfig {
   int cells_series, cells_parallel;
   double aux_power_w;
   double kp_per_s, ki_per_s2, integral_limit_m;
-  double soc_target, cs_gain_w_per_soc, cs_max_power_w, assist_load_fraction, assist_soc_min,
-      start_stop_speed_mps, start_stop_soc_min;
+  double soc_target, cs_gain_w_per_soc, cs_max_power_w, assist_load_fraction, assist_soc_min, start_stop_speed_mps,
+      start_stop_soc_min;
   double step_s, soc_correction_efficiency;
 };
 
@@ -141,7 +141,8 @@ std::vector<double> parseList(const Checker& c, const char* key, const std::stri
     char* end = nullptr;
     const double v = std::strtod(tok.c_str(), &end);
     if (*end != '\0' || !std::isfinite(v)) {
-      throw std::runtime_error(c.path() + ": " + key + ": '" + tok + "' is not a number (expected a space-separated list)");
+      throw std::runtime_error(c.path() + ": " + key + ": '" + tok +
+                               "' is not a number (expected a space-separated list)");
     }
     out.push_back(v);
   }
@@ -263,7 +264,9 @@ VehicleConfig loadConfig(const std::string& ini_path, const std::string& data_di
   }
   // Upshift g -> g+1 at the vehicle speed where the engine in g reaches the upshift speed; at light
   // load not before the engine would run at least upshift_min_after_rpm in g+1 (no lugging).
-  auto speedAt = [&](double rpm, int g) { return rpm * kRpmToRadps * r.wheel_radius_m / (ratios[g] * r.final_drive_ratio); };
+  auto speedAt = [&](double rpm, int g) {
+    return rpm * kRpmToRadps * r.wheel_radius_m / (ratios[g] * r.final_drive_ratio);
+  };
   double min_gap_mps = 1e9;
   for (int g = 0; g + 1 < p.n_gears; ++g) {
     const double light = std::max(speedAt(r.upshift_light_rpm, g), speedAt(r.upshift_min_after_rpm, g + 1));
@@ -320,7 +323,8 @@ VehicleConfig loadConfig(const std::string& ini_path, const std::string& data_di
   c.range("driver.kp_per_s", r.kp_per_s, 0.01, 20.0, "1/s");
   c.range("driver.ki_per_s2", r.ki_per_s2, 0.0, 20.0, "1/s^2");
   c.range("driver.integral_limit_m", r.integral_limit_m, 0.0, 100.0, "m");
-  cfg.driver = {static_cast<float>(r.kp_per_s), static_cast<float>(r.ki_per_s2), static_cast<float>(r.integral_limit_m)};
+  cfg.driver = {static_cast<float>(r.kp_per_s), static_cast<float>(r.ki_per_s2),
+                static_cast<float>(r.integral_limit_m)};
   c.require(r.soc_target > r.soc_min && r.soc_target < r.soc_max, "ems.soc_target", r.soc_target,
             "battery.soc_min < value < battery.soc_max");
   c.range("ems.cs_gain_w_per_soc", r.cs_gain_w_per_soc, 0.0, 1e6, "W per unit SoC");
@@ -331,9 +335,9 @@ VehicleConfig loadConfig(const std::string& ini_path, const std::string& data_di
   c.range("ems.start_stop_speed_mps", r.start_stop_speed_mps, 0.0, 10.0, "m/s");
   c.require(r.start_stop_soc_min >= r.soc_min && r.start_stop_soc_min < r.soc_max, "ems.start_stop_soc_min",
             r.start_stop_soc_min, "battery.soc_min <= value < battery.soc_max");
-  cfg.ems = {static_cast<float>(r.soc_target),         static_cast<float>(r.cs_gain_w_per_soc),
-             static_cast<float>(r.cs_max_power_w),  static_cast<float>(r.assist_load_fraction),
-             static_cast<float>(r.assist_soc_min),     static_cast<float>(r.start_stop_speed_mps),
+  cfg.ems = {static_cast<float>(r.soc_target),        static_cast<float>(r.cs_gain_w_per_soc),
+             static_cast<float>(r.cs_max_power_w),    static_cast<float>(r.assist_load_fraction),
+             static_cast<float>(r.assist_soc_min),    static_cast<float>(r.start_stop_speed_mps),
              static_cast<float>(r.start_stop_soc_min)};
   c.range("simulation.step_s", r.step_s, 0.001, 1.0, "s");
   c.range("accounting.soc_correction_efficiency", r.soc_correction_efficiency, 0.05, 1.0, "");

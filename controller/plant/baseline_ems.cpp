@@ -28,8 +28,8 @@ EmsSplit baselineSplit(const model::VehicleParams& p, const EmsParams& ems, floa
     return {t_ct, t_bsg};
   }
   // Charge-sustaining power, positive = assist; mechanical torque at the BSG shaft.
-  const float p_cs = std::clamp(ems.cs_gain_w_per_soc * (soc - ems.soc_target), -ems.cs_max_power_w,
-                                ems.cs_max_power_w);
+  const float p_cs =
+      std::clamp(ems.cs_gain_w_per_soc * (soc - ems.soc_target), -ems.cs_max_power_w, ems.cs_max_power_w);
   float t_bsg = w_bsg > 1.0f ? p_cs / w_bsg : 0.0f;
   // Assist only while there is traction to assist: never motor the engine below zero torque.
   if (crank_wanted_nm <= 0.0f) t_bsg = std::min(t_bsg, 0.0f);

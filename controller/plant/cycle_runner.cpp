@@ -11,7 +11,7 @@ namespace eco::plant {
 namespace {
 
 constexpr double kLitresPer100kmPerMpg = 235.2146;  // US gallon and mile
-constexpr double kTrackingGrace_s = 5.0;             // a saturated step excuses the error this long
+constexpr double kTrackingGrace_s = 5.0;            // a saturated step excuses the error this long
 
 }  // namespace
 
@@ -50,7 +50,8 @@ CycleResult runDriveCycle(const params::VehicleConfig& cfg, const DriveCycle& cy
       last_saturated_t = t;
       s.time_demand_not_met_s += dt;
     }
-    if (t - last_saturated_t > kTrackingGrace_s) s.max_speed_error_tracked_mps = std::max(s.max_speed_error_tracked_mps, err);
+    if (t - last_saturated_t > kTrackingGrace_s)
+      s.max_speed_error_tracked_mps = std::max(s.max_speed_error_tracked_mps, err);
 
     const double v_mean = 0.5 * (v + o.speed_end_mps);
     const double wheel_w = o.wheel_force_n * v_mean;
@@ -72,7 +73,8 @@ CycleResult runDriveCycle(const params::VehicleConfig& cfg, const DriveCycle& cy
   s.soc_start = soc_start;
   s.soc_end = plant.state().soc;
   s.battery_energy_change_j = batteryEnergyBetween_j(p, s.soc_start, s.soc_end);
-  s.fuel_corrected_g = s.fuel_g - s.battery_energy_change_j / (p.fuel_lhv_j_per_g * cfg.plant.soc_correction_efficiency);
+  s.fuel_corrected_g =
+      s.fuel_g - s.battery_energy_change_j / (p.fuel_lhv_j_per_g * cfg.plant.soc_correction_efficiency);
   const double km = s.distance_m / 1000.0;
   s.fuel_l_per_100km = km > 0.0 ? s.fuel_g / p.fuel_density_g_per_l / km * 100.0 : 0.0;
   s.fuel_corrected_l_per_100km = km > 0.0 ? s.fuel_corrected_g / p.fuel_density_g_per_l / km * 100.0 : 0.0;

@@ -11,12 +11,12 @@
 namespace eco::plant {
 
 struct TraceRow {
-  double time_s;          // start of the step
-  float target_mps;       // cycle speed at time_s
-  float speed_mps;        // plant speed at time_s
-  double distance_m;      // at the end of the step
-  double fuel_cum_g;      // at the end of the step
-  PlantStepOutput step;   // what the step did
+  double time_s;         // start of the step
+  float target_mps;      // cycle speed at time_s
+  float speed_mps;       // plant speed at time_s
+  double distance_m;     // at the end of the step
+  double fuel_cum_g;     // at the end of the step
+  PlantStepOutput step;  // what the step did
 };
 
 struct CycleSummary {
@@ -24,22 +24,22 @@ struct CycleSummary {
   double distance_m;
   double fuel_g;
   double fuel_l_per_100km;
-  double mpg;                        // US miles per gallon
+  double mpg;  // US miles per gallon
   double soc_start, soc_end;
-  double battery_energy_change_j;    // chemical energy stored, C * integral of OCV dSoC
-  double fuel_corrected_g;           // fuel - dE_bat / (LHV * soc_correction_efficiency)
+  double battery_energy_change_j;  // chemical energy stored, C * integral of OCV dSoC
+  double fuel_corrected_g;         // fuel - dE_bat / (LHV * soc_correction_efficiency)
   double fuel_corrected_l_per_100km;
-  double positive_wheel_work_j;      // integral of max(F_wheel v, 0) dt
-  double tractive_work_j;            // integral of F_wheel v dt (net)
-  double road_load_work_j;           // integral of F_road v dt
-  double kinetic_energy_change_j;    // 1/2 M_eff (v_end^2 - v_start^2)
-  double max_speed_error_mps;        // over the whole cycle
+  double positive_wheel_work_j;        // integral of max(F_wheel v, 0) dt
+  double tractive_work_j;              // integral of F_wheel v dt (net)
+  double road_load_work_j;             // integral of F_road v dt
+  double kinetic_energy_change_j;      // 1/2 M_eff (v_end^2 - v_start^2)
+  double max_speed_error_mps;          // over the whole cycle
   double max_speed_error_tracked_mps;  // excluding 5 s after any step the powertrain could not deliver
   double time_demand_not_met_s;
   int engine_restarts;
   double engine_off_time_s;
   double fuel_cut_time_s;
-  double regen_energy_j;             // electrical energy the BSG generated
+  double regen_energy_j;  // electrical energy the BSG generated
 };
 
 struct CycleResult {

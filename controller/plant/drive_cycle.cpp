@@ -18,14 +18,17 @@ double DriveCycle::speedAt(double t_s) const {
 
 double DriveCycle::distance_m() const {
   double d = 0.0;
-  for (std::size_t i = 1; i < time_s.size(); ++i) d += 0.5 * (speed_mps[i] + speed_mps[i - 1]) * (time_s[i] - time_s[i - 1]);
+  for (std::size_t i = 1; i < time_s.size(); ++i)
+    d += 0.5 * (speed_mps[i] + speed_mps[i - 1]) * (time_s[i] - time_s[i - 1]);
   return d;
 }
 
 DriveCycle loadDriveCycle(const std::string& name_or_path, const std::string& data_dir) {
-  static const std::map<std::string, std::string> kBuiltIn = {
-      {"ftp75", "ftp75.csv"}, {"hwfet", "hwfet.csv"}, {"us06", "us06.csv"},
-      {"udds", "udds.csv"},   {"wltc", "wltc_class3b.csv"}};
+  static const std::map<std::string, std::string> kBuiltIn = {{"ftp75", "ftp75.csv"},
+                                                              {"hwfet", "hwfet.csv"},
+                                                              {"us06", "us06.csv"},
+                                                              {"udds", "udds.csv"},
+                                                              {"wltc", "wltc_class3b.csv"}};
   DriveCycle c;
   const auto it = kBuiltIn.find(name_or_path);
   c.name = name_or_path;

@@ -7,8 +7,8 @@
 namespace eco::plant {
 
 struct DriveCycle {
-  std::string name;        // short name or the file's path
-  std::string path;        // file it was read from
+  std::string name;  // short name or the file's path
+  std::string path;  // file it was read from
   std::vector<double> time_s;
   std::vector<double> speed_mps;
 

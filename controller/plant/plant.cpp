@@ -10,7 +10,7 @@
 namespace eco::plant {
 namespace {
 
-constexpr float kStandstill_mps = 0.05f;  // below this the car counts as standing
+constexpr float kStandstill_mps = 0.05f;   // below this the car counts as standing
 constexpr float kForceTolerance_n = 1.0f;  // demand counts as met within this
 
 }  // namespace
@@ -20,8 +20,8 @@ Plant::Plant(const model::VehicleParams& p, const EmsParams& ems, const PlantSta
 
 float Plant::crankCapacity_nm(float w_radps) const {
   const float w_bsg = model::bsgSpeed_radps(p_, w_radps);
-  const float bsg_nm = state_.soc > p_.soc_min && w_bsg <= p_.bsg_max_speed_radps ? model::bsgMaxTorque_nm(p_, w_bsg)
-                                                                                   : 0.0f;
+  const float bsg_nm =
+      state_.soc > p_.soc_min && w_bsg <= p_.bsg_max_speed_radps ? model::bsgMaxTorque_nm(p_, w_bsg) : 0.0f;
   return model::engineMaxTorque_nm(p_, w_radps) + p_.bsg_belt_ratio * bsg_nm;
 }
 
@@ -108,7 +108,8 @@ PlantStepOutput Plant::step(const PlantStepInput& in) {
   const float w_turb = model::turbineSpeed_radps(p_, v, gear);
   const float turbine_want = model::inputTorqueForWheel_nm(p_, f_want * r, gear);
   const float traction_want_n = standing_braking ? 0.0f : f_want;
-  const bool engine_on = in.split ? in.split->engine_on : baselineEngineOn(ems_, v, traction_want_n, static_cast<float>(state_.soc));
+  const bool engine_on =
+      in.split ? in.split->engine_on : baselineEngineOn(ems_, v, traction_want_n, static_cast<float>(state_.soc));
   const bool restarted = engine_on && !state_.engine_on;
 
   float w_eng = 0.0f, t_eng = 0.0f, t_bsg = 0.0f, w_bsg = 0.0f, bsg_el_w = 0.0f, current_a = 0.0f;
@@ -137,7 +138,10 @@ PlantStepOutput Plant::step(const PlantStepInput& in) {
     const float belt = p_.bsg_belt_ratio;
     if (in.split) {
       t_eng = std::clamp(in.split->engine_torque_nm, t_ct, t_max);
-      t_bsg = std::clamp(in.split->bsg_torque_nm, model::bsgMinTorque_nm(p_, w_bsg), model::bsgMaxTorque_nm(p_, w_bsg));
+      // The SoC window holds for any controller: no discharge at or below soc_min, no charge at or above soc_max.
+      const float tb_max = state_.soc <= p_.soc_min ? 0.0f : model::bsgMaxTorque_nm(p_, w_bsg);
+      const float tb_min = state_.soc >= p_.soc_max ? 0.0f : model::bsgMinTorque_nm(p_, w_bsg);
+      t_bsg = std::clamp(in.split->bsg_torque_nm, tb_min, tb_max);
     } else {
       const EmsSplit s = baselineSplit(p_, ems_, w_eng, crank_want, static_cast<float>(state_.soc));
       t_eng = s.engine_torque_nm;
@@ -164,8 +168,9 @@ PlantStepOutput Plant::step(const PlantStepInput& in) {
     // solve f_pt(a) = M a + F_road with turbine torque = crank_del - inertia a (linear in a).
     const float net_nm = crank_del - p_.gearbox_spin_loss_nm;
     const float ratio = model::overallRatio(p_, gear);
-    const float k = (net_nm - inertia_nm_per_mps2 * accel >= 0.0f ? ratio * p_.gearbox_efficiency
-                                                                  : ratio / p_.gearbox_efficiency) / r;
+    const float k =
+        (net_nm - inertia_nm_per_mps2 * accel >= 0.0f ? ratio * p_.gearbox_efficiency : ratio / p_.gearbox_efficiency) /
+        r;
     accel = (net_nm * k - f_road) / (mass + inertia_nm_per_mps2 * k);
     turbine_nm = crank_del - inertia_nm_per_mps2 * accel;
     f_pt = model::wheelTorque_nm(p_, turbine_nm, gear) / r;

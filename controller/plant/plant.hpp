@@ -32,7 +32,6 @@ class Plant {
 
   PlantStepOutput step(const PlantStepInput& in);
   const PlantState& state() const { return state_; }
-  const model::VehicleParams& params() const { return p_; }
 
  private:
   // Crank operating point for the wanted turbine torque with the engine running.

@@ -18,10 +18,10 @@ struct TorqueSplitRequest {
 };
 
 struct PlantStepInput {
-  float speed_mps;   // vehicle speed at the start of the step (>= 0)
-  float accel_mps2;  // acceleration wanted over the step
-  float grade_rad;   // road grade angle, uphill > 0
-  float dt_s;        // step length (> 0)
+  float speed_mps;                          // vehicle speed at the start of the step (>= 0)
+  float accel_mps2;                         // acceleration wanted over the step
+  float grade_rad;                          // road grade angle, uphill > 0
+  float dt_s;                               // step length (> 0)
   std::optional<TorqueSplitRequest> split;  // absent: the baseline energy management decides
 };
 
@@ -36,31 +36,31 @@ struct PlantStepOutput {
   bool demand_met;           // false: the powertrain could not give the wanted acceleration
   float pedal;               // wanted wheel force / full-load wheel force at this speed (shift map load)
 
-  int gear;                  // 0-based
+  int gear;  // 0-based
   bool tc_locked;
-  float tc_speed_ratio;      // turbine / impeller (1 when locked)
+  float tc_speed_ratio;  // turbine / impeller (1 when locked)
   float turbine_speed_radps;
 
   bool engine_on;
-  bool engine_restarted;     // engine started in this step (restart fuel and cranking energy charged)
-  bool fuel_cut;             // engine fired off (overrun fuel cut)
+  bool engine_restarted;  // engine started in this step (restart fuel and cranking energy charged)
+  bool fuel_cut;          // engine fired off (overrun fuel cut)
   float engine_speed_radps;
   float engine_torque_nm;
   float fuel_rate_gps;
-  float fuel_g;              // over the step, restart fuel included
+  float fuel_g;  // over the step, restart fuel included
 
   float bsg_speed_radps;
   float bsg_torque_nm;
-  float bsg_electrical_w;    // > 0 drawn from the bus
-  float battery_power_w;     // terminal power, BSG + auxiliaries + cranking (> 0 discharge)
-  float battery_current_a;   // > 0 discharge
-  float soc;                 // at the end of the step
+  float bsg_electrical_w;   // > 0 drawn from the bus
+  float battery_power_w;    // terminal power, BSG + auxiliaries + cranking (> 0 discharge)
+  float battery_current_a;  // > 0 discharge
+  float soc;                // at the end of the step
 };
 
 // What the plant carries from one step to the next.
 struct PlantState {
-  double soc;      // double: coulomb counting over ~10^4 steps drifts by ~1e-5 in float
-  int gear;        // 0-based
+  double soc;  // double: coulomb counting over ~10^4 steps drifts by ~1e-5 in float
+  int gear;    // 0-based
   bool engine_on;
 };
 

@@ -25,7 +25,8 @@ void Route::validate() const {
   const size_t n = v_max_mps.size();
   if (n < 2) fail(where, "needs at least 2 stations");
   if (v_min_mps.size() != n || grade_rad.size() != n || feature.size() != n || signal_id.size() != n) {
-    fail(where, "v_min_mps, grade_rad, feature and signal_id must have one entry per station (" + std::to_string(n) + ")");
+    fail(where,
+         "v_min_mps, grade_rad, feature and signal_id must have one entry per station (" + std::to_string(n) + ")");
   }
   for (size_t s = 0; s < n; ++s) {
     if (!(v_max_mps[s] > 0.0f) || v_min_mps[s] < 0.0f || v_min_mps[s] > v_max_mps[s]) {
@@ -65,7 +66,8 @@ Route buildRoute(const RouteSpec& spec) {
   }
   auto place = [&](float pos_m, Feature f, int id) {
     const int s = r.stationOf(pos_m);
-    if (s == 0 || s == n - 1) fail(where, "signal/stop sign at " + std::to_string(pos_m) + " m: not strictly inside the route");
+    if (s == 0 || s == n - 1)
+      fail(where, "signal/stop sign at " + std::to_string(pos_m) + " m: not strictly inside the route");
     if (r.feature[s] != Feature::kNone) fail(where, "two features at station " + std::to_string(s));
     r.feature[s] = f;
     r.signal_id[s] = id;

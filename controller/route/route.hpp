@@ -24,13 +24,13 @@ namespace eco::route {
 enum class Feature : std::uint8_t { kNone = 0, kSignal = 1, kStopSign = 2 };
 
 struct Route {
-  float dd_m = 10.0f;                  // station spacing (the DP's spatial step), m
-  std::vector<float> v_max_mps;        // speed limit at each station (size n_stations)
-  std::vector<float> v_min_mps;        // minimum speed at each station (0 where none; ignored at stops)
-  std::vector<float> grade_rad;        // road grade from station s to s+1 (uphill > 0); size n_stations
-  std::vector<Feature> feature;        // feature at each station
-  std::vector<int> signal_id;          // id of the signal at each station, -1 where none
-  std::string name;                    // for messages and cache keys
+  float dd_m = 10.0f;            // station spacing (the DP's spatial step), m
+  std::vector<float> v_max_mps;  // speed limit at each station (size n_stations)
+  std::vector<float> v_min_mps;  // minimum speed at each station (0 where none; ignored at stops)
+  std::vector<float> grade_rad;  // road grade from station s to s+1 (uphill > 0); size n_stations
+  std::vector<Feature> feature;  // feature at each station
+  std::vector<int> signal_id;    // id of the signal at each station, -1 where none
+  std::string name;              // for messages and cache keys
 
   int stations() const { return static_cast<int>(v_max_mps.size()); }
   float length_m() const { return dd_m * static_cast<float>(stations() - 1); }
@@ -58,8 +58,8 @@ struct RouteSpec {
   std::string name;
   float length_m = 0.0f;
   float dd_m = 10.0f;
-  std::vector<SpeedZone> speed;     // sorted by from_m, the first at 0
-  std::vector<GradeZone> grade;     // sorted by from_m; none = flat
+  std::vector<SpeedZone> speed;  // sorted by from_m, the first at 0
+  std::vector<GradeZone> grade;  // sorted by from_m; none = flat
   std::vector<SignalSpec> signals;
   std::vector<float> stop_signs_m;  // stop-sign positions
 };
@@ -75,8 +75,8 @@ struct SignalForecast {
   std::vector<GreenWindow> green;
 };
 struct SpatForecast {
-  double t_now_s = 0.0;      // time the forecast was made
-  double horizon_s = 80.0;   // windows are known over [t_now_s, t_now_s + horizon_s]; beyond: red
+  double t_now_s = 0.0;     // time the forecast was made
+  double horizon_s = 80.0;  // windows are known over [t_now_s, t_now_s + horizon_s]; beyond: red
   std::vector<SignalForecast> signals;
   // Null when the signal is not in the forecast (the caller treats it as an error).
   const SignalForecast* find(int signal_id) const;
@@ -102,7 +102,7 @@ struct FixedTimeSignal {
 
 // Indicator vector of one position (paper eq. 9): out[z] = 1 when t_start_s + z * dt_grid_s lies in a
 // green window of sig, 0 otherwise (red, or beyond the forecast horizon). n_t elements.
-void sampleGreenIndicator(const SignalForecast& sig, double horizon_end_s, double t_start_s, double dt_grid_s,
-                          int n_t, std::uint8_t* out);
+void sampleGreenIndicator(const SignalForecast& sig, double horizon_end_s, double t_start_s, double dt_grid_s, int n_t,
+                          std::uint8_t* out);
 
 }  // namespace eco::route

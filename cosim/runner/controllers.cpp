@@ -47,6 +47,11 @@ class DpMpcController final : public EgoController {
     dp::RouteValue terminal = dp::loadOrSolveRouteDp(route_, grid_, vp_, settings_, o.soc_start, o.cache_dir);
     mpc_ = std::make_unique<mpc::DpMpc>(route_, grid_, vp_, settings_, std::move(terminal), dp::parseBackend(o.backend));
     for (const auto& s : g.signals) signal_pos_m_.push_back(s.position_m);
+    // Where each feature's stop line really is: the Route puts it on the nearest station (up to dd/2 off),
+    // but a stop must end before the real line (SUMO checks that one).
+    line_m_.assign(route_.stations(), -1.0);
+    for (const auto& s : g.signals) line_m_[route_.stationOf(static_cast<float>(s.position_m))] = s.position_m;
+    for (const auto& s : g.stop_signs) line_m_[route_.stationOf(static_cast<float>(s.position_m))] = s.position_m;
   }
 
   const char* name() const override { return "dp-mpc"; }
@@ -59,9 +64,14 @@ class DpMpcController final : public EgoController {
     const double v = in.ego.speed_mps;
     int st = std::clamp(static_cast<int>(std::floor(d / dd + 1e-6)), 0, last);
     bool hold = false;
+    auto lineOf = [&](int k) { return line_m_[k] >= 0.0 ? line_m_[k] : k * dd; };
+    // Stations with a stop line count as passed only once the car is across the real line.
+    const auto has = [&](int k) { return k >= 0 && k <= last && route_.feature[k] != eco::route::Feature::kNone; };
+    if (st < last && has(st + 1) && line_m_[st + 1] >= 0.0 && line_m_[st + 1] <= d) ++st;
+    if (st > 0 && has(st) && line_m_[st] > d) --st;
     // Standing just before the next station: the car is there, unless that station holds it (a stop sign
     // not yet served, a signal not green).
-    if (st < last && (st + 1) * dd - d < kSnap_m && v < kStandingSpeed_mps) {
+    if (st < last && lineOf(st + 1) - d < kSnap_m && v < kStandingSpeed_mps) {
       const auto f = route_.feature[st + 1];
       if (f == eco::route::Feature::kNone) {
         ++st;
@@ -123,7 +133,7 @@ class DpMpcController final : public EgoController {
     if (!hold) {
       double s_t = (st + 1) * dd;
       const double v_t = std::max(0.0, static_cast<double>(v_target_));
-      if (v_t < 0.05 && route_.feature[st + 1] != eco::route::Feature::kNone) s_t -= kStopMargin_m;
+      if (v_t < 0.05 && route_.feature[st + 1] != eco::route::Feature::kNone) s_t = lineOf(st + 1) - kStopMargin_m;
       const double rem = std::max(s_t - d, 0.3);
       const double a = std::clamp((v_t * v_t - v * v) / (2.0 * rem), -4.5, 3.0);
       v_cmd = a * in.dt_s + std::sqrt(a * a * in.dt_s * in.dt_s + v * v);
@@ -202,6 +212,7 @@ class DpMpcController final : public EgoController {
   dp::DpSettings settings_;
   std::unique_ptr<mpc::DpMpc> mpc_;
   std::vector<double> signal_pos_m_;
+  std::vector<double> line_m_;  // per station: the real stop line of its feature, -1 if none
   int station_ = -1;
   double solve_t_s_ = -1e9;
   bool have_plan_ = false;

@@ -71,6 +71,8 @@ std::string overrideCause(const EgoState& s, const LeaderInfo& leader, const std
     if (leader.present && leader.gap_m < 2.0 * s.speed_mps + 15.0) return "leader";
     if (!sig.empty() && sig.front().distance_m < 60.0 && !isGreenState(sig.front().state_now)) return "signal";
     if (s.allowed_speed_mps + 1e-6 < v_cmd) return "speed_limit";
+    // SUMO's car-following model approaching the limit on a free road (EIDM's IDM term).
+    if (s.speed_mps > 0.8 * s.allowed_speed_mps) return "free_speed";
   }
   return "accel_limits";
 }
@@ -289,7 +291,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
     }
     const double t_depart = sim->time_s();
     const bool commands = c.controller == "dp-mpc";
-    if (commands && c.strict) sim->setEgoSpeedMode(kSpeedModeStrict);
+    if (commands) sim->setEgoSpeedMode(c.strict ? kSpeedModeStrict : kSpeedModeDefault);
 
     if (!out.empty()) trace.open(out / "trace.csv");
     EgoPlant plant(vcfg, soc0);

@@ -31,3 +31,22 @@ target_link_libraries(test_cosim_sumo PRIVATE eco_cosim GTest::gtest_main)
 add_dependencies(test_cosim_sumo eco_cosim_test_net)
 target_compile_definitions(test_cosim_sumo PRIVATE ECO_COSIM_TEST_NET_DIR="${ECO_COSIM_TEST_NET_DIR}")
 gtest_discover_tests(test_cosim_sumo DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cosim ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+
+# The scenario runner on the smoke corridor (sumo_networks/, target `corridors`).
+add_executable(test_cosim_runner ${CMAKE_CURRENT_SOURCE_DIR}/test_cosim_runner.cpp)
+target_link_libraries(test_cosim_runner PRIVATE eco_cosim GTest::gtest_main)
+target_compile_definitions(test_cosim_runner PRIVATE ECO_BINARY_DIR="${CMAKE_BINARY_DIR}")
+if(TARGET corridors)
+  add_dependencies(test_cosim_runner corridors)
+endif()
+gtest_discover_tests(test_cosim_runner DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cosim TIMEOUT 600
+                     ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+
+# SUMO dying mid-run (a TraCI server killed with SIGKILL): a clear error, exit 1, the trace so far kept and
+# summary.json with complete: false.
+if(TARGET ecodrive)
+  add_test(NAME cosim_sumo_killed_midrun
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sumo_killed_midrun.sh $<TARGET_FILE:ecodrive>
+                   ${CMAKE_BINARY_DIR}/sumo_networks/urban ${CMAKE_BINARY_DIR}/tests/cosim/killed_out)
+  set_tests_properties(cosim_sumo_killed_midrun PROPERTIES LABELS cosim TIMEOUT 120 ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+endif()

@@ -100,7 +100,8 @@ TEST(DpSolver, TinyProblemEqualsExhaustiveEnumeration) {
       for (int it = 0; it < g.n_t; it += 2) {
         const float expect = best_from(0, iv, is, it);
         const float got = pol.costAt(0)[g.stateIndex(iv, is, it)];
-        EXPECT_NEAR(got, expect, 1e-5f * std::max(1.0f, std::fabs(expect))) << "iv " << iv << " is " << is << " it " << it;
+        EXPECT_NEAR(got, expect, 1e-5f * std::max(1.0f, std::fabs(expect)))
+            << "iv " << iv << " is " << is << " it " << it;
         ++checked;
         feasible += expect < kPenalty;
       }
@@ -185,12 +186,16 @@ TEST(DpSolver, LimitsHoldOnRandomInitialStates) {
     for (size_t k = 1; k < tr.points.size(); ++k) {
       const HorizonPoint& q = tr.points[k];
       EXPECT_LE(q.v_mps, p.v_max_mps[k] + 1e-4f) << "station " << s << " k " << k;
-      if (q.v_mps > 0.0f) EXPECT_GE(q.v_mps, p.v_min_mps[k] - 1e-4f);
+      if (q.v_mps > 0.0f) {
+        EXPECT_GE(q.v_mps, p.v_min_mps[k] - 1e-4f);
+      }
       EXPECT_GE(q.accel_mps2, p.accel_min_mps2 - 1e-4f);
       EXPECT_LE(q.accel_mps2, p.accel_max_mps2 + 1e-4f);
       EXPECT_GE(q.soc, vp.soc_min - 1e-6f);
       EXPECT_LE(q.soc, vp.soc_max + 1e-6f);
-      if (p.end_feature[k - 1] == kEndStopSign) EXPECT_EQ(q.v_mps, 0.0f);
+      if (p.end_feature[k - 1] == kEndStopSign) {
+        EXPECT_EQ(q.v_mps, 0.0f);
+      }
     }
   }
   EXPECT_GE(feasible, n * 3 / 4) << "most random states should have a feasible horizon";
@@ -235,6 +240,27 @@ TEST(DpSolver, SerialAndParallelAgree) {
   EXPECT_LE(max_rel, 1e-6f);
   std::printf("serial vs parallel: %.0f feasible cells, %.6f %% same control, max rel J diff %g\n", cells,
               100.0 * same / cells, max_rel);
+}
+
+// The same on a grid large enough for cpu-parallel to run its threads (coarse runs on one).
+TEST(DpSolver, SerialAndParallelAgreeThreaded) {
+  GridOptions opt;
+  opt.sizes = {24, 10, 40, 20, 12};
+  const GridSpec g = makeGrid(opt, vehicle());
+  const model::VehicleParams& vp = vehicle();
+  const BenchScenario sc = makeBenchScenario(g, vp);
+  const DpSettings st;
+  const RouteValue rv = loadOrSolveRouteDp(sc.route, g, vp, st, sc.soc_start, cacheDir());
+  const std::vector<HorizonProblem> problems = makeBenchProblems(sc, rv, g, st, 4);
+  auto serial = makeSolver(Backend::kCpuSerial, g, vp);
+  auto parallel = makeSolver(Backend::kCpuParallel, g, vp);
+  for (const HorizonProblem& p : problems) {
+    const Policy a = serial->solve(p);
+    const Policy b = parallel->solve(p);
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_TRUE(a.cost_to_go == b.cost_to_go) << "station " << p.start_station;
+    EXPECT_TRUE(a.control == b.control) << "station " << p.start_station;
+  }
 }
 
 // --- 6. infeasible horizons are reported ------------------------------------------------------------------

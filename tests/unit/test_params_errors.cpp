@@ -107,7 +107,8 @@ TEST(ParamsErrors, Above60Volts) {
 }
 
 TEST(ParamsErrors, MissingDataFile) {
-  const std::string path = writeTemp("nodata.ini", withLine("torque_converter", "torque_converter = transmission/nope.csv"));
+  const std::string path =
+      writeTemp("nodata.ini", withLine("torque_converter", "torque_converter = transmission/nope.csv"));
   try {
     eco::params::loadConfig(path);
     ADD_FAILURE() << "loaded";

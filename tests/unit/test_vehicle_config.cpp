@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "model/vehicle_model.hpp"
+#include "params/csv_table.hpp"
 #include "params/vehicle_config.hpp"
 
 namespace {
@@ -97,6 +98,30 @@ TEST(VehicleConfig, Battery48VClass) {
   EXPECT_GT(kwh, 0.3f);
   EXPECT_LT(kwh, 0.8f);
   EXPECT_LT(p.soc_min, p.soc_max);
+}
+
+}  // namespace
+
+namespace {
+
+// The gridded map reproduces the measured ALPHA points it was built from (scaled to 1.969 L at equal
+// BMEP): bilinear lookup between grid nodes, so not exactly, but within a few per cent.
+TEST(VehicleConfig, FuelMapReproducesMeasuredPoints) {
+  const VehicleParams& p = vehicle();
+  const auto pts = eco::params::CsvTable::read(eco::params::defaultDataDir() +
+                                               "/engine/epa_alpha_honda_L15B7_1p5L_turbo_fuel_points.csv");
+  const double scale = 1.969 / 1.498;
+  double sum_sq = 0.0, worst = 0.0;
+  for (std::size_t i = 0; i < pts.rows(); ++i) {
+    const float w = static_cast<float>(pts.column("speed_radps")[i]);
+    const float t = static_cast<float>(pts.column("torque_Nm")[i] * scale);
+    const double measured = pts.column("fuel_rate_g_per_s")[i] * scale;
+    const double rel = (eco::model::lookup(p.eng_fuel_rate_gps, w, t) - measured) / measured;
+    sum_sq += rel * rel;
+    worst = std::fmax(worst, std::fabs(rel));
+  }
+  EXPECT_LT(std::sqrt(sum_sq / pts.rows()), 0.03);
+  EXPECT_LT(worst, 0.10);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 
 #include "commands.hpp"
@@ -19,8 +20,8 @@ int runBench(const Args& args) {
   std::string grid_text, backends_text, json_path, ini, cache_dir;
   int n_problems = 50;
   po::options_description desc("ecodrive bench: DP solve times on a realistic sequence of horizon problems");
-  desc.add_options()("help,h", "this help")(
-      "grid", po::value(&grid_text)->default_value("paper"), "paper | coarse | NV,NSOC,NT,NTE,NTB")(
+  desc.add_options()("help,h", "this help")("grid", po::value(&grid_text)->default_value("paper"),
+                                            "paper | coarse | NV,NSOC,NT,NTE,NTB")(
       "backend", po::value(&backends_text)->default_value("all"),
       "comma-separated list of cpu-serial, cpu-parallel, cuda, auto; all = every available backend")(
       "problems", po::value(&n_problems)->default_value(50), "horizon problems in the sequence (>= 1)")(
@@ -43,6 +44,9 @@ int runBench(const Args& args) {
   const dp::DpSettings settings;
   const std::vector<dp::Backend> backends = dp::parseBackendList(backends_text);
 
+  std::vector<std::unique_ptr<dp::DpSolver>> solvers;  // all built first: a missing backend fails before any work
+  for (dp::Backend b : backends) solvers.push_back(dp::makeSolver(b, grid, vp));
+
   const dp::BenchScenario sc = dp::makeBenchScenario(grid, vp);
   const dp::RouteValue rv = dp::loadOrSolveRouteDp(sc.route, grid, vp, settings, sc.soc_start, cache_dir);
   const std::vector<dp::HorizonProblem> problems = dp::makeBenchProblems(sc, rv, grid, settings, n_problems);
@@ -51,21 +55,31 @@ int runBench(const Args& args) {
   std::printf("grid %s\nmachine %s\n%d problems on route '%s' (%d stations, %zu signals, 1 stop sign)\n",
               dp::describe(grid).c_str(), machine.c_str(), n_problems, sc.route.name.c_str(), sc.route.stations(),
               sc.signals.size());
-  std::printf("work of one solve (middle problem): %.3g (v,u) transitions (%.0f%% feasible), %.3g SoC evals (%.0f%% "
-              "feasible), %.3g time-cell updates, %.3g MB J read, %.3g MB J/mu written\n",
-              w.transitions, 100.0 * w.feasible_transitions / w.transitions, w.soc_evals,
-              100.0 * w.feasible_soc / std::max(w.soc_evals, 1.0), w.cell_updates, w.bytes_read / 1e6,
-              w.bytes_written / 1e6);
-  std::printf("%-13s %7s %8s %10s %10s %12s %10s %10s %11s\n", "backend", "solves", "feasible", "mean_ms",
-              "median_ms", "var_ms2", "max_ms", "min_ms", "ns/eval");
+  std::printf(
+      "work of one solve (middle problem): %.3g (v,u) transitions (%.0f%% feasible), %.3g SoC evals (%.0f%% "
+      "feasible), %.3g time-cell updates, %.3g MB J read, %.3g MB J/mu written\n",
+      w.transitions, 100.0 * w.feasible_transitions / w.transitions, w.soc_evals,
+      100.0 * w.feasible_soc / std::max(w.soc_evals, 1.0), w.cell_updates, w.bytes_read / 1e6, w.bytes_written / 1e6);
+  std::printf("%-13s %7s %8s %10s %10s %12s %10s %10s %11s\n", "backend", "solves", "feasible", "mean_ms", "median_ms",
+              "var_ms2", "max_ms", "min_ms", "ns/eval");
+  const double load_before = dp::loadAverage1();
   std::vector<dp::BenchStats> all;
-  for (dp::Backend b : backends) {
-    auto solver = dp::makeSolver(b, grid, vp);
+  for (const auto& solver : solvers) {
     const dp::BenchStats st = dp::benchSolver(*solver, problems);
     all.push_back(st);
-    std::printf("%-13s %7d %8d %10.2f %10.2f %12.3f %10.2f %10.2f %11.4f\n", dp::toString(b), st.solves, st.feasible,
-                st.mean_ms, st.median_ms, st.var_ms2, st.max_ms, st.min_ms, st.ns_per_eval);
+    std::printf("%-13s %7d %8d %10.2f %10.2f %12.3f %10.2f %10.2f %11.4f\n", dp::toString(st.backend), st.solves,
+                st.feasible, st.mean_ms, st.median_ms, st.var_ms2, st.max_ms, st.min_ms, st.ns_per_eval);
     std::fflush(stdout);
+  }
+  const double load_after = dp::loadAverage1();
+  std::printf("load average (1 min) before %.2f, after %.2f\n", load_before, load_after);
+  for (const dp::BenchStats& ref : all) {
+    if (ref.backend != dp::Backend::kCpuSerial) continue;
+    for (const dp::BenchStats& st : all) {
+      if (st.backend == ref.backend) continue;
+      std::printf("%s vs cpu-serial: %.1fx (median), %.1fx (mean)\n", dp::toString(st.backend),
+                  ref.median_ms / st.median_ms, ref.mean_ms / st.mean_ms);
+    }
   }
   if (!json_path.empty()) {
     std::ofstream js(json_path);
@@ -79,7 +93,8 @@ int runBench(const Args& args) {
          << ", \"ns_per_eval\": " << st.ns_per_eval << ", \"evals_per_solve\": " << st.evals_per_solve << "}";
     }
     js << "\n  },\n  \"grid\": \"" << dp::describe(grid) << "\",\n  \"problems\": " << n_problems
-       << ",\n  \"machine\": \"" << machine << "\"\n}\n";
+       << ",\n  \"machine\": \"" << machine << "\",\n  \"load_avg_1min\": [" << load_before << ", " << load_after
+       << "]\n}\n";
     std::printf("wrote %s\n", json_path.c_str());
   }
   return 0;

@@ -154,6 +154,12 @@ int runCycle(const Args& args) {
       "no-rotating-mass", "rotating_mass_factor = 1 (for the wheel-work check against the EPA road load)")(
       "soc-start", po::value(&soc_start), "initial SoC (default: the EMS target, ems.soc_target)")(
       "no-plot", "with --out: skip cycle.png (no matplotlib needed)");
+  // Clear the output folder before anything can fail (even option parsing): a failed run must not
+  // leave an earlier run's set behind looking like its own.
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--out" && i + 1 < args.size()) clearOutputs(args[i + 1]);
+    if (args[i].rfind("--out=", 0) == 0) clearOutputs(args[i].substr(6));
+  }
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).run(), vm);
   if (vm.count("help")) {
@@ -162,7 +168,6 @@ int runCycle(const Args& args) {
     return 0;
   }
   po::notify(vm);
-  if (!out_dir.empty()) clearOutputs(out_dir);  // a failed run must not leave an earlier run's set behind
 
   params::VehicleConfig cfg = params::loadConfig(ini);
   const bool rotating_mass = !vm.count("no-rotating-mass");

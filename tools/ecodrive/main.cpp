@@ -20,6 +20,8 @@ const std::map<std::string, Command>& commands() {
       {"compare", {eco::cli::runCompare, "baseline, glosa and dp-mpc on one corridor, density and seed: the table"}},
       {"run", {eco::cli::runRun, "one co-simulation: SUMO corridor + ego controller (baseline | glosa | dp-mpc)"}},
       {"cycle", {eco::cli::runCycle, "drive the plant over a speed-vs-time drive cycle (FTP-75, HWFET, ...)"}},
+      {"sweep", {eco::cli::runSweep, "densities x seeds x controllers as parallel runs, resumable: results.csv, table"}},
+      {"plot", {eco::cli::runPlot, "PNG plots of a compare folder (compare, time-distance) or a sweep (sweep)"}},
   };
   return table;
 }

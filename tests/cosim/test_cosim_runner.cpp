@@ -1,0 +1,125 @@
+// The scenario runner on the smoke corridor (built by the `corridors` target): a complete baseline run
+// with every output key, dp-mpc reproducible to the byte (timing keys aside), strict mode safe, and bad
+// input failing clearly with complete: false written.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "cosim/runner/scenario.hpp"
+
+namespace eco::cosim {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kTmp = fs::path(ECO_BINARY_DIR) / "tests" / "cosim" / "runner_out";
+
+ScenarioConfig smoke(const std::string& controller, const std::string& out) {
+  ScenarioConfig c;
+  c.corridor = "smoke";
+  c.corridors_dir = std::string(ECO_BINARY_DIR) + "/sumo_networks";
+  c.controller = controller;
+  c.warmup_s = 0.0;
+  c.out_dir = (kTmp / out).string();
+  c.grid = "coarse";
+  c.backend = "cpu-parallel";
+  c.cache_dir = (kTmp / "cache").string();
+  c.quiet = true;
+  return c;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// summary.json without the wall-clock keys (solver and run times differ from run to run by nature).
+std::string withoutTiming(const std::string& json) {
+  static const std::regex timing("  \"(solver_ms_mean|solver_ms_var|solver_ms_max|wall_s|real_time_factor)\": [^\n]*\n");
+  return std::regex_replace(json, timing, "");
+}
+
+TEST(CosimRunner, BaselineOnSmokeCompletesWithEveryOutput) {
+  const auto c = smoke("baseline", "baseline");
+  const RunSummary s = runScenario(c);
+  EXPECT_TRUE(s.complete);
+  EXPECT_EQ(s.collisions, 0);
+  EXPECT_EQ(s.teleports, 0);
+  EXPECT_EQ(s.red_light_violations, 0);
+  EXPECT_GT(s.fuel_g, 10.0);
+  EXPECT_NEAR(s.distance_m, 1500.0, 80.0);
+  const std::string json = slurp(fs::path(c.out_dir) / "baseline" / "summary.json");
+  for (const char* key : {"controller", "complete", "fuel_g", "fuel_corrected_g", "travel_time_s", "stops", "soc_start",
+                          "soc_end", "red_light_violations", "collisions", "teleports", "overrides", "infeasible_horizons",
+                          "solver_ms_mean", "solver_ms_var", "solver_ms_max"}) {
+    EXPECT_NE(json.find(std::string("\"") + key + "\":"), std::string::npos) << key;
+  }
+  const std::string trace = slurp(fs::path(c.out_dir) / "baseline" / "trace.csv");
+  EXPECT_EQ(trace.rfind("time_s,distance_m,speed_mps", 0), 0u);
+  EXPECT_GT(std::count(trace.begin(), trace.end(), '\n'), 500);
+}
+
+TEST(CosimRunner, DpMpcRunsAreReproducible) {
+  const RunSummary a = runScenario(smoke("dp-mpc", "rep_a"));
+  const RunSummary b = runScenario(smoke("dp-mpc", "rep_b"));
+  ASSERT_TRUE(a.complete);
+  ASSERT_TRUE(b.complete);
+  EXPECT_GT(a.solves, 10);
+  const std::string ja = withoutTiming(slurp(kTmp / "rep_a" / "dp-mpc" / "summary.json"));
+  const std::string jb = withoutTiming(slurp(kTmp / "rep_b" / "dp-mpc" / "summary.json"));
+  EXPECT_EQ(ja, jb);
+}
+
+TEST(CosimRunner, StrictModeDpMpcIsSafeOnSmoke) {
+  for (const char* density : {"none", "medium"}) {
+    auto c = smoke("dp-mpc", std::string("strict_") + density);
+    c.strict = true;
+    c.density = density;
+    c.warmup_s = std::string(density) == "none" ? 0.0 : 120.0;
+    const RunSummary s = runScenario(c);
+    EXPECT_TRUE(s.complete) << density;
+    EXPECT_EQ(s.red_light_violations, 0) << density;
+    EXPECT_EQ(s.collisions, 0) << density;
+    EXPECT_EQ(s.teleports, 0) << density;
+  }
+}
+
+void expectFailure(ScenarioConfig c, const std::string& needle) {
+  try {
+    runScenario(c);
+    FAIL() << "no error for " << needle;
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+  const std::string json = slurp(fs::path(c.out_dir) / c.controller / "summary.json");
+  EXPECT_NE(json.find("\"complete\": false"), std::string::npos) << json;
+}
+
+TEST(CosimRunner, BadInputFailsClearly) {
+  auto c = smoke("baseline", "bad_corridor");
+  c.corridor = "/nonexistent/corridor.sumocfg";
+  expectFailure(c, "/nonexistent/corridor.sumocfg does not exist");
+
+  c = smoke("baseline", "bad_edge");
+  c.ego_route = {"eb01", "no_such_edge"};
+  expectFailure(c, "edge 'no_such_edge' is not in the network");
+
+  c = smoke("baseline", "bad_connection");
+  c.ego_route = {"eb01", "eb03"};
+  expectFailure(c, "is not connected to the next route edge 'eb03'");
+
+  c = smoke("baseline", "bad_port");
+  c.sumo_port = 9;  // discard: nobody speaks TraCI there
+  expectFailure(c, "localhost:9");
+
+  c = smoke("warp-drive", "bad_controller");
+  expectFailure(c, "expected baseline, glosa or dp-mpc");
+}
+
+}  // namespace
+}  // namespace eco::cosim

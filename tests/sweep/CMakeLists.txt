@@ -1,0 +1,30 @@
+# Tests of `ecodrive sweep` that need no SUMO (label sweep, and cli).
+#
+# sweep.*: `ecodrive sweep` against fake_run.sh (--runner-cmd), a stand-in for `ecodrive run` with the same
+# command line and output contract: kill-and-resume, SIGTERM, failure isolation, bad input. Each test has its
+# own work folder, so `ctest -j2` is safe.
+
+# The sweep's unit tests (tests/unit/test_sweep_*.cpp, made into executables by tests/CMakeLists.txt) test
+# tools/ecodrive/sweep.cpp, which is compiled into the ecodrive executable, not into a library: give it to
+# them here.
+foreach(t test_sweep_plan test_sweep_table)
+  if(TARGET ${t})
+    target_sources(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tools/ecodrive/sweep.cpp)
+    target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tools/ecodrive)
+  endif()
+endforeach()
+
+# check_sweep.py needs only python's standard library; Debian's python3 as elsewhere in the tests.
+find_program(ECO_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT ECO_SYSTEM_PYTHON OR NOT TARGET ecodrive)
+  message(STATUS "ecodrive: python3 or the ecodrive target missing; sweep tests skipped")
+  return()
+endif()
+
+foreach(check resume interrupt failure options)
+  add_test(NAME sweep.${check}
+           COMMAND ${ECO_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep.py ${check}
+                   --ecodrive $<TARGET_FILE:ecodrive> --fake ${CMAKE_CURRENT_SOURCE_DIR}/fake_run.sh
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/${check})
+  set_tests_properties(sweep.${check} PROPERTIES LABELS "sweep;cli" TIMEOUT 180)
+endforeach()

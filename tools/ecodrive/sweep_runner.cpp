@@ -1,0 +1,210 @@
+#include "sweep_runner.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <stdexcept>
+
+#include "child_process.hpp"
+
+namespace eco::sweep {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int kTermGrace_s = 10;  // a child that ignores SIGTERM this long gets SIGKILL
+
+// Blocks the signals the pool waits for (sigwaitinfo) and restores the mask on exit. Waiting on blocked
+// signals instead of handling them leaves no window between "is anything pending" and "wait".
+class SignalScope {
+ public:
+  SignalScope() {
+    sigemptyset(&set_);
+    for (int s : {SIGCHLD, SIGINT, SIGTERM, SIGHUP}) sigaddset(&set_, s);
+    sigprocmask(SIG_BLOCK, &set_, &old_);
+  }
+  ~SignalScope() {
+    // Reap what is pending so that unblocking does not run a default action (SIGINT would kill us).
+    timespec zero{0, 0};
+    while (sigtimedwait(&set_, nullptr, &zero) > 0) {
+    }
+    sigprocmask(SIG_SETMASK, &old_, nullptr);
+  }
+  SignalScope(const SignalScope&) = delete;
+  SignalScope& operator=(const SignalScope&) = delete;
+  const sigset_t& set() const { return set_; }
+  const sigset_t& childMask() const { return old_; }
+
+ private:
+  sigset_t set_, old_;
+};
+
+std::string minutesSeconds(double s) {
+  if (s < 0.0) s = 0.0;
+  const long t = static_cast<long>(s + 0.5);
+  char b[32];
+  if (t >= 3600) {
+    std::snprintf(b, sizeof b, "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  } else {
+    std::snprintf(b, sizeof b, "%ldm%02lds", t / 60, t % 60);
+  }
+  return b;
+}
+
+// Why a finished child does not count as complete, in one line.
+std::string failureReason(int status, const fs::path& out_dir, const RunKey& k) {
+  std::string why = eco::cli::describeWaitStatus(status);
+  const fs::path summary = summaryPath(out_dir, k);
+  std::string detail;
+  std::error_code ec;
+  if (fs::is_regular_file(summary, ec)) {
+    try {
+      const FlatJson j = FlatJson::readFile(summary);
+      const JsonValue* e = j.find("error");
+      if (e && e->kind == JsonValue::Kind::kString && !e->text.empty()) detail = e->text;
+      if (detail.empty() && eco::cli::exitedCleanly(status)) detail = "summary.json says complete: false";
+    } catch (const std::runtime_error& e) {
+      detail = e.what();
+    }
+  } else if (eco::cli::exitedCleanly(status)) {
+    detail = summary.string() + " was not written";
+  }
+  if (detail.empty()) detail = eco::cli::lastLine(logPath(out_dir, k).string());
+  return detail.empty() ? why : why + ": " + detail;
+}
+
+}  // namespace
+
+FolderLock::FolderLock(const fs::path& out_dir) : path_((out_dir / ".sweep.lock").string()) {
+  fs::create_directories(out_dir);
+  // O_CLOEXEC: the children must not keep the lock after the sweep died.
+  fd_ = open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(path_ + ": cannot open: " + std::strerror(errno));
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    close(fd_);
+    throw std::runtime_error(path_ + ": another sweep is running into this folder (wait for it or stop it)");
+  }
+}
+
+FolderLock::~FolderLock() { close(fd_); }
+
+PoolOutcome runPool(const std::vector<RunKey>& runs, const PoolOptions& o, std::FILE* progress) {
+  PoolOutcome out;
+  out.total = static_cast<int>(runs.size());
+  std::deque<const RunKey*> pending;
+  for (const auto& k : runs) {
+    if (runState(o.out_dir, k) == RunState::kComplete) {
+      ++out.skipped;
+    } else {
+      pending.push_back(&k);
+    }
+  }
+  std::fprintf(progress, "ecodrive sweep: %d runs, %d complete already, %zu to run on %d worker%s -> %s\n", out.total,
+               out.skipped, pending.size(), o.jobs, o.jobs == 1 ? "" : "s", o.out_dir.string().c_str());
+  std::fflush(progress);
+  if (pending.empty()) return out;
+
+  SignalScope signals;
+  std::map<pid_t, std::pair<const RunKey*, Clock::time_point>> running;
+  const Clock::time_point t0 = Clock::now();
+  auto launch = [&](const RunKey& k) {
+    const fs::path folder = controllerFolder(o.out_dir, k);
+    fs::create_directories(folder);
+    // A leftover incomplete summary must not be read as this attempt's result.
+    fs::remove(summaryPath(o.out_dir, k));
+    eco::cli::ChildSpec spec;
+    spec.exe = o.runner_exe;
+    spec.argv = childArgv(o.out_dir, k, o.extra_args);
+    spec.log_path = logPath(o.out_dir, k).string();
+    for (const auto& a : spec.argv) spec.log_header += (spec.log_header.empty() ? "# " : " ") + a;
+    spec.log_header += "\n";
+    spec.env = o.child_env;
+    spec.die_with_parent = true;
+    const pid_t pid = eco::cli::startChild(spec, &signals.childMask());
+    running[pid] = {&k, Clock::now()};
+  };
+  auto finish = [&](pid_t pid, int status) {
+    const auto it = running.find(pid);
+    if (it == running.end()) return;  // not ours
+    const RunKey& k = *it->second.first;
+    const double run_s = std::chrono::duration<double>(Clock::now() - it->second.second).count();
+    running.erase(it);
+    const bool ok = eco::cli::exitedCleanly(status) && runState(o.out_dir, k) == RunState::kComplete;
+    std::string line;
+    if (ok) {
+      ++out.succeeded;
+    } else {
+      ++out.failed;
+      const std::string reason = failureReason(status, o.out_dir, k);
+      out.failures.push_back(describe(k) + ": " + reason + "  (log: " + logPath(o.out_dir, k).string() + ")");
+      line = "  " + reason;
+    }
+    const int finished = out.succeeded + out.failed;
+    const int left = static_cast<int>(pending.size() + running.size());
+    const double elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    // Throughput so far (it already reflects the parallelism) times what is left.
+    const double eta_s = elapsed_s / finished * left;
+    std::fprintf(progress, "sweep [%*d/%d] %-6s %-36s %7.1f s | %d failed, %d running | elapsed %s, ETA %s%s\n",
+                 static_cast<int>(std::to_string(out.total).size()), out.skipped + finished, out.total, ok ? "ok" : "FAILED", describe(k).c_str(), run_s, out.failed,
+                 static_cast<int>(running.size()), minutesSeconds(elapsed_s).c_str(),
+                 left ? minutesSeconds(eta_s).c_str() : "0m00s", line.c_str());
+    std::fflush(progress);
+  };
+  auto reapAll = [&]() {
+    int status = 0;
+    pid_t pid;
+    while ((pid = waitpid(-1, &status, WNOHANG)) > 0) finish(pid, status);
+  };
+
+  while (!pending.empty() || !running.empty()) {
+    while (!pending.empty() && static_cast<int>(running.size()) < o.jobs) {
+      launch(*pending.front());
+      pending.pop_front();
+    }
+    siginfo_t info;
+    const int sig = sigwaitinfo(&signals.set(), &info);
+    if (sig < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("sigwaitinfo: ") + std::strerror(errno));
+    }
+    if (sig == SIGCHLD) {
+      reapAll();
+      continue;
+    }
+    out.interrupted_by = sig;
+    break;
+  }
+  if (out.interrupted_by) {
+    std::fprintf(progress, "ecodrive sweep: %s: stopping %zu running run%s\n", strsignal(out.interrupted_by),
+                 running.size(), running.size() == 1 ? "" : "s");
+    for (const auto& [pid, run] : running) kill(pid, SIGTERM);
+    const Clock::time_point deadline = Clock::now() + std::chrono::seconds(kTermGrace_s);
+    bool killed = false;
+    while (!running.empty()) {
+      int status = 0;
+      pid_t pid;
+      while ((pid = waitpid(-1, &status, WNOHANG)) > 0) running.erase(pid);
+      if (running.empty()) break;
+      if (!killed && Clock::now() > deadline) {
+        for (const auto& [p, run] : running) kill(p, SIGKILL);
+        killed = true;
+      }
+      timespec tick{0, 200 * 1000 * 1000};
+      sigtimedwait(&signals.set(), nullptr, &tick);
+    }
+  }
+  return out;
+}
+
+}  // namespace eco::sweep
