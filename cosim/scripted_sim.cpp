@@ -256,6 +256,19 @@ std::vector<SignalAhead> ScriptedTrafficSim::signalsAhead(double range_m) {
   return out;
 }
 
+SignalProgram ScriptedTrafficSim::signalProgram(const std::string& tls_id) {
+  for (const auto& s : road_.signals) {
+    if (s.id == tls_id) return programAt(s, time_s_);
+  }
+  throw SimError("scripted: signalProgram: no signal '" + tls_id + "'");
+}
+
+std::vector<std::string> ScriptedTrafficSim::signalIds() {
+  std::vector<std::string> ids;
+  for (const auto& s : road_.signals) ids.push_back(s.id);
+  return ids;
+}
+
 int ScriptedTrafficSim::edgeIndex(const std::string& id) const {
   for (int k = 0; k < static_cast<int>(edge_ids_.size()); ++k) {
     if (id == edge_ids_[k] || id == laneOf(edge_ids_[k])) return k;

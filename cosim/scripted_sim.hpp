@@ -71,6 +71,8 @@ class ScriptedTrafficSim final : public TrafficSim {
   double egoMinGap_m() override { return road_.ego_min_gap_m; }
   double egoLength_m() override { return road_.ego_length_m; }
   const StepEvents& lastEvents() const override { return events_; }
+  SignalProgram signalProgram(const std::string& tls_id) override;
+  std::vector<std::string> signalIds() override;
 
   bool hasEdge(const std::string& edge_id) override;
   std::vector<LaneInfo> edgeLanes(const std::string& edge_id) override;

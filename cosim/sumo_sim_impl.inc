@@ -186,6 +186,15 @@ class SumoSimBase : public TrafficSim {
 
   const StepEvents& lastEvents() const override { return events_; }
 
+  SignalProgram signalProgram(const std::string& tls_id) override {
+    requireRunning("signalProgram");
+    return program(tls_id);
+  }
+  std::vector<std::string> signalIds() override {
+    requireRunning("signalIds");
+    return guard("trafficlight.getIDList", "", [&] { return Api::TrafficLight::getIDList(); });
+  }
+
   bool hasEdge(const std::string& edge_id) override {
     requireRunning("hasEdge");
     if (edges_.empty()) {

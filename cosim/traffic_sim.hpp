@@ -67,7 +67,7 @@ struct SimStartSpec {
 //    cross traffic at stop signs is not the DP's job). Measured on SUMO 1.15: with 14 a commanded 12 m/s
 //    runs a red; with 31 SUMO brakes to a stop ~1.4 m before the line.
 constexpr int kSpeedModeDefault = 31;
-constexpr int kSpeedModeStrict = 6;  // max accel | max decel
+constexpr int kSpeedModeStrict = 14;  // max accel | max decel | right of way
 
 // One phase of a signal program as SUMO holds it. `state` has one character per controlled link
 // (SUMO's link states: G/g green, y/Y yellow, r/R red, u red-yellow, o/O off, s green after stop).
@@ -229,6 +229,11 @@ class TrafficSim {
   virtual double egoLength_m() = 0;
 
   virtual const StepEvents& lastEvents() const = 0;
+
+  // The live program of any signal (tests, plots, a forecast for a signal not yet ahead). Throws SimError
+  // for an unknown id.
+  virtual SignalProgram signalProgram(const std::string& tls_id) = 0;
+  virtual std::vector<std::string> signalIds() = 0;
 
   // ---- network queries (used once per route by buildRouteGeometry) ----
   virtual bool hasEdge(const std::string& edge_id) = 0;

@@ -52,6 +52,7 @@ struct ProblemHeader {
   float gamma;
   float accel_min_mps2;
   float accel_max_mps2;
+  float snap_fraction;
 };
 
 // Byte offsets of the arrays inside one packed problem block (sized for the solver's grid.n_steps).
@@ -105,11 +106,23 @@ __device__ ProblemView viewOf(const unsigned char* packed, const PackedLayout& l
   return v;
 }
 
-// Position k's node constraint (solver_common's positionFeature/greenRow, on the device).
-__device__ bool positionAllowed(const ProblemView& pv, const GridSpec& g, int k, int iv, int it) {
-  const std::uint8_t feature = k == 0 ? dp::kEndNone : pv.end_feature[k - 1];
-  const std::uint8_t green = k == 0 ? std::uint8_t{1} : pv.green[static_cast<size_t>(k - 1) * g.n_t + it];
-  return dp::nodeAllowed(g.v(iv), pv.v_min[k], pv.v_max[k], feature, green);
+// Green row of position k (solver_common's greenRow): null at position 0, which has no signal constraint.
+__device__ const std::uint8_t* greenRowOf(const ProblemView& pv, const GridSpec& g, int k) {
+  return k == 0 ? nullptr : pv.green + static_cast<size_t>(k - 1) * g.n_t;
+}
+
+// Step k's limits (solver_common's stepLimits).
+__device__ dp::StepLimits stepLimitsOf(const ProblemView& pv, int k) {
+  dp::StepLimits lim;
+  lim.grade_rad = pv.grade[k];
+  lim.v_min_next_mps = pv.v_min[k + 1];
+  lim.v_max_next_mps = pv.v_max[k + 1];
+  lim.end_feature = pv.end_feature[k];
+  lim.gamma = pv.header->gamma;
+  lim.accel_min_mps2 = pv.header->accel_min_mps2;
+  lim.accel_max_mps2 = pv.header->accel_max_mps2;
+  lim.snap = pv.header->snap_fraction;
+  return lim;
 }
 
 // Output block of one problem: J for positions 0..grid.n_steps, then mu for steps 0..grid.n_steps-1.
@@ -146,10 +159,7 @@ __global__ void terminalKernel(const model::VehicleParams* __restrict__ vp, Grid
   const int n = pv.header->n_steps;
   const int it = s % g.n_t;
   const int pair = s / g.n_t;
-  const int iv = pair / g.n_soc;
-  const float c = pv.terminal[pair];
-  const bool ok = positionAllowed(pv, g, n, iv, it) && c < dp::kInfeasibleThreshold;
-  jOf(out, ol, problem, n, g.nStates())[s] = ok ? c : dp::kPenalty;
+  jOf(out, ol, problem, n, g.nStates())[s] = pv.terminal[pair] + dp::nodePenalty(greenRowOf(pv, g, n), it);
 }
 
 // Kernel 1: the transition table of step k over (v, T_eng, T_bsg).
@@ -161,14 +171,7 @@ __global__ void transitionKernel(const model::VehicleParams* __restrict__ vp, Gr
   if (e >= g.n_v * nc) return;
   const ProblemView pv = viewOf(packed, pl, problem);
   if (k >= pv.header->n_steps) return;
-  dp::StepLimits lim;
-  lim.grade_rad = pv.grade[k];
-  lim.v_min_next_mps = pv.v_min[k + 1];
-  lim.v_max_next_mps = pv.v_max[k + 1];
-  lim.end_feature = pv.end_feature[k];
-  lim.gamma = pv.header->gamma;
-  lim.accel_min_mps2 = pv.header->accel_min_mps2;
-  lim.accel_max_mps2 = pv.header->accel_max_mps2;
+  const dp::StepLimits lim = stepLimitsOf(pv, k);
   const int iv = e / nc, c = e % nc;
   table[static_cast<size_t>(problem) * g.n_v * nc + e] =
       dp::evalTransition(*vp, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
@@ -180,6 +183,7 @@ struct ControlRecord {
   float stage_cost;
   float ft_shift;
   float soc_next;
+  float i_aux_a;  // auxiliary-load current after a stop at a signal (auxCurrent at soc_next)
   std::int16_t it_shift;
   std::uint8_t feasible;
   std::uint8_t stops;
@@ -198,8 +202,8 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   const int pair = blockIdx.x;
   const int iv = pair / g.n_soc, isoc = pair % g.n_soc;
   const float soc = g.soc(isoc);
-  const float gamma = pv.header->gamma;
-  const bool signal = pv.end_feature[k] == dp::kEndSignal;
+  const dp::StepLimits lim = stepLimitsOf(pv, k);
+  const bool signal = lim.end_feature == dp::kEndSignal;
 
   ControlRecord* rec = reinterpret_cast<ControlRecord*>(smem);
   float* best_all = reinterpret_cast<float*>(rec + nc);
@@ -217,13 +221,13 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
     r.ft_shift = tr.ft_shift;
     r.it_shift = static_cast<std::int16_t>(tr.it_shift);
     r.soc_next = 0.0f;
+    r.i_aux_a = 0.0f;
     r.rows = dp::CellRows{0, 0, 0, 0, 0.0f, 0.0f};
-    if (tr.feasible) {
-      AxisPos ps;
-      if (dp::socTransition(*vp, g, soc, tr.bat_power_w, tr.dt_s, &r.soc_next, &ps)) {
-        r.rows = dp::cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
-        r.feasible = 1;
-      }
+    AxisPos ps;
+    if (tr.feasible && dp::socTransition(*vp, g, soc, tr.bat_power_w, tr.dt_s, lim.snap, &r.soc_next, &ps) &&
+        !(signal && tr.stops && !dp::auxCurrent(*vp, r.soc_next, &r.i_aux_a))) {
+      r.rows = dp::cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
+      r.feasible = 1;
     }
     rec[c] = r;
   }
@@ -234,7 +238,7 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   const int it = threadIdx.x % g.n_t;
   const int group = threadIdx.x / g.n_t;
   const float* j_next = jOf(out, ol, problem, k + 1, ns);
-  float best = dp::kInfeasibleThreshold;
+  float best = dp::kInfeasibleCost;
   int best_c = dp::kNoControl;
   if (group < groups) {
     for (int c = group; c < nc; c += groups) {
@@ -245,7 +249,7 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
       tr.it_shift = r.it_shift;
       tr.ft_shift = r.ft_shift;
       const float f = (signal && r.stops)
-                          ? dp::signalStopCandidate(j_next, *vp, g, gamma, next_green, tr, r.soc_next, it)
+                          ? dp::signalStopCandidate(j_next, *vp, g, lim, next_green, tr, r.soc_next, r.i_aux_a, it)
                           : dp::moveCandidate(j_next, g, tr, r.rows, it);
       if (f < best) {
         best = f;
@@ -267,10 +271,10 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
         best_c = c;
       }
     }
-    const bool feasible = positionAllowed(pv, g, k, iv, it) && best < dp::kInfeasibleThreshold;
+    // J_k = best + phi_k (red-node penalty of position k), as cpu-serial.
     const int s = g.stateIndex(iv, isoc, it);
-    jOf(out, ol, problem, k, ns)[s] = feasible ? best : dp::kPenalty;
-    muOf(out, ol, problem, k, ns)[s] = feasible ? static_cast<std::int16_t>(best_c) : dp::kNoControl;
+    jOf(out, ol, problem, k, ns)[s] = best + dp::nodePenalty(greenRowOf(pv, g, k), it);
+    muOf(out, ol, problem, k, ns)[s] = static_cast<std::int16_t>(best_c);
   }
 }
 
@@ -366,7 +370,7 @@ class CudaDpSolver final : public dp::DpSolver {
 
   void pack(const dp::HorizonProblem& p, unsigned char* block) const {
     std::memset(block, 0, packed_layout_.stride);
-    ProblemHeader h{p.n_steps, p.gamma, p.accel_min_mps2, p.accel_max_mps2};
+    ProblemHeader h{p.n_steps, p.gamma, p.accel_min_mps2, p.accel_max_mps2, p.snap_fraction};
     std::memcpy(block, &h, sizeof h);
     std::memcpy(block + packed_layout_.v_max, p.v_max_mps.data(), p.v_max_mps.size() * sizeof(float));
     std::memcpy(block + packed_layout_.v_min, p.v_min_mps.data(), p.v_min_mps.size() * sizeof(float));

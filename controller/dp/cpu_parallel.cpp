@@ -27,16 +27,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void relaxTimeAxis(
     const float* __restrict j_next, const CellRows& rows, float stage, int shift, int d1, float ft, int n_out,
     int control, float* __restrict b, float* __restrict best, int* __restrict best_c) {
   const int n_b = n_out + d1;
-  const float* a0 = j_next + rows.r00 + shift;
-  const float* a1 = j_next + rows.r01 + shift;
-  const float* b0 = j_next + rows.r10 + shift;
-  const float* b1 = j_next + rows.r11 + shift;
-  const float fs = rows.fs, fv = rows.fv;
-  for (int l = 0; l < n_b; ++l) {
-    const float a = a0[l] + fs * (a1[l] - a0[l]);
-    const float c = b0[l] + fs * (b1[l] - b0[l]);
-    b[l] = a + fv * (c - a);
-  }
+  for (int l = 0; l < n_b; ++l) b[l] = bilerp(j_next, rows, shift + l);
   // Branch-free argmin (if-converted by the vectorizer): strict <, so an equal cost keeps the lower index.
   const float* __restrict bn = b + d1;
   for (int l = 0; l < n_out; ++l) {
@@ -62,10 +53,10 @@ class CpuParallelSolver final : public DpSolver {
         next_green_(static_cast<size_t>(grid.n_steps) * (grid.n_t + 1)),
         n_threads_(omp_get_max_threads()),
         parallel_(static_cast<double>(grid.nVSoc()) * grid.nControls() * grid.n_t >= kMinParallelWork),
-        scratch_(static_cast<size_t>(n_threads_) * 2 * (grid.n_t + 1)),
-        scratch_c_(static_cast<size_t>(n_threads_) * (grid.n_t + 1)),
-        current_(static_cast<size_t>(n_threads_) * grid.nControls()),
-        current_ok_(static_cast<size_t>(n_threads_) * grid.nControls()) {
+        stride_(padded(2 * (grid.n_t + 1) + 2 * grid.nControls())),
+        scratch_(static_cast<size_t>(n_threads_) * stride_),
+        scratch_c_(static_cast<size_t>(n_threads_) * padded(grid.n_t + 1)),
+        current_ok_(static_cast<size_t>(n_threads_) * padded(grid.nControls())) {
     for (StepTable& t : tables_) t.resize(grid);
   }
 
@@ -128,6 +119,10 @@ class CpuParallelSolver final : public DpSolver {
     }
   };
 
+  // Per-thread scratch blocks are padded to whole 256-byte units so that two threads never write the same
+  // cache line (false sharing on the running minimum halved the speed of two threads).
+  static size_t padded(int n) { return (static_cast<size_t>(n) + 63) / 64 * 64 + 64; }
+
   std::int16_t* nextGreen(int k) { return next_green_.data() + static_cast<size_t>(k) * (grid_.n_t + 1); }
 
   void buildRow(int k, int iv, StepTable* t) {
@@ -161,11 +156,11 @@ class CpuParallelSolver final : public DpSolver {
     const StepLimits& lim = lims_[k];
     const bool signal = lim.end_feature == kEndSignal;
     const int tid = omp_get_thread_num();
-    float* b = scratch_.data() + static_cast<size_t>(tid) * 2 * (g.n_t + 1);
+    float* b = scratch_.data() + static_cast<size_t>(tid) * stride_;
     float* best = b + (g.n_t + 1);
-    int* best_c = scratch_c_.data() + static_cast<size_t>(tid) * (g.n_t + 1);
-    float* cur = current_.data() + static_cast<size_t>(tid) * nc;
-    std::uint8_t* cur_ok = current_ok_.data() + static_cast<size_t>(tid) * nc;
+    float* cur = best + (g.n_t + 1);
+    int* best_c = scratch_c_.data() + static_cast<size_t>(tid) * padded(g.n_t + 1);
+    std::uint8_t* cur_ok = current_ok_.data() + static_cast<size_t>(tid) * padded(nc);
 
     const int iv = pair / g.n_soc, isoc = pair % g.n_soc;
     const float soc = g.soc(isoc);
@@ -221,9 +216,9 @@ class CpuParallelSolver final : public DpSolver {
   std::vector<std::int16_t> next_green_;  // per step: nextGreenNodes of its end position
   int n_threads_;
   bool parallel_;               // grids too small to pay for a barrier per step run on one thread
-  std::vector<float> scratch_;  // per thread: bilinear row B and running minimum
+  size_t stride_;
+  std::vector<float> scratch_;  // per thread: bilinear row B, running minimum, battery current per power slot
   std::vector<int> scratch_c_;  // per thread: running argmin
-  std::vector<float> current_;  // per thread: battery current of each power slot at this SoC node
   std::vector<std::uint8_t> current_ok_;
 };
 

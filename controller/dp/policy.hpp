@@ -20,7 +20,7 @@ namespace eco::dp {
 
 enum class SolveStatus : std::uint8_t {
   kOk = 0,
-  kInfeasible = 1,        // no control sequence from the initial state meets every constraint
+  kInfeasible = 1,        // the policy simulated from the initial state breaks a constraint (no feasible plan found)
   kInitialOutOfGrid = 2,  // the measured state lies outside the grid (speed or SoC window)
 };
 const char* toString(SolveStatus s);
@@ -37,7 +37,7 @@ struct Policy {
   // Sizes the tables for grid g and n steps (keeps capacity: no reallocation when reused).
   void resize(const GridSpec& g, int n);
   const float* costAt(int k) const { return cost_to_go.data() + static_cast<size_t>(k) * grid.nStates(); }
-  const std::int16_t* controlAt(int k) const { return control.data() + static_cast<size_t>(k) * grid.nStates(); }
+  const std::int16_t* controlsAt(int k) const { return control.data() + static_cast<size_t>(k) * grid.nStates(); }
 };
 
 }  // namespace eco::dp

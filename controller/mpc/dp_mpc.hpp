@@ -20,7 +20,7 @@
 namespace eco::mpc {
 
 struct MpcInput {
-  int station = 0;           // route station the car is at (the MPC runs once per station)
+  int station = 0;           // route station the car is at, 0 .. stations-2 (the MPC runs once per station)
   double t_s = 0.0;          // absolute time
   float v_mps = 0.0f;        // measured speed
   float soc = 0.5f;          // measured SoC

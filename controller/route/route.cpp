@@ -94,15 +94,14 @@ SignalForecast FixedTimeSignal::forecast(double t_now_s, double horizon_s, doubl
   // The car cannot stop before the line: critical braking distance at least the distance left.
   const bool cannot_stop = v_mps * v_mps / (2.0 * decel_mps2) >= dist_m;
   const double first = offset_s + std::floor((t_now_s - offset_s) / cyc) * cyc;  // green start of this cycle
-  bool first_yellow = true;
+  bool first_cycle = true;
   for (double g0 = first; g0 < t_end; g0 += cyc) {
     const double g1 = g0 + green_s;
     double end = g1;
-    // Only the first yellow that ends after now is judged by the yellow rule; later ones are red.
-    if (g1 + yellow_s > t_now_s && first_yellow) {
-      if (cannot_stop) end = g1 + yellow_s;
-      first_yellow = false;
-    }
+    // The yellow rule judges only the yellow of the cycle running now (green or yellow showing): a later
+    // yellow is red, the car will have had time to stop for it.
+    if (first_cycle && t_now_s < g1 + yellow_s && cannot_stop) end = g1 + yellow_s;
+    first_cycle = false;
     const double a = std::max(g0, t_now_s);
     const double b = std::min(end, t_end);
     if (b > a) out.green.push_back({a, b});

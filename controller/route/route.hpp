@@ -95,8 +95,8 @@ struct FixedTimeSignal {
   // Green windows over [t_now_s, t_now_s + horizon_s] with the paper's yellow rule: a yellow interval
   // counts as green when the car, at distance dist_m from the stop line and speed v_mps, cannot stop
   // before the line at the comfortable deceleration decel_mps2 (critical braking distance
-  // v^2 / (2 decel) >= dist_m), and as red otherwise. Only the yellow that is running (or the next one,
-  // when green is running) is judged this way: later yellows are red (the car will have had time to stop).
+  // v^2 / (2 decel) >= dist_m), and as red otherwise. Only the yellow of the cycle running now (green or
+  // yellow showing) is judged this way: later yellows are red (the car will have had time to stop).
   SignalForecast forecast(double t_now_s, double horizon_s, double dist_m, double v_mps, double decel_mps2) const;
 };
 

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <stdexcept>
 
+#include "cosim/mpc_record.hpp"
 #include "dp/grid.hpp"
 #include "dp/route_dp.hpp"
 
@@ -18,6 +20,8 @@ constexpr double kStopSignServed_s = 1.0;   // standing at a stop sign this long
 constexpr double kLeaderStandstillGap_m = 2.5;
 constexpr double kLeaderDecelAssumed_mps2 = 6.0;  // the leader may brake this hard (SUMO's default is 4.5)
 constexpr double kFilterRange_m = 150.0;          // signals farther than this are the DP's business only
+constexpr double kProfileAccelMax_mps2 = 2.5;
+constexpr double kProfileDecelMax_mps2 = 4.5;
 
 class SumoDriverController final : public EgoController {
  public:
@@ -46,6 +50,20 @@ class DpMpcController final : public EgoController {
     settings_.yellow_decel_mps2 = static_cast<float>(o.filter_decel_mps2);
     dp::RouteValue terminal = dp::loadOrSolveRouteDp(route_, grid_, vp_, settings_, o.soc_start, o.cache_dir);
     mpc_ = std::make_unique<mpc::DpMpc>(route_, grid_, vp_, settings_, std::move(terminal), dp::parseBackend(o.backend));
+    if (!o.record_path.empty()) {
+      record_.open(o.record_path);
+      if (!record_) throw std::runtime_error(o.record_path + ": cannot write the MPC record");
+      mpcrec::Header h;
+      h.grid = o.grid;
+      h.horizon_steps = o.horizon_steps;
+      h.dd_m = go.dd_m;
+      h.tf_s = go.tf_s;
+      h.v_max_mps = go.v_max_mps;
+      h.yellow_decel_mps2 = settings_.yellow_decel_mps2;
+      h.soc_start = o.soc_start;
+      h.route = g.toRouteSpec("ego_route", o.dd_m);
+      mpcrec::writeHeader(record_, h);
+    }
     for (const auto& s : g.signals) signal_pos_m_.push_back(s.position_m);
     // Where each feature's stop line really is: the Route puts it on the nearest station (up to dd/2 off),
     // but a stop must end before the real line (SUMO checks that one).
@@ -99,20 +117,41 @@ class DpMpcController final : public EgoController {
     }
     if (st >= last) return out;  // the last metres: SUMO's driver brings it home
 
-    const bool resolve = !have_plan_ || st != station_ || (v < kStandingSpeed_mps && in.t_s - solve_t_s_ >= opt_.resolve_interval_s - 1e-9);
+    // Re-solve at every station, and between stations (at most every resolve_interval_s) while standing
+    // or when the SPaT forecast changed (an actuated green extended, a signal came into range).
+    const bool interval_ok = in.t_s - solve_t_s_ >= opt_.resolve_interval_s - 1e-9;
+    eco::route::SpatForecast spat;
+    bool spat_changed = false;
+    if (!hold && have_plan_ && st == station_ && interval_ok) {
+      spat = forecastFor(in, st);
+      spat_changed = changed(last_spat_, spat, solve_t_s_ + grid_.tf_s());
+    }
+    const bool resolve = !have_plan_ || st != station_ || (interval_ok && (v < kStandingSpeed_mps || spat_changed));
     if (resolve && !hold) {
       mpc::MpcInput mi;
       mi.station = st;
       mi.t_s = in.t_s;
       mi.v_mps = static_cast<float>(v);
       mi.soc = in.soc;
-      mi.spat = forecastFor(in, st);
+      mi.spat = (spat_changed || (have_plan_ && st == station_ && interval_ok)) ? spat : forecastFor(in, st);
+      last_spat_ = mi.spat;
       out.solved = true;
       station_ = st;
       solve_t_s_ = in.t_s;
       try {
         const mpc::MpcOutput mo = mpc_->step(mi);
         out.solve_ms = mo.solve_ms;
+        if (record_.is_open()) {
+          mpcrec::Solve r;
+          r.in = mi;
+          r.status = static_cast<int>(mo.status);
+          r.feasible = mo.cmd.feasible;
+          r.t_eng_nm = mo.cmd.t_eng_nm;
+          r.t_bsg_nm = mo.cmd.t_bsg_nm;
+          r.v_target_mps = mo.v_target_mps;
+          r.solve_ms = mo.solve_ms;
+          mpcrec::writeSolve(record_, r);
+        }
         infeasible_ = !(mo.status == dp::SolveStatus::kOk && mo.cmd.feasible);
         if (!infeasible_) {
           v_target_ = mo.v_target_mps;
@@ -135,7 +174,9 @@ class DpMpcController final : public EgoController {
       const double v_t = std::max(0.0, static_cast<double>(v_target_));
       if (v_t < 0.05 && route_.feature[st + 1] != eco::route::Feature::kNone) s_t = lineOf(st + 1) - kStopMargin_m;
       const double rem = std::max(s_t - d, 0.3);
-      const double a = std::clamp((v_t * v_t - v * v) / (2.0 * rem), -4.5, 3.0);
+      // Within SUMO's default vType limits (accel 2.6, decel 4.5 m/s^2), so SUMO does not trim the command
+      // when the car re-aims from behind the DP's schedule; the DP itself plans within its comfort limits.
+      const double a = std::clamp((v_t * v_t - v * v) / (2.0 * rem), -kProfileDecelMax_mps2, kProfileAccelMax_mps2);
       v_cmd = a * in.dt_s + std::sqrt(a * a * in.dt_s * in.dt_s + v * v);
       if (v_t < 0.05 && s_t - d < 0.3) v_cmd = 0.0;
       out.v_target_mps = v_t;
@@ -184,6 +225,42 @@ class DpMpcController final : public EgoController {
     return nullptr;
   }
 
+  // Whether the windows of b differ from those of a (the forecast of the last solve) before a's horizon end
+  // (beyond it a's windows were clipped and say nothing): a window start or end moved by more than
+  // kSpatTolerance_s, or a signal is new.
+  static bool changed(const eco::route::SpatForecast& a, const eco::route::SpatForecast& b, double a_end_s) {
+    constexpr double kSpatTolerance_s = 0.5;
+    const double cut = a_end_s - kSpatTolerance_s;
+    for (const auto& sb : b.signals) {
+      const eco::route::SignalForecast* sa = a.find(sb.signal_id);
+      if (!sa) return true;
+      auto clipped = [&](const std::vector<eco::route::GreenWindow>& ws) {
+        std::vector<eco::route::GreenWindow> out;
+        for (const auto& w : ws) {
+          if (w.start_s >= cut) continue;
+          out.push_back({w.start_s, std::min(w.end_s, cut)});
+        }
+        return out;
+      };
+      const auto wa = clipped(sa->green), wb = clipped(sb.green);
+      // Windows of a that have ended before b was made do not count.
+      std::vector<eco::route::GreenWindow> wa_live;
+      for (const auto& w : wa) {
+        if (w.end_s > b.t_now_s + kSpatTolerance_s) wa_live.push_back({std::max(w.start_s, b.t_now_s), w.end_s});
+      }
+      std::vector<eco::route::GreenWindow> wb_live;
+      for (const auto& w : wb) wb_live.push_back({std::max(w.start_s, b.t_now_s), w.end_s});
+      if (wa_live.size() != wb_live.size()) return true;
+      for (size_t k = 0; k < wa_live.size(); ++k) {
+        if (std::fabs(wa_live[k].start_s - wb_live[k].start_s) > kSpatTolerance_s ||
+            std::fabs(wa_live[k].end_s - wb_live[k].end_s) > kSpatTolerance_s) {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
   // The SPaT forecast for the horizon from station st: every route signal of the window must be in it;
   // one SUMO did not report (it should not happen) goes in as red, the conservative reading.
   eco::route::SpatForecast forecastFor(const ControlInput& in, int st) {
@@ -215,6 +292,8 @@ class DpMpcController final : public EgoController {
   std::vector<double> line_m_;  // per station: the real stop line of its feature, -1 if none
   int station_ = -1;
   double solve_t_s_ = -1e9;
+  eco::route::SpatForecast last_spat_;  // the forecast of the last solve
+  std::ofstream record_;                // --record-mpc
   bool have_plan_ = false;
   bool infeasible_ = false;
   float v_target_ = 0.0f;

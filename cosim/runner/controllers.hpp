@@ -67,6 +67,10 @@ struct DpMpcOptions {
   double filter_decel_mps2 = 3.0;   // the safety filter's braking (the yellow rule's a_comf too)
   std::string cache_dir;            // route-DP cache ("" = default)
   float soc_start = 0.5f;           // the SoC neutrality target of the route DP
+  // Write every horizon solve (the MPC input: station, time, speed, SoC, SPaT; and the command it gave)
+  // to this file, for `ecodrive mpc-replay` (the same problem sequence on another backend or machine,
+  // e.g. a CUDA machine without SUMO). Format: cosim/mpc_record.hpp.
+  std::string record_path;
 };
 
 // Builds the DP-MPC for the route (the Route, the grid, the route DP as terminal cost: loaded from the

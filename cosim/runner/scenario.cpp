@@ -9,7 +9,10 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <regex>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "cosim/libsumo_sim.hpp"
 #include "cosim/route_geometry.hpp"
@@ -75,6 +78,83 @@ std::string overrideCause(const EgoState& s, const LeaderInfo& leader, const std
     if (s.speed_mps > 0.8 * s.allowed_speed_mps) return "free_speed";
   }
   return "accel_limits";
+}
+
+// The commanded ego's vType. SUMO 1.15's EIDM asserts (MSVehicle.h:1982 "vWait >= 0", MSCFModel.cpp:239
+// applyStartupDelay) and aborts the whole process when a TraCI speed drives an EIDM vehicle with the safe
+// speed switched off (strict mode) through a stop sign; and for a commanded vehicle the car-following model
+// is only SUMO's safety check anyway. So dp-mpc's ego gets a copy of the corridor's ego vType with SUMO's
+// Krauss model (sigma 0): same vClass, size, acceleration, decelerations, speed factor, lane-change and
+// junction parameters; EIDM's own attributes dropped. The copy is written as an additional file and loaded
+// with the configuration's own additional files (a command-line --additional-files replaces the config's).
+struct CommandEgoType {
+  std::string type_id;
+  std::vector<std::string> args;  // --additional-files LIST
+};
+
+CommandEgoType commandEgoType(const std::string& sumocfg, const std::string& ego_type, const fs::path& dir) {
+  CommandEgoType out;
+  const fs::path cfg_dir = fs::path(sumocfg).parent_path();
+  std::ifstream cf(sumocfg);
+  std::stringstream cs;
+  cs << cf.rdbuf();
+  const std::string cfg = cs.str();
+  std::smatch m;
+  std::vector<std::string> files;
+  if (std::regex_search(cfg, m, std::regex("<additional-files\\s+value=\"([^\"]*)\""))) {
+    std::stringstream ls(m[1].str());
+    for (std::string f; std::getline(ls, f, ',');) {
+      while (!f.empty() && f.front() == ' ') f.erase(f.begin());
+      if (!f.empty()) files.push_back(fs::path(f).is_absolute() ? f : (cfg_dir / f).string());
+    }
+  }
+  std::vector<std::string> sources = files;
+  if (std::regex_search(cfg, m, std::regex("<route-files\\s+value=\"([^\"]*)\""))) {
+    std::stringstream ls(m[1].str());
+    for (std::string f; std::getline(ls, f, ',');) {
+      if (!f.empty()) sources.push_back(fs::path(f).is_absolute() ? f : (cfg_dir / f).string());
+    }
+  }
+  std::string tag;
+  const std::regex vtype("<vType\\b[^>]*\\bid=\"" + ego_type + "\"[^>]*>");
+  for (const auto& f : sources) {
+    std::ifstream in(f);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    if (std::regex_search(text, m, vtype)) {
+      tag = m[0].str();
+      break;
+    }
+  }
+  out.type_id = "ecodrive_" + ego_type + "_commanded";
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    << "<!-- written by ecodrive: the dp-mpc ego's vType, a Krauss copy of '" << ego_type
+    << "' (see cosim/runner/scenario.cpp, commandEgoType) -->\n<additional>\n    <vType id=\"" << out.type_id
+    << "\" carFollowModel=\"Krauss\" sigma=\"0\"";
+  static const std::vector<std::string> keep = {"vClass", "length", "minGap", "accel", "decel", "emergencyDecel",
+                                                "apparentDecel", "maxSpeed", "speedFactor", "speedDev", "tau", "width",
+                                                "height", "color", "emissionClass", "guiShape", "laneChangeModel"};
+  const std::regex any_attr("\\b([A-Za-z_][A-Za-z0-9_.]*)=\"([^\"]*)\"");
+  for (auto it = std::sregex_iterator(tag.begin(), tag.end(), any_attr); it != std::sregex_iterator(); ++it) {
+    const std::string k = (*it)[1].str();
+    const bool lc_or_jm = k.rfind("lc", 0) == 0 || k.rfind("jm", 0) == 0;
+    if (k != "id" && (lc_or_jm || std::find(keep.begin(), keep.end(), k) != keep.end())) {
+      x << " " << k << "=\"" << (*it)[2].str() << "\"";
+    }
+  }
+  x << "/>\n</additional>\n";
+  fs::create_directories(dir);
+  const fs::path file = dir / "ego_commanded.add.xml";
+  std::ofstream f(file);
+  f << x.str();
+  if (!f) throw ScenarioError(file.string() + ": cannot write");
+  files.push_back(file.string());
+  std::string list;
+  for (const auto& a : files) list += (list.empty() ? "" : ",") + a;
+  out.args = {"--additional-files", list};
+  return out;
 }
 
 struct TraceWriter {
@@ -190,6 +270,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
 
   std::unique_ptr<TrafficSim> sim;
   TraceWriter trace;
+  std::string ego_type = c.ego_type;
   double t_insert = 0.0;
   try {
     if (c.controller != "baseline" && c.controller != "glosa" && c.controller != "dp-mpc") {
@@ -221,6 +302,12 @@ RunSummary runScenario(const ScenarioConfig& c) {
       if (c.sumo_output && !out.empty()) {
         spec.extra_args.insert(spec.extra_args.end(), {"--fcd-output", (out / "fcd.xml").string(), "--tripinfo-output",
                                                        (out / "tripinfo.xml").string()});
+      }
+      if (c.controller == "dp-mpc") {
+        const fs::path dir = out.empty() ? fs::temp_directory_path() / ("ecodrive-" + std::to_string(getpid())) : out;
+        const CommandEgoType t = commandEgoType(spec.sumocfg_path, c.ego_type, dir);
+        ego_type = t.type_id;
+        spec.extra_args.insert(spec.extra_args.end(), t.args.begin(), t.args.end());
       }
       for (const auto& a : c.sumo_args) spec.extra_args.push_back(a);
       sim = makeLibsumoSim();
@@ -271,6 +358,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
       o.tf_s = c.tf_s;
       o.cache_dir = c.cache_dir;
       o.soc_start = soc0;
+      o.record_path = c.record_mpc;
       ctl = makeDpMpcController(geom, vcfg, o);
       sum.backend = c.backend;
     }
@@ -278,7 +366,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
     while (sim->time_s() < c.warmup_s - 1e-9) sim->step();
 
     EgoSpec ego;
-    ego.type_id = c.ego_type;
+    ego.type_id = ego_type;
     ego.edges = edges;
     sim->insertEgo(ego);
     t_insert = sim->time_s();

@@ -53,6 +53,7 @@ struct ScenarioConfig {
   double tf_s = 80.0;
   std::string vehicle_ini;          // "" = config/vehicle.ini
   std::string cache_dir;            // route-DP cache
+  std::string record_mpc;           // write every horizon solve here (cosim/mpc_record.hpp)
 };
 
 struct RunSummary {

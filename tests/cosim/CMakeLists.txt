@@ -1,5 +1,5 @@
 # Tests of the SUMO bridge (cosim/). Added from cosim/CMakeLists.txt, so only when SUMO is found.
-#   test_cosim_spat, test_cosim_scripted: no SUMO at run time (eco_cosim_core), label unit and cosim.
+#   test_cosim_spat, test_cosim_scripted: no SUMO at run time (eco_cosim_core), label unit.
 #   test_cosim_sumo: the integration test on tests/data/cosim_straight (libsumo and libtraci), label cosim.
 
 # The tiny test network, built by netconvert into the build tree (generated, never committed).
@@ -23,13 +23,18 @@ add_custom_target(eco_cosim_test_net DEPENDS ${ECO_COSIM_TEST_NET_DIR}/straight.
 foreach(name test_cosim_spat test_cosim_scripted)
   add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   target_link_libraries(${name} PRIVATE eco_cosim_core GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;cosim")
+  target_compile_definitions(${name} PRIVATE ECO_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 
 add_executable(test_cosim_sumo ${CMAKE_CURRENT_SOURCE_DIR}/test_cosim_sumo.cpp)
 target_link_libraries(test_cosim_sumo PRIVATE eco_cosim GTest::gtest_main)
 add_dependencies(test_cosim_sumo eco_cosim_test_net)
-target_compile_definitions(test_cosim_sumo PRIVATE ECO_COSIM_TEST_NET_DIR="${ECO_COSIM_TEST_NET_DIR}")
+target_compile_definitions(test_cosim_sumo PRIVATE ECO_COSIM_TEST_NET_DIR="${ECO_COSIM_TEST_NET_DIR}"
+                                                 ECO_BINARY_DIR="${CMAKE_BINARY_DIR}")
+if(TARGET corridors)
+  add_dependencies(test_cosim_sumo corridors)  # the urban SPaT check runs on the built corridor
+endif()
 gtest_discover_tests(test_cosim_sumo DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cosim ENVIRONMENT SUMO_HOME=/usr/share/sumo)
 
 # The scenario runner on the smoke corridor (sumo_networks/, target `corridors`).
@@ -44,9 +49,8 @@ gtest_discover_tests(test_cosim_runner DISCOVERY_TIMEOUT 60 PROPERTIES LABELS co
 
 # SUMO dying mid-run (a TraCI server killed with SIGKILL): a clear error, exit 1, the trace so far kept and
 # summary.json with complete: false.
-if(TARGET ecodrive)
-  add_test(NAME cosim_sumo_killed_midrun
+# (ecodrive is defined after cosim/, so no if(TARGET): the generator expression resolves at generate time.)
+add_test(NAME cosim_sumo_killed_midrun
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sumo_killed_midrun.sh $<TARGET_FILE:ecodrive>
                    ${CMAKE_BINARY_DIR}/sumo_networks/urban ${CMAKE_BINARY_DIR}/tests/cosim/killed_out)
-  set_tests_properties(cosim_sumo_killed_midrun PROPERTIES LABELS cosim TIMEOUT 120 ENVIRONMENT SUMO_HOME=/usr/share/sumo)
-endif()
+set_tests_properties(cosim_sumo_killed_midrun PROPERTIES LABELS cosim TIMEOUT 120 ENVIRONMENT SUMO_HOME=/usr/share/sumo)

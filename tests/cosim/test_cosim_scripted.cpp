@@ -165,3 +165,74 @@ TEST(ScriptedSim, ForecastMatchesWhatTheSignalThenShows) {
 
 }  // namespace
 }  // namespace eco::cosim
+
+#include "cosim/runner/controllers.hpp"
+#include "cosim/runner/ego_plant.hpp"
+#include "params/vehicle_config.hpp"
+
+namespace eco::cosim {
+namespace {
+
+// The dp-mpc controller and the plant adapter in closed loop on the scripted road (coarse grid, strict
+// speed mode, so nothing but the controller keeps the car out of the reds): it arrives, runs no red, keeps
+// the SoC in its window, and the plant delivers what the sim drove.
+TEST(ScriptedSim, DpMpcClosedLoopInStrictMode) {
+  ScriptedRoad r;
+  r.length_m = 800.0;
+  r.speed_limit_mps = 13.89;
+  r.signals = {ScriptedSignal{"A", 250.0, {{"G", 20, 20, 20}, {"y", 3, 3, 3}, {"r", 27, 27, 27}}, 5.0},
+               ScriptedSignal{"B", 560.0, {{"r", 25, 25, 25}, {"G", 25, 25, 25}, {"y", 3, 3, 3}}, 0.0}};
+  ScriptedTrafficSim sim(r);
+  sim.start(SimStartSpec{});
+  const RouteGeometry g = buildRouteGeometry(sim, sim.routeEdges("ego_route"));
+  const params::VehicleConfig cfg = params::loadConfig(params::defaultVehicleIni());
+  DpMpcOptions o;
+  o.grid = "coarse";
+  o.backend = "cpu-serial";
+  o.cache_dir = std::string(ECO_BINARY_DIR) + "/tests/cosim/scripted_cache";
+  o.soc_start = cfg.ems.soc_target;
+  auto ctl = makeDpMpcController(g, cfg, o);
+  EgoPlant plant(cfg, o.soc_start);
+  EgoSpec e;
+  e.route_id = "ego_route";
+  sim.insertEgo(e);
+  sim.step();
+  sim.setEgoSpeedMode(kSpeedModeStrict);
+  SpatOptions spat;
+  int red = 0, solves = 0, not_met = 0;
+  double soc_min = 1.0, soc_max = 0.0;
+  EgoState s = sim.egoState();
+  while (sim.egoInNetwork() && sim.time_s() < 400.0) {
+    ControlInput in;
+    in.t_s = sim.time_s();
+    in.dt_s = sim.stepLength_s();
+    in.distance_m = s.distance_m;
+    in.ego = s;
+    in.leader = sim.leader(150.0);
+    in.signals = forecastSignals(sim.signalsAhead(250.0), in.t_s, s.speed_mps, spat);
+    for (auto& w : in.signals) w.route_signal_id = g.matchSignal(w.tls_id, s.distance_m + w.distance_m);
+    in.soc = plant.soc();
+    const ControlOutput co = ctl->step(in);
+    solves += co.solved ? 1 : 0;
+    sim.setEgoSpeed(co.speed_cmd_mps);
+    const double v0 = s.speed_mps;
+    sim.step();
+    red += static_cast<int>(sim.lastEvents().ego_red_light.size());
+    if (!sim.egoInNetwork()) break;
+    s = sim.egoState();
+    const auto po = plant.step(static_cast<float>(v0), static_cast<float>((s.speed_mps - v0) / in.dt_s), 0.0f,
+                               static_cast<float>(in.dt_s), co.split);
+    not_met += po.demand_met ? 0 : 1;
+    soc_min = std::min<double>(soc_min, po.soc);
+    soc_max = std::max<double>(soc_max, po.soc);
+  }
+  EXPECT_TRUE(sim.egoArrived());
+  EXPECT_EQ(red, 0);
+  EXPECT_GT(solves, 40);
+  EXPECT_LE(not_met, 5);
+  EXPECT_GE(soc_min, cfg.vehicle.soc_min);
+  EXPECT_LE(soc_max, cfg.vehicle.soc_max);
+}
+
+}  // namespace
+}  // namespace eco::cosim

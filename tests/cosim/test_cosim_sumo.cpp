@@ -9,7 +9,10 @@
 #include <gtest/gtest.h>
 #include <libsumo/libsumo.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <memory>
 
 #include "cosim/libsumo_sim.hpp"
@@ -245,6 +248,76 @@ TEST(CosimSumo, MissingConfigIsFatalAndNamed) {
   auto ok = makeLibsumoSim();
   EXPECT_NO_THROW(ok->start(spec()));
   ok->close();
+}
+
+}  // namespace
+}  // namespace eco::cosim
+
+namespace eco::cosim {
+namespace {
+
+// On the urban corridor with heavy traffic (detectors extend the actuated greens): forecasts made every
+// 3 s for every link of every signal must hold against what SUMO then shows: exact for fixed-time
+// signals, and for the actuated TL16 and TL19 green only where SUMO is green. SUMO's state read after a
+// step is the state during that step, [t - dt, t); the forecast is checked at mid-step.
+TEST(CosimSumo, SpatForecastHoldsOnUrbanFixedAndActuated) {
+  const std::string cfg = std::string(ECO_BINARY_DIR) + "/sumo_networks/urban/urban.sumocfg";
+  auto sim = makeLibsumoSim();
+  SimStartSpec s;
+  s.sumocfg_path = cfg;
+  s.extra_args = {"--route-files", std::string(ECO_BINARY_DIR) + "/sumo_networks/urban/urban.heavy.rou.xml"};
+  sim->start(s);
+  struct Made {
+    SignalWindows w;
+    double made_s;
+    bool actuated;
+  };
+  std::vector<Made> made;
+  SpatOptions o;
+  o.horizon_s = 80.0;
+  long checked_fixed = 0, checked_actuated_green = 0, wrong_fixed = 0, wrong_actuated = 0;
+  const auto ids = sim->signalIds();
+  while (sim->time_s() < 600.0) {
+    sim->step();
+    const double t = sim->time_s();
+    const double t_mid = t - 0.5 * sim->stepLength_s();
+    std::map<std::string, std::string> state;
+    for (const auto& id : ids) {
+      const SignalProgram p = sim->signalProgram(id);
+      state[id] = p.phases[p.current_phase].state;
+    }
+    // Forecasts whose horizon is over are done.
+    made.erase(std::remove_if(made.begin(), made.end(), [&](const Made& m) { return t_mid >= m.made_s + o.horizon_s; }),
+               made.end());
+    for (const auto& m : made) {
+      const char c = state[m.w.tls_id][m.w.link_index];
+      const bool green_fc = isGreenAt(m.w, t_mid);
+      if (m.actuated) {
+        if (green_fc) {
+          ++checked_actuated_green;
+          if (!isGreenState(c)) ++wrong_actuated;
+        }
+      } else {
+        ++checked_fixed;
+        if (green_fc != isGreenState(c)) ++wrong_fixed;
+      }
+    }
+    if (std::fmod(t + 1e-6, 3.0) < 0.1 && t < 520.0) {
+      for (const auto& id : ids) {
+        const SignalProgram p = sim->signalProgram(id);
+        for (int link = 0; link < static_cast<int>(p.phases[0].state.size()); ++link) {
+          made.push_back(Made{forecastSignal(p, link, t, 500.0, 0.0, o), t, p.type != SignalProgramType::kFixedTime});
+        }
+      }
+    }
+  }
+  sim->close();
+  std::printf("fixed-time checks %ld (wrong %ld); actuated certain-green checks %ld (wrong %ld)\n", checked_fixed,
+              wrong_fixed, checked_actuated_green, wrong_actuated);
+  EXPECT_GT(checked_fixed, 100000);
+  EXPECT_GT(checked_actuated_green, 10000);
+  EXPECT_EQ(wrong_fixed, 0) << "of " << checked_fixed;
+  EXPECT_EQ(wrong_actuated, 0) << "of " << checked_actuated_green;
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ namespace eco {
 namespace {
 
 struct Agreement {
-  long feasible_cells = 0;   // cells feasible in the reference
+  long feasible_cells = 0;   // cells with a control in the reference
   long same_control = 0;     // ... where the CUDA control equals the reference's
   long feasibility_mismatch = 0;
   long bitwise_equal_cost = 0;
@@ -42,7 +42,7 @@ struct Agreement {
     for (size_t s = 0; s < ref.cost_to_go.size(); ++s) {
       const float a = ref.cost_to_go[s], b = got.cost_to_go[s];
       if (a == b) ++bitwise_equal_cost;
-      if (a >= dp::kInfeasibleThreshold || b >= dp::kInfeasibleThreshold) continue;
+      if (a >= dp::kPenalty || b >= dp::kPenalty) continue;  // infeasible cell (transition.hpp)
       const double rel = std::fabs(static_cast<double>(a) - b) / std::max(1e-6, std::fabs(static_cast<double>(a)));
       max_rel_cost_diff = std::max(max_rel_cost_diff, rel);
     }

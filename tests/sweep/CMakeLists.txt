@@ -1,4 +1,4 @@
-# Tests of `ecodrive sweep` that need no SUMO (label sweep, and cli).
+# Tests of `ecodrive sweep` and `ecodrive plot` that need no SUMO (labels sweep and plot, and cli).
 #
 # sweep.*: `ecodrive sweep` against fake_run.sh (--runner-cmd), a stand-in for `ecodrive run` with the same
 # command line and output contract: kill-and-resume, SIGTERM, failure isolation, bad input. Each test has its
@@ -28,3 +28,15 @@ foreach(check resume interrupt failure options)
                    --work ${CMAKE_CURRENT_BINARY_DIR}/${check})
   set_tests_properties(sweep.${check} PROPERTIES LABELS "sweep;cli" TIMEOUT 180)
 endforeach()
+
+# `ecodrive plot` on inputs made up by check_plots.py (label plot); needs Debian's python3-matplotlib.
+execute_process(COMMAND ${ECO_SYSTEM_PYTHON} -c "import matplotlib, numpy" RESULT_VARIABLE ECO_NO_MATPLOTLIB
+                OUTPUT_QUIET ERROR_QUIET)
+if(ECO_NO_MATPLOTLIB)
+  message(STATUS "ecodrive: ${ECO_SYSTEM_PYTHON} cannot import matplotlib; plot.scripts test skipped")
+else()
+  add_test(NAME plot.scripts
+           COMMAND ${ECO_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_plots.py --ecodrive $<TARGET_FILE:ecodrive>
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/plots)
+  set_tests_properties(plot.scripts PROPERTIES LABELS "plot;cli" TIMEOUT 300)
+endif()

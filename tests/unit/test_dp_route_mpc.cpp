@@ -25,6 +25,30 @@ GridSpec coarseGrid() {
   return makeGrid(opt, vehicle());
 }
 
+TEST(Spat, YellowRuleAndIndicatorSampling) {
+  // Green 0..30 s, yellow 30..33 s, red 33..60 s, cycle 60 s.
+  const route::FixedTimeSignal sig{5, 0.0, 30.0, 3.0, 27.0};
+  // 20 m from the line at 14 m/s with 3 m/s^2: braking distance 32.7 m > 20 m -> yellow counts as green.
+  const route::SignalForecast near = sig.forecast(25.0, 80.0, 20.0, 14.0, 3.0);
+  ASSERT_GE(near.green.size(), 2u);
+  EXPECT_DOUBLE_EQ(near.green[0].start_s, 25.0);
+  EXPECT_DOUBLE_EQ(near.green[0].end_s, 33.0);
+  EXPECT_DOUBLE_EQ(near.green[1].start_s, 60.0);
+  EXPECT_DOUBLE_EQ(near.green[1].end_s, 90.0) << "a later yellow is red";
+  // 100 m away: the car can stop, the yellow is red.
+  const route::SignalForecast far = sig.forecast(25.0, 80.0, 100.0, 14.0, 3.0);
+  EXPECT_DOUBLE_EQ(far.green[0].end_s, 30.0);
+  // Indicator at 2 s steps from t = 26 s: green at 26, 28 (and 30, 32 with the yellow), red from 34 s, green at 60 s.
+  std::uint8_t ind[40];
+  route::sampleGreenIndicator(near, 25.0 + 80.0, 26.0, 2.0, 40, ind);
+  EXPECT_EQ(ind[0], 1);
+  EXPECT_EQ(ind[3], 1);   // 32 s, yellow counted as green
+  EXPECT_EQ(ind[4], 0);   // 34 s
+  EXPECT_EQ(ind[16], 0);  // 58 s
+  EXPECT_EQ(ind[17], 1);  // 60 s
+  EXPECT_EQ(ind[39], 0);  // 104 s: beyond the window end (90 s)
+}
+
 TEST(RouteDp, CachedByRouteAndParameters) {
   const GridSpec g = coarseGrid();
   const BenchScenario sc = makeBenchScenario(g, vehicle());

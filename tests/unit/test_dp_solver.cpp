@@ -222,7 +222,7 @@ TEST(DpSolver, SerialAndParallelAgree) {
         const float ja = a.costAt(k)[s], jb = b.costAt(k)[s];
         if (ja >= kPenalty) continue;
         cells += 1;
-        same += a.controlAt(k)[s] == b.controlAt(k)[s];
+        same += a.controlsAt(k)[s] == b.controlsAt(k)[s];
         max_rel = std::max(max_rel, std::fabs(ja - jb) / std::max(1.0f, std::fabs(ja)));
       }
     }

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -84,8 +85,8 @@ TEST(SweepLists, SeedsTakeItemsAndRanges) {
 }
 
 TEST(SweepPlan, CrossProductOrderAndCount) {
-  const auto runs = crossProduct({"urban"}, {"none", "light", "medium", "heavy"}, {1, 2, 3},
-                                 {"baseline", "glosa", "dp-mpc"});
+  const auto runs =
+      crossProduct({"urban"}, {"none", "light", "medium", "heavy"}, {1, 2, 3}, {"baseline", "glosa", "dp-mpc"});
   ASSERT_EQ(runs.size(), 36u);
   EXPECT_EQ(describe(runs[0]), "urban/none/seed1/baseline");
   EXPECT_EQ(describe(runs[2]), "urban/none/seed1/dp-mpc");
@@ -104,8 +105,9 @@ TEST(SweepPlan, CorridorPathsGetTheirStemAsFolder) {
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[1].corridor, "/x/city.sumocfg");
   EXPECT_EQ(runs[1].label, "city");
-  EXPECT_NE(errorOf([] { crossProduct({"/a/urban.sumocfg", "urban"}, {"none"}, {1}, {"baseline"}); })
-                .find("share the folder 'urban'"),
+  EXPECT_NE(errorOf([] {
+              crossProduct({"/a/urban.sumocfg", "urban"}, {"none"}, {1}, {"baseline"});
+            }).find("share the folder 'urban'"),
             std::string::npos);
 }
 
@@ -115,9 +117,9 @@ TEST(SweepPlan, FoldersAndChildCommandLine) {
   EXPECT_EQ(summaryPath("/out", k), fs::path("/out/city/medium/seed4/dp-mpc/summary.json"));
   EXPECT_EQ(logPath("/out", k), fs::path("/out/city/medium/seed4/dp-mpc/run.log"));
   const std::vector<std::string> argv = childArgv("/out", k, {"--grid", "coarse", "--strict"});
-  const std::vector<std::string> expected = {"ecodrive", "run",    "--corridor", "/x/city.sumocfg", "--controller",
-                                             "dp-mpc",   "--density", "medium",  "--seed",          "4",
-                                             "--out",    "/out/city/medium/seed4", "--grid", "coarse", "--strict"};
+  const std::vector<std::string> expected = {
+      "ecodrive", "run", "--corridor", "/x/city.sumocfg",        "--controller", "dp-mpc", "--density", "medium",
+      "--seed",   "4",   "--out",      "/out/city/medium/seed4", "--grid",       "coarse", "--strict"};
   EXPECT_EQ(argv, expected);
 }
 
@@ -142,7 +144,8 @@ TEST(SweepJson, ReadsTheRunsSummaryShape) {
 
 TEST(SweepJson, TypedAccessNamesFileAndKey) {
   const FlatJson j = FlatJson::parse(kSummary, "/o/summary.json");
-  EXPECT_EQ(errorOf([&] { j.number("collisions"); }), "/o/summary.json: key \"collisions\" is missing (expected a number)");
+  EXPECT_EQ(errorOf([&] { j.number("collisions"); }),
+            "/o/summary.json: key \"collisions\" is missing (expected a number)");
   EXPECT_EQ(errorOf([&] { j.number("controller"); }), "/o/summary.json: key \"controller\": expected a number");
   EXPECT_EQ(errorOf([&] { j.flag("stops"); }), "/o/summary.json: key \"stops\": expected true or false");
 }
@@ -160,6 +163,9 @@ TEST(SweepJson, RefusesWhatARunDoesNotWrite) {
   EXPECT_NE(err(R"({"a": 1)").find("expected '}'"), std::string::npos);
   EXPECT_NE(err(R"({"a": 1,})").find("expected '\"'"), std::string::npos);
   EXPECT_NE(err("").find("f.json: offset 0: expected '{'"), std::string::npos);
+  EXPECT_NE(err(R"({"a": "\u00e9"})").find("an ASCII"), std::string::npos);
+  EXPECT_NE(err(R"({"a": "\u 07f"})").find("4 hex digits"), std::string::npos);
+  EXPECT_NE(err(R"({"a": "\q"})").find("one of"), std::string::npos);
 }
 
 TEST(SweepResume, CompleteOnlyWhenTheSummarySaysSoForThisController) {
@@ -177,7 +183,8 @@ TEST(SweepResume, CompleteOnlyWhenTheSummarySaysSoForThisController) {
   // What a killed run leaves (a trace and the run's temporary summary) is not complete.
   const RunKey killed{"smoke", "smoke", "none", 2, "glosa"};
   writeFile(controllerFolder(tmp.path(), killed) / "trace.csv", "time_s,distance_m\n0,0\n");
-  writeFile(controllerFolder(tmp.path(), killed) / ".summary.json.partial", R"({"controller": "glosa", "complete": true})");
+  writeFile(controllerFolder(tmp.path(), killed) / ".summary.json.partial",
+            R"({"controller": "glosa", "complete": true})");
   EXPECT_EQ(runState(tmp.path(), killed), RunState::kMissing);
 }
 

@@ -85,10 +85,12 @@ TEST(SweepTable, SavingIsPairedBySeedNotARatioOfMeans) {
 }
 
 TEST(SweepTable, FailedRunsAreCountedAndDropTheirPairs) {
-  const std::vector<RunResult> res = {
-      complete("none", 1, "baseline", 500.0, 600.0, 3), complete("none", 1, "glosa", 450.0, 600.0, 2),
-      failed("none", 2, "baseline"),                    complete("none", 2, "glosa", 400.0, 600.0, 2),
-      complete("none", 3, "baseline", 500.0, 600.0, 3), failed("none", 3, "glosa")};
+  const std::vector<RunResult> res = {complete("none", 1, "baseline", 500.0, 600.0, 3),
+                                      complete("none", 1, "glosa", 450.0, 600.0, 2),
+                                      failed("none", 2, "baseline"),
+                                      complete("none", 2, "glosa", 400.0, 600.0, 2),
+                                      complete("none", 3, "baseline", 500.0, 600.0, 3),
+                                      failed("none", 3, "glosa")};
   const auto rows = summarize(res);
   const TableRow& g = row(rows, "none", "glosa");
   EXPECT_EQ(g.runs, 2);
@@ -99,8 +101,9 @@ TEST(SweepTable, FailedRunsAreCountedAndDropTheirPairs) {
 }
 
 TEST(SweepTable, RowsFollowTheSweepOrder) {
-  const std::vector<RunResult> res = {complete("none", 1, "baseline", 500, 600, 3), complete("none", 1, "dp-mpc", 450, 600, 2),
-                                      complete("heavy", 1, "baseline", 700, 800, 5), complete("heavy", 1, "dp-mpc", 600, 800, 4)};
+  const std::vector<RunResult> res = {
+      complete("none", 1, "baseline", 500, 600, 3), complete("none", 1, "dp-mpc", 450, 600, 2),
+      complete("heavy", 1, "baseline", 700, 800, 5), complete("heavy", 1, "dp-mpc", 600, 800, 4)};
   const auto rows = summarize(res);
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[0].density + "/" + rows[0].controller, "none/baseline");
@@ -120,8 +123,9 @@ TEST(SweepTable, ErrorsNameTheSummary) {
         }
       },
       std::runtime_error);
-  const std::vector<RunResult> lacking = {RunResult{{"urban", "urban", "none", 1, "glosa"},
-                                                    FlatJson::parse(R"({"controller": "glosa", "complete": true})", "s.json")}};
+  const std::vector<RunResult> lacking = {
+      RunResult{{"urban", "urban", "none", 1, "glosa"},
+                FlatJson::parse(R"({"controller": "glosa", "complete": true})", "s.json")}};
   EXPECT_THROW(summarize(lacking), std::runtime_error);
 }
 
@@ -160,20 +164,26 @@ TEST(SweepResults, CollectReadsSummariesAndToleratesBrokenOnes) {
 }
 
 TEST(SweepTable, MarkdownAndCsv) {
-  const std::vector<RunResult> res = {complete("none", 1, "baseline", 400, 600, 4), complete("none", 1, "dp-mpc", 360, 610, 1),
-                                      complete("none", 2, "baseline", 600, 700, 6), complete("none", 2, "dp-mpc", 480, 690, 3)};
+  const std::vector<RunResult> res = {
+      complete("none", 1, "baseline", 400, 600, 4), complete("none", 1, "dp-mpc", 360, 610, 1),
+      complete("none", 2, "baseline", 600, 700, 6), complete("none", 2, "dp-mpc", 480, 690, 3)};
   const auto rows = summarize(res);
   const auto md = lines(tableMarkdown(rows));
   ASSERT_EQ(md.size(), 4u);
-  EXPECT_EQ(md[0], "| corridor | density | controller | runs | failed | paired | saving vs baseline % | travel time s | stops |");
-  EXPECT_EQ(md[2], "| urban | none | baseline | 2 | 0 | 0 | - | 650.0 ± 70.7 (600.0 – 700.0) | 5.0 ± 1.4 (4.0 – 6.0) |");
-  EXPECT_EQ(md[3], "| urban | none | dp-mpc | 2 | 0 | 2 | 15.0 ± 7.1 (10.0 – 20.0) | 650.0 ± 56.6 (610.0 – 690.0) | "
-                   "2.0 ± 1.4 (1.0 – 3.0) |");
+  EXPECT_EQ(
+      md[0],
+      "| corridor | density | controller | runs | failed | paired | saving vs baseline % | travel time s | stops |");
+  EXPECT_EQ(md[2],
+            "| urban | none | baseline | 2 | 0 | 0 | - | 650.0 ± 70.7 (600.0 – 700.0) | 5.0 ± 1.4 (4.0 – 6.0) |");
+  EXPECT_EQ(md[3],
+            "| urban | none | dp-mpc | 2 | 0 | 2 | 15.0 ± 7.1 (10.0 – 20.0) | 650.0 ± 56.6 (610.0 – 690.0) | "
+            "2.0 ± 1.4 (1.0 – 3.0) |");
   const auto csv = lines(tableCsv(rows));
   ASSERT_EQ(csv.size(), 3u);
-  EXPECT_EQ(csv[0], "corridor,density,controller,runs,failed,paired,saving_pct_mean,saving_pct_std,saving_pct_min,"
-                    "saving_pct_max,travel_time_s_mean,travel_time_s_std,travel_time_s_min,travel_time_s_max,"
-                    "stops_mean,stops_std,stops_min,stops_max");
+  EXPECT_EQ(csv[0],
+            "corridor,density,controller,runs,failed,paired,saving_pct_mean,saving_pct_std,saving_pct_min,"
+            "saving_pct_max,travel_time_s_mean,travel_time_s_std,travel_time_s_min,travel_time_s_max,"
+            "stops_mean,stops_std,stops_min,stops_max");
   EXPECT_EQ(csv[1], "urban,none,baseline,2,0,0,,,,,650,70.7107,600,700,5,1.41421,4,6");
   EXPECT_EQ(csv[2], "urban,none,dp-mpc,2,0,2,15,7.07107,10,20,650,56.5685,610,690,2,1.41421,1,3");
 }

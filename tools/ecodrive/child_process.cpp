@@ -143,7 +143,8 @@ std::string lastLine(const std::string& path) {
   std::size_t end = tail.find_last_not_of(" \t\r\n");
   if (end == std::string::npos) return "";
   const std::size_t begin = tail.rfind('\n', end);
-  return tail.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1) + 1);
+  return tail.substr(begin == std::string::npos ? 0 : begin + 1,
+                     end - (begin == std::string::npos ? 0 : begin + 1) + 1);
 }
 
 }  // namespace eco::cli

@@ -13,11 +13,11 @@
 namespace eco::cli {
 
 struct ChildSpec {
-  std::string exe;                 // path passed to execve (no PATH search), e.g. /proc/self/exe
-  std::vector<std::string> argv;   // argv[0] included
-  std::string log_path;            // stdout and stderr go here (truncated first); "" = inherit ours
-  std::string log_header;          // written to the log before the child starts (the command, say)
-  bool null_stdin = true;          // stdin from /dev/null: workers must not compete for the terminal
+  std::string exe;                // path passed to execve (no PATH search), e.g. /proc/self/exe
+  std::vector<std::string> argv;  // argv[0] included
+  std::string log_path;           // stdout and stderr go here (truncated first); "" = inherit ours
+  std::string log_header;         // written to the log before the child starts (the command, say)
+  bool null_stdin = true;         // stdin from /dev/null: workers must not compete for the terminal
   std::vector<std::pair<std::string, std::string>> env;  // set (or replace) in the child's environment
   // Deliver SIGTERM to the child when we die, however we die (SIGKILL included): a killed sweep must not
   // leave runs writing into folders that its restart is about to run again.

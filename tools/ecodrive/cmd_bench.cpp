@@ -10,6 +10,7 @@
 #include "dp/bench.hpp"
 #include "dp/problem_builder.hpp"
 #include "dp/route_dp.hpp"
+#include "mpc/dp_mpc.hpp"
 #include "params/vehicle_config.hpp"
 
 namespace eco::cli {
@@ -19,6 +20,7 @@ namespace po = boost::program_options;
 int runBench(const Args& args) {
   std::string grid_text, backends_text, json_path, ini, cache_dir;
   int n_problems = 50;
+  bool route_run = false;
   po::options_description desc("ecodrive bench: DP solve times on a realistic sequence of horizon problems");
   desc.add_options()("help,h", "this help")("grid", po::value(&grid_text)->default_value("paper"),
                                             "paper | coarse | NV,NSOC,NT,NTE,NTB")(
@@ -27,7 +29,9 @@ int runBench(const Args& args) {
       "problems", po::value(&n_problems)->default_value(50), "horizon problems in the sequence (>= 1)")(
       "json", po::value(&json_path), "write the results as JSON to this file")(
       "config", po::value(&ini)->default_value(params::defaultVehicleIni()), "vehicle parameter file")(
-      "cache-dir", po::value(&cache_dir), "route-DP cache directory (default $XDG_CACHE_HOME/ecodrive)");
+      "cache-dir", po::value(&cache_dir), "route-DP cache directory (default $XDG_CACHE_HOME/ecodrive)")(
+      "route-run", po::bool_switch(&route_run),
+      "also drive the whole bench route receding-horizon on each backend (no SUMO) and compare the runs");
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).run(), vm);
   if (vm.count("help")) {
@@ -81,6 +85,26 @@ int runBench(const Args& args) {
                   ref.median_ms / st.median_ms, ref.mean_ms / st.mean_ms);
     }
   }
+  std::vector<mpc::RunResult> runs;
+  if (route_run) {
+    std::printf("%-13s %9s %8s %6s %8s %6s %11s %13s %12s\n", "route run", "fuel_g", "time_s", "stops", "soc_end",
+                "red", "infeasible", "solve_mean_ms", "solve_max_ms");
+    for (dp::Backend b : backends) {
+      runs.push_back(mpc::runRecedingHorizon(sc.route, sc.signals, grid, vp, settings, rv, sc.soc_start, b));
+      const mpc::RunResult& r = runs.back();
+      std::printf("%-13s %9.3f %8.2f %6d %8.4f %6d %11d %13.2f %12.2f\n", dp::toString(b), r.fuel_g, r.travel_time_s,
+                  r.stops, r.soc_end, r.red_violations, r.infeasible_steps, r.solve_ms_mean, r.solve_ms_max);
+      std::fflush(stdout);
+    }
+    for (size_t i = 1; i < runs.size(); ++i) {
+      bool same = runs[i].points.size() == runs[0].points.size();
+      for (size_t k = 0; same && k < runs[0].points.size(); ++k) {
+        same = runs[i].points[k].v_mps == runs[0].points[k].v_mps && runs[i].points[k].soc == runs[0].points[k].soc;
+      }
+      std::printf("%s vs %s: fuel %+.4f %%, trajectory %s\n", dp::toString(backends[i]), dp::toString(backends[0]),
+                  100.0 * (runs[i].fuel_g - runs[0].fuel_g) / runs[0].fuel_g, same ? "identical" : "differs");
+    }
+  }
   if (!json_path.empty()) {
     std::ofstream js(json_path);
     if (!js) throw std::runtime_error("--json " + json_path + ": cannot open for writing");
@@ -92,9 +116,20 @@ int runBench(const Args& args) {
          << ", \"var_ms2\": " << st.var_ms2 << ", \"max_ms\": " << st.max_ms << ", \"min_ms\": " << st.min_ms
          << ", \"ns_per_eval\": " << st.ns_per_eval << ", \"evals_per_solve\": " << st.evals_per_solve << "}";
     }
-    js << "\n  },\n  \"grid\": \"" << dp::describe(grid) << "\",\n  \"problems\": " << n_problems
-       << ",\n  \"machine\": \"" << machine << "\",\n  \"load_avg_1min\": [" << load_before << ", " << load_after
-       << "]\n}\n";
+    js << "\n  },";
+    if (!runs.empty()) {
+      js << "\n  \"route_run\": {";
+      for (size_t i = 0; i < runs.size(); ++i) {
+        const mpc::RunResult& r = runs[i];
+        js << (i ? ",\n" : "\n") << "    \"" << dp::toString(backends[i]) << "\": {\"fuel_g\": " << r.fuel_g
+           << ", \"travel_time_s\": " << r.travel_time_s << ", \"stops\": " << r.stops << ", \"soc_end\": " << r.soc_end
+           << ", \"red_violations\": " << r.red_violations << ", \"infeasible_steps\": " << r.infeasible_steps
+           << ", \"solve_ms_mean\": " << r.solve_ms_mean << ", \"solve_ms_max\": " << r.solve_ms_max << "}";
+      }
+      js << "\n  },";
+    }
+    js << "\n  \"grid\": \"" << dp::describe(grid) << "\",\n  \"problems\": " << n_problems << ",\n  \"machine\": \""
+       << machine << "\",\n  \"load_avg_1min\": [" << load_before << ", " << load_after << "]\n}\n";
     std::printf("wrote %s\n", json_path.c_str());
   }
   return 0;

@@ -45,8 +45,8 @@ int runQuiet(const std::string& exe, const std::vector<std::string>& argv) {
 int runPlot(const Args& args) {
   std::string kind, dir, out_png;
   po::options_description desc("ecodrive plot options");
-  desc.add_options()("help,h", "this help")("out", po::value(&out_png),
-                                            "PNG to write (default DIR/compare.png, DIR/time_distance.png, DIR/sweep.png)");
+  desc.add_options()("help,h", "this help")(
+      "out", po::value(&out_png), "PNG to write (default DIR/compare.png, DIR/time_distance.png, DIR/sweep.png)");
   po::options_description positional_opts;
   positional_opts.add_options()("kind", po::value(&kind)->required(), "compare | time-distance | sweep")(
       "dir", po::value(&dir)->required(), "compare or sweep folder");
@@ -75,8 +75,10 @@ int runPlot(const Args& args) {
     throw std::runtime_error(python + ": not found; install Debian's python3 and python3-matplotlib (tools/setup.sh)");
   }
   if (!exitedCleanly(runQuiet(python, {python, "-c", "import matplotlib, numpy"}))) {
-    throw std::runtime_error(python + " cannot import matplotlib and numpy: install python3-matplotlib and "
-                             "python3-numpy (sudo apt-get install python3-matplotlib python3-numpy, or tools/setup.sh)");
+    throw std::runtime_error(
+        python +
+        " cannot import matplotlib and numpy: install python3-matplotlib and "
+        "python3-numpy (sudo apt-get install python3-matplotlib python3-numpy, or tools/setup.sh)");
   }
   std::vector<std::string> argv = {python, script.string(), dir};
   if (!out_png.empty()) argv.insert(argv.end(), {"--out", out_png});
@@ -86,7 +88,8 @@ int runPlot(const Args& args) {
   spec.null_stdin = false;
   const int status = waitChild(startChild(spec));
   if (!exitedCleanly(status)) {
-    std::fprintf(stderr, "ecodrive plot: %s failed (%s)\n", script.string().c_str(), describeWaitStatus(status).c_str());
+    std::fprintf(stderr, "ecodrive plot: %s failed (%s)\n", script.string().c_str(),
+                 describeWaitStatus(status).c_str());
     return 1;
   }
   return 0;

@@ -27,7 +27,7 @@ namespace po = boost::program_options;
 
 // `ecodrive run` options the sweep sets itself for every run; given as pass-through they would contradict it.
 const std::set<std::string>& ownedRunOptions() {
-  static const std::set<std::string> names = {"controller", "density", "seed", "out", "corridor"};
+  static const std::set<std::string> names = {"controller", "density", "seed", "out"};
   return names;
 }
 
@@ -61,8 +61,8 @@ void checkRunOptions(const fs::path& out_dir, const std::vector<std::string>& ex
       std::string before = ss.str(), after = now;
       std::replace(before.begin(), before.end(), '\n', ' ');
       std::replace(after.begin(), after.end(), '\n', ' ');
-      throw std::invalid_argument(p.string() + ": this folder was swept with run options [ " + before +
-                                  "], now [ " + after + "]: use another --out (or delete the folder)");
+      throw std::invalid_argument(p.string() + ": this folder was swept with run options [ " + before + "], now [ " +
+                                  after + "]: use another --out (or delete the folder)");
     }
     return;
   }
@@ -76,8 +76,8 @@ int runSweep(const Args& args) {
   const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
   int jobs = static_cast<int>(cores);
   po::options_description desc("ecodrive sweep options (any other option is passed to every `ecodrive run`)");
-  desc.add_options()("help,h", "this help")(
-      "corridor", po::value(&corridors_text)->required(), "corridor(s): NAME|PATH.sumocfg[,NAME...]")(
+  desc.add_options()("help,h", "this help")("corridor", po::value(&corridors_text)->required(),
+                                            "corridors, comma-separated: urban, mixed, smoke or PATH.sumocfg")(
       "densities", po::value(&densities_text)->default_value("none,light,medium,heavy"), "comma-separated densities")(
       "seeds", po::value(&seeds_text)->default_value("1,2,3"), "SUMO seeds: 1,2,3 or ranges 1-5")(
       "controllers", po::value(&controllers_text)->default_value("baseline,glosa,dp-mpc"),
@@ -110,7 +110,8 @@ int runSweep(const Args& args) {
     if (a.rfind("--", 0) != 0) continue;
     const std::string name = a.substr(2, a.find('=') == std::string::npos ? std::string::npos : a.find('=') - 2);
     if (ownedRunOptions().count(name)) {
-      throw std::invalid_argument("--" + name + ": the sweep sets it for each run (use --corridor, --densities, "
+      throw std::invalid_argument("--" + name +
+                                  ": the sweep sets it for each run (use --corridor, --densities, "
                                   "--seeds, --controllers, --out)");
     }
   }

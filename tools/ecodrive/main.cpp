@@ -18,6 +18,7 @@ const std::map<std::string, Command>& commands() {
   static const std::map<std::string, Command> table = {
       {"bench", {eco::cli::runBench, "time the DP backends on a sequence of horizon problems (ms, ns/eval)"}},
       {"compare", {eco::cli::runCompare, "baseline, glosa and dp-mpc on one corridor, density and seed: the table"}},
+      {"mpc-replay", {eco::cli::runMpcReplay, "re-solve a recorded dp-mpc run's horizons on any backend (timing, equality)"}},
       {"run", {eco::cli::runRun, "one co-simulation: SUMO corridor + ego controller (baseline | glosa | dp-mpc)"}},
       {"cycle", {eco::cli::runCycle, "drive the plant over a speed-vs-time drive cycle (FTP-75, HWFET, ...)"}},
       {"sweep", {eco::cli::runSweep, "densities x seeds x controllers as parallel runs, resumable: results.csv, table"}},
@@ -28,7 +29,7 @@ const std::map<std::string, Command>& commands() {
 
 void printUsage() {
   std::printf("usage: ecodrive <command> [options]   (ecodrive <command> --help for its options)\n\ncommands:\n");
-  for (const auto& [name, cmd] : commands()) std::printf("  %-8s %s\n", name.c_str(), cmd.summary);
+  for (const auto& [name, cmd] : commands()) std::printf("  %-10s %s\n", name.c_str(), cmd.summary);
 }
 
 }  // namespace

@@ -39,6 +39,7 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "tf", po::value(&c.tf_s)->default_value(80.0), "t_f: the time the horizon may take, and the SPaT window [s]")(
       "config", po::value(&c.vehicle_ini), "vehicle parameter file (default config/vehicle.ini)")(
       "cache-dir", po::value(&c.cache_dir), "route-DP cache directory (default $XDG_CACHE_HOME/ecodrive)")(
+      "record-mpc", po::value(&c.record_mpc), "dp-mpc: write every horizon solve to FILE (for ecodrive mpc-replay)")(
       "max-drive-s", po::value(&c.max_drive_s)->default_value(3600.0), "fail when the ego has not arrived after this [s]")(
       "quiet", po::bool_switch(&c.quiet), "no progress lines");
 }

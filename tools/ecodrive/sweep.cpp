@@ -1,6 +1,7 @@
 #include "sweep.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -57,7 +58,8 @@ class JsonReader {
     throw std::runtime_error(source_ + ": offset " + std::to_string(pos_) + ": expected " + expected);
   }
   void skipSpace() {
-    while (pos_ < text_.size() && (text_[pos_] == ' ' || text_[pos_] == '\n' || text_[pos_] == '\r' || text_[pos_] == '\t')) {
+    while (pos_ < text_.size() &&
+           (text_[pos_] == ' ' || text_[pos_] == '\n' || text_[pos_] == '\r' || text_[pos_] == '\t')) {
       ++pos_;
     }
   }
@@ -119,32 +121,27 @@ class JsonReader {
       }
       if (pos_ >= text_.size()) fail("an escape after '\\'");
       const char e = text_[pos_++];
-      switch (e) {
-        case '"': s += '"'; break;
-        case '\\': s += '\\'; break;
-        case '/': s += '/'; break;
-        case 'b': s += '\b'; break;
-        case 'f': s += '\f'; break;
-        case 'n': s += '\n'; break;
-        case 'r': s += '\r'; break;
-        case 't': s += '\t'; break;
-        case 'u': {
-          // The runs write ASCII; a \u escape of ASCII is decoded, anything wider is refused rather than
-          // mangled.
-          if (pos_ + 4 > text_.size()) fail("4 hex digits after \\u");
-          const std::string hex = text_.substr(pos_, 4);
-          char* end = nullptr;
-          const long cp = std::strtol(hex.c_str(), &end, 16);
-          if (end != hex.c_str() + 4) fail("4 hex digits after \\u");
-          if (cp > 0x7f) fail("an ASCII \\u escape (at most \\u007f)");
-          s += static_cast<char>(cp);
-          pos_ += 4;
-          break;
-        }
-        default:
-          --pos_;
-          fail("one of \\\" \\\\ \\/ \\b \\f \\n \\r \\t \\uXXXX");
+      // JSON's two-character escapes: the letter after the backslash and the character it stands for.
+      static const std::string kEscaped = "\"\\/bfnrt", kMeaning = "\"\\/\b\f\n\r\t";
+      if (const auto i = kEscaped.find(e); i != std::string::npos) {
+        s += kMeaning[i];
+        continue;
       }
+      if (e != 'u') {
+        --pos_;
+        fail("one of \\\" \\\\ \\/ \\b \\f \\n \\r \\t \\uXXXX");
+      }
+      // The runs write ASCII; a backslash-u escape of ASCII is decoded, anything wider is refused rather than
+      // mangled.
+      const std::string hex = text_.substr(pos_, 4);
+      if (hex.size() != 4 || !std::all_of(hex.begin(), hex.end(),
+                                          [](char h) { return std::isxdigit(static_cast<unsigned char>(h)) != 0; })) {
+        fail("4 hex digits after \\u");
+      }
+      const long cp = std::strtol(hex.c_str(), nullptr, 16);
+      if (cp > 0x7f) fail("an ASCII \\u escape (at most \\u007f)");
+      s += static_cast<char>(cp);
+      pos_ += 4;
     }
   }
 
@@ -312,10 +309,14 @@ std::string describe(const RunKey& k) {
   return k.label + "/" + k.density + "/seed" + std::to_string(k.seed) + "/" + k.controller;
 }
 
-std::vector<std::string> childArgv(const fs::path& out_dir, const RunKey& k, const std::vector<std::string>& extra_args) {
-  std::vector<std::string> argv = {"ecodrive",   "run",     "--corridor", k.corridor,          "--controller",
-                                   k.controller, "--density", k.density,  "--seed",            std::to_string(k.seed),
-                                   "--out",      runFolder(out_dir, k).string()};
+std::vector<std::string> childArgv(const fs::path& out_dir, const RunKey& k,
+                                   const std::vector<std::string>& extra_args) {
+  std::vector<std::string> argv = {"ecodrive",     "run",
+                                   "--corridor",   k.corridor,
+                                   "--controller", k.controller,
+                                   "--density",    k.density,
+                                   "--seed",       std::to_string(k.seed),
+                                   "--out",        runFolder(out_dir, k).string()};
   argv.insert(argv.end(), extra_args.begin(), extra_args.end());
   return argv;
 }
@@ -351,7 +352,9 @@ const JsonValue& FlatJson::get(const std::string& key, JsonValue::Kind kind, con
 
 double FlatJson::number(const std::string& key) const { return get(key, JsonValue::Kind::kNumber, "a number").number; }
 bool FlatJson::flag(const std::string& key) const { return get(key, JsonValue::Kind::kBool, "true or false").flag; }
-std::string FlatJson::string(const std::string& key) const { return get(key, JsonValue::Kind::kString, "a string").text; }
+std::string FlatJson::string(const std::string& key) const {
+  return get(key, JsonValue::Kind::kString, "a string").text;
+}
 
 RunState runState(const fs::path& out_dir, const RunKey& k) {
   const fs::path p = summaryPath(out_dir, k);
@@ -392,8 +395,9 @@ std::vector<RunResult> collectResults(const fs::path& out_dir, const std::vector
 
 const std::vector<std::string>& summaryKeys() {
   static const std::vector<std::string> keys = {
-      "complete",  "fuel_g",    "fuel_corrected_g", "travel_time_s",       "stops",          "soc_start",
-      "soc_end",   "red_light_violations", "collisions", "teleports",      "overrides",      "infeasible_horizons",
+      "complete",       "fuel_g",        "fuel_corrected_g", "travel_time_s",
+      "stops",          "soc_start",     "soc_end",          "red_light_violations",
+      "collisions",     "teleports",     "overrides",        "infeasible_horizons",
       "solver_ms_mean", "solver_ms_var", "solver_ms_max"};
   return keys;
 }

@@ -53,7 +53,7 @@ std::filesystem::path runFolder(const std::filesystem::path& out_dir, const RunK
 std::filesystem::path controllerFolder(const std::filesystem::path& out_dir, const RunKey& k);
 std::filesystem::path summaryPath(const std::filesystem::path& out_dir, const RunKey& k);
 std::filesystem::path logPath(const std::filesystem::path& out_dir, const RunKey& k);  // the run's stdout+stderr
-std::string describe(const RunKey& k);  // "urban/medium/seed2/dp-mpc"
+std::string describe(const RunKey& k);                                                 // "urban/medium/seed2/dp-mpc"
 
 // argv of the child (argv[0] = "ecodrive"): run --corridor C --controller X --density D --seed S
 // --out OUT/label/D/seedS, then extra_args as they are.
@@ -125,8 +125,8 @@ Spread spreadOf(const std::vector<double>& xs);
 // One row of the table: one (corridor, density, controller).
 struct TableRow {
   std::string corridor, density, controller;
-  int runs = 0;    // complete runs
-  int failed = 0;  // runs without a complete summary
+  int runs = 0;       // complete runs
+  int failed = 0;     // runs without a complete summary
   Spread saving_pct;  // paired by seed with baseline (n = pairs); empty for baseline and without baseline runs
   Spread travel_time_s;
   Spread stops;

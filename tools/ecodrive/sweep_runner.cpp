@@ -25,29 +25,44 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kTermGrace_s = 10;  // a child that ignores SIGTERM this long gets SIGKILL
 
-// Blocks the signals the pool waits for (sigwaitinfo) and restores the mask on exit. Waiting on blocked
-// signals instead of handling them leaves no window between "is anything pending" and "wait".
+// Blocks the signals the pool waits for (sigwaitinfo) and restores mask and SIGCHLD's action on exit. Waiting
+// on blocked signals instead of handling them leaves no window between "is anything pending" and "wait".
 class SignalScope {
  public:
   SignalScope() {
     sigemptyset(&set_);
-    for (int s : {SIGCHLD, SIGINT, SIGTERM, SIGHUP}) sigaddset(&set_, s);
-    sigprocmask(SIG_BLOCK, &set_, &old_);
+    // SIGCHLD at its default action: inherited as ignored, the kernel would reap the children itself and
+    // the pool would never hear of them.
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    sigemptyset(&dfl.sa_mask);
+    sigaction(SIGCHLD, &dfl, &old_chld_);
+    sigaddset(&set_, SIGCHLD);
+    // A stop signal the caller ignores stays ignored (`nohup ecodrive sweep` must survive the hangup).
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction now {};
+      sigaction(sig, nullptr, &now);
+      if (now.sa_handler != SIG_IGN) sigaddset(&set_, sig);
+    }
+    sigprocmask(SIG_BLOCK, &set_, &old_mask_);
   }
   ~SignalScope() {
-    // Reap what is pending so that unblocking does not run a default action (SIGINT would kill us).
+    // Take what is pending, so that unblocking does not run a default action (a late SIGINT would kill us
+    // between the finished pool and the results).
     timespec zero{0, 0};
     while (sigtimedwait(&set_, nullptr, &zero) > 0) {
     }
-    sigprocmask(SIG_SETMASK, &old_, nullptr);
+    sigprocmask(SIG_SETMASK, &old_mask_, nullptr);
+    sigaction(SIGCHLD, &old_chld_, nullptr);
   }
   SignalScope(const SignalScope&) = delete;
   SignalScope& operator=(const SignalScope&) = delete;
   const sigset_t& set() const { return set_; }
-  const sigset_t& childMask() const { return old_; }
+  const sigset_t& childMask() const { return old_mask_; }
 
  private:
-  sigset_t set_, old_;
+  sigset_t set_, old_mask_;
+  struct sigaction old_chld_ {};
 };
 
 std::string minutesSeconds(double s) {
@@ -156,9 +171,9 @@ PoolOutcome runPool(const std::vector<RunKey>& runs, const PoolOptions& o, std::
     // Throughput so far (it already reflects the parallelism) times what is left.
     const double eta_s = elapsed_s / finished * left;
     std::fprintf(progress, "sweep [%*d/%d] %-6s %-36s %7.1f s | %d failed, %d running | elapsed %s, ETA %s%s\n",
-                 static_cast<int>(std::to_string(out.total).size()), out.skipped + finished, out.total, ok ? "ok" : "FAILED", describe(k).c_str(), run_s, out.failed,
-                 static_cast<int>(running.size()), minutesSeconds(elapsed_s).c_str(),
-                 left ? minutesSeconds(eta_s).c_str() : "0m00s", line.c_str());
+                 static_cast<int>(std::to_string(out.total).size()), out.skipped + finished, out.total,
+                 ok ? "ok" : "FAILED", describe(k).c_str(), run_s, out.failed, static_cast<int>(running.size()),
+                 minutesSeconds(elapsed_s).c_str(), left ? minutesSeconds(eta_s).c_str() : "0m00s", line.c_str());
     std::fflush(progress);
   };
   auto reapAll = [&]() {

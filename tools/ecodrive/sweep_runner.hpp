@@ -37,17 +37,17 @@ class FolderLock {
 
 struct PoolOptions {
   std::filesystem::path out_dir;
-  std::vector<std::string> extra_args;      // appended to every run's command line
+  std::vector<std::string> extra_args;        // appended to every run's command line
   std::string runner_exe = "/proc/self/exe";  // the same ecodrive binary (tests: a fake runner)
   int jobs = 1;
   std::vector<std::pair<std::string, std::string>> child_env;  // set in every child's environment
 };
 
 struct PoolOutcome {
-  int total = 0;      // runs in the cross product
-  int skipped = 0;    // complete before this sweep started
-  int succeeded = 0;  // run now, complete
-  int failed = 0;     // run now, not complete
+  int total = 0;                      // runs in the cross product
+  int skipped = 0;                    // complete before this sweep started
+  int succeeded = 0;                  // run now, complete
+  int failed = 0;                     // run now, not complete
   std::vector<std::string> failures;  // "urban/heavy/seed2/glosa: exit 1: <reason>"
   int interrupted_by = 0;             // the signal that stopped the sweep; 0 = ran to the end
 };

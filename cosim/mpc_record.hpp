@@ -1,0 +1,183 @@
+#pragma once
+// The MPC record: every horizon solve of one dp-mpc co-simulation (what DpMpc::step got and what it gave),
+// written by the cosim runner (--record-mpc FILE) and read by `ecodrive mpc-replay`, which solves the same
+// problem sequence again on any backend -- e.g. on a CUDA machine that has no SUMO -- and compares the
+// commands and the solve times. Header-only, controller types only, so `ecodrive` includes it with or without
+// SUMO (cosim/ is not built without SUMO, this header needs nothing of it).
+//
+// Text, one item per line; floats with %.9g (exact for float) and times with %.17g (exact for double):
+//   ecodrive-mpc-record 1
+//   grid <paper|coarse|NV,...>  horizon_steps <N>  dd <m>  tf <s>  v_max <m/s>  yellow_decel <m/s2>  soc_start <x>
+//   route <name> <length_m> <dd_m>
+//   speed <n>      then n lines: from_m v_max_mps v_min_mps
+//   grade <n>      then n lines: from_m grade_rad
+//   signals <n>    then n lines: id position_m
+//   stops <n>      then n lines: position_m
+//   solve <station> <t_s> <v_mps> <soc> <horizon_s> <n_signals> {<id> <n_windows> {<start_s> <end_s>}}
+//         -> <status> <feasible> <t_eng_nm> <t_bsg_nm> <v_target_mps> <solve_ms>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "mpc/dp_mpc.hpp"
+#include "route/route.hpp"
+
+namespace eco::mpcrec {
+
+struct Header {
+  std::string grid = "paper";
+  int horizon_steps = 20;
+  float dd_m = 10.0f, tf_s = 80.0f, v_max_mps = 20.0f, yellow_decel_mps2 = 3.0f, soc_start = 0.5f;
+  route::RouteSpec route;
+};
+
+struct Solve {
+  mpc::MpcInput in;
+  int status = 0;
+  bool feasible = false;
+  float t_eng_nm = 0.0f, t_bsg_nm = 0.0f, v_target_mps = 0.0f;
+  double solve_ms = 0.0;
+};
+
+inline void writeHeader(std::ostream& o, const Header& h) {
+  char b[256];
+  o << "ecodrive-mpc-record 1\n";
+  std::snprintf(b, sizeof b, "grid %s horizon_steps %d dd %.9g tf %.9g v_max %.9g yellow_decel %.9g soc_start %.9g\n",
+                h.grid.c_str(), h.horizon_steps, h.dd_m, h.tf_s, h.v_max_mps, h.yellow_decel_mps2, h.soc_start);
+  o << b;
+  std::snprintf(b, sizeof b, "route %s %.9g %.9g\n", h.route.name.c_str(), h.route.length_m, h.route.dd_m);
+  o << b << "speed " << h.route.speed.size() << "\n";
+  for (const auto& z : h.route.speed) {
+    std::snprintf(b, sizeof b, "%.9g %.9g %.9g\n", z.from_m, z.v_max_mps, z.v_min_mps);
+    o << b;
+  }
+  o << "grade " << h.route.grade.size() << "\n";
+  for (const auto& z : h.route.grade) {
+    std::snprintf(b, sizeof b, "%.9g %.9g\n", z.from_m, z.grade_rad);
+    o << b;
+  }
+  o << "signals " << h.route.signals.size() << "\n";
+  for (const auto& s : h.route.signals) {
+    std::snprintf(b, sizeof b, "%d %.9g\n", s.id, s.position_m);
+    o << b;
+  }
+  o << "stops " << h.route.stop_signs_m.size() << "\n";
+  for (float p : h.route.stop_signs_m) {
+    std::snprintf(b, sizeof b, "%.9g\n", p);
+    o << b;
+  }
+}
+
+inline void writeSolve(std::ostream& o, const Solve& s) {
+  char b[512];
+  std::snprintf(b, sizeof b, "solve %d %.17g %.9g %.9g %.17g %zu", s.in.station, s.in.t_s, s.in.v_mps, s.in.soc,
+                s.in.spat.horizon_s, s.in.spat.signals.size());
+  o << b;
+  for (const auto& sig : s.in.spat.signals) {
+    o << " " << sig.signal_id << " " << sig.green.size();
+    for (const auto& w : sig.green) {
+      std::snprintf(b, sizeof b, " %.17g %.17g", w.start_s, w.end_s);
+      o << b;
+    }
+  }
+  std::snprintf(b, sizeof b, " -> %d %d %.9g %.9g %.9g %.4f\n", s.status, s.feasible ? 1 : 0, s.t_eng_nm, s.t_bsg_nm,
+                s.v_target_mps, s.solve_ms);
+  o << b;
+}
+
+// Reads a whole record; throws std::runtime_error naming the file and line.
+inline void read(const std::string& path, Header* h, std::vector<Solve>* solves) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot open");
+  std::string line, word;
+  int lineno = 0;
+  auto fail = [&](const std::string& what) {
+    throw std::runtime_error(path + ":" + std::to_string(lineno) + ": " + what);
+  };
+  auto next = [&]() -> std::istringstream {
+    if (!std::getline(f, line)) fail("unexpected end of file");
+    ++lineno;
+    return std::istringstream(line);
+  };
+  auto count = [&](const char* key) {
+    auto is = next();
+    size_t n = 0;
+    if (!(is >> word >> n) || word != key) fail(std::string("expected '") + key + " N'");
+    return n;
+  };
+  {
+    auto is = next();
+    int version = 0;
+    if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version != 1) fail("not an ecodrive MPC record (v1)");
+  }
+  {
+    auto is = next();
+    std::string k[7];
+    if (!(is >> k[0] >> h->grid >> k[1] >> h->horizon_steps >> k[2] >> h->dd_m >> k[3] >> h->tf_s >> k[4] >> h->v_max_mps >>
+          k[5] >> h->yellow_decel_mps2 >> k[6] >> h->soc_start)) {
+      fail("bad grid line");
+    }
+  }
+  {
+    auto is = next();
+    if (!(is >> word >> h->route.name >> h->route.length_m >> h->route.dd_m) || word != "route") fail("bad route line");
+  }
+  for (size_t n = count("speed"), i = 0; i < n; ++i) {
+    auto is = next();
+    route::SpeedZone z{};
+    if (!(is >> z.from_m >> z.v_max_mps >> z.v_min_mps)) fail("bad speed zone");
+    h->route.speed.push_back(z);
+  }
+  for (size_t n = count("grade"), i = 0; i < n; ++i) {
+    auto is = next();
+    route::GradeZone z{};
+    if (!(is >> z.from_m >> z.grade_rad)) fail("bad grade zone");
+    h->route.grade.push_back(z);
+  }
+  for (size_t n = count("signals"), i = 0; i < n; ++i) {
+    auto is = next();
+    route::SignalSpec s{};
+    if (!(is >> s.id >> s.position_m)) fail("bad signal");
+    h->route.signals.push_back(s);
+  }
+  for (size_t n = count("stops"), i = 0; i < n; ++i) {
+    auto is = next();
+    float p = 0.0f;
+    if (!(is >> p)) fail("bad stop sign");
+    h->route.stop_signs_m.push_back(p);
+  }
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (line.empty()) continue;
+    std::istringstream is(line);
+    Solve s;
+    size_t nsig = 0;
+    if (!(is >> word >> s.in.station >> s.in.t_s >> s.in.v_mps >> s.in.soc >> s.in.spat.horizon_s >> nsig) ||
+        word != "solve") {
+      fail("bad solve line");
+    }
+    s.in.spat.t_now_s = s.in.t_s;
+    for (size_t i = 0; i < nsig; ++i) {
+      route::SignalForecast sig;
+      size_t nw = 0;
+      if (!(is >> sig.signal_id >> nw)) fail("bad signal forecast");
+      for (size_t k = 0; k < nw; ++k) {
+        route::GreenWindow w{};
+        if (!(is >> w.start_s >> w.end_s)) fail("bad green window");
+        sig.green.push_back(w);
+      }
+      s.in.spat.signals.push_back(sig);
+    }
+    int feasible = 0;
+    if (!(is >> word >> s.status >> feasible >> s.t_eng_nm >> s.t_bsg_nm >> s.v_target_mps >> s.solve_ms) || word != "->") {
+      fail("bad solve result");
+    }
+    s.feasible = feasible != 0;
+    solves->push_back(s);
+  }
+}
+
+}  // namespace eco::mpcrec

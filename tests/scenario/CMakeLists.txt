@@ -1,0 +1,55 @@
+# CTest scenario checks (label scenario, issue 7): real co-simulations, each one `ecodrive run` judged by
+# check_scenario.py from its summary.json (complete; zero collisions, teleports and red-light violations; SoC in
+# its window), plus one check per (corridor, density) that dp-mpc burns less SoC-corrected fuel than baseline.
+#
+# Runs: smoke at densities none and medium for baseline, glosa and dp-mpc; urban at light density for baseline
+# and dp-mpc. All in strict mode (SUMO's safe-speed and red-light checks off for the commanded ego, so the
+# controller alone keeps it legal and safe) with the coarse DP grid, so the label stays well inside 15 minutes on
+# the 2-core machine (measured: smoke runs 1-2 s, urban dp-mpc ~5 s). Seed 42 (the run's default).
+#
+# Added from tests/CMakeLists.txt only with ECO_HAS_SUMO; they also need the co-simulation (eco_cosim, which
+# gives `ecodrive run`) and the built corridors (target `corridors`, part of ALL).
+if(NOT TARGET eco_cosim OR NOT TARGET ecodrive OR NOT TARGET corridors)
+  message(STATUS "ecodrive: the co-simulation or the corridors are not built; scenario checks skipped")
+  return()
+endif()
+find_program(ECO_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT ECO_SYSTEM_PYTHON)
+  message(STATUS "ecodrive: /usr/bin/python3 not found; scenario checks skipped")
+  return()
+endif()
+
+set(check ${CMAKE_CURRENT_SOURCE_DIR}/check_scenario.py)
+set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(run_options --grid coarse)
+
+# One run: test scenario.<corridor>.<density>.<controller>, also the fixture of the same name.
+function(eco_scenario_run corridor density controller)
+  set(name scenario.${corridor}.${density}.${controller})
+  add_test(NAME ${name}
+           COMMAND ${ECO_SYSTEM_PYTHON} ${check} run --ecodrive $<TARGET_FILE:ecodrive> --work ${work}
+                   --corridor ${corridor} --density ${density} --controller ${controller} --seed 42 --strict
+                   --ini ${CMAKE_SOURCE_DIR}/config/vehicle.ini -- ${run_options})
+  set_tests_properties(${name} PROPERTIES LABELS scenario TIMEOUT 600 FIXTURES_SETUP ${name}
+                       ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+endfunction()
+
+# dp-mpc against baseline on one (corridor, density); needs both runs (fixtures: ctest runs them first).
+function(eco_scenario_saving corridor density)
+  set(name scenario.${corridor}.${density}.saving)
+  add_test(NAME ${name} COMMAND ${ECO_SYSTEM_PYTHON} ${check} saving --dir ${work}/${corridor}/${density}
+                                --controller dp-mpc --baseline baseline)
+  set_tests_properties(${name} PROPERTIES LABELS scenario TIMEOUT 60 FIXTURES_REQUIRED
+                       "scenario.${corridor}.${density}.baseline;scenario.${corridor}.${density}.dp-mpc")
+endfunction()
+
+foreach(density none medium)
+  foreach(controller baseline glosa dp-mpc)
+    eco_scenario_run(smoke ${density} ${controller})
+  endforeach()
+  eco_scenario_saving(smoke ${density})
+endforeach()
+foreach(controller baseline dp-mpc)
+  eco_scenario_run(urban light ${controller})
+endforeach()
+eco_scenario_saving(urban light)
