@@ -24,6 +24,3 @@ eco_cli_test(cli_soc_window_reversed bad-ini soc ${ini} "s/^soc_max = .*/soc_max
              "battery.soc_min = 0.3: expected 0 <= soc_min < soc_max (SoC window not reversed)")
 eco_cli_test(cli_unknown_option fails option "unrecognised option '--bogus'"
              --cycle ftp75 --bogus)
-
-# The sweep's tests (issue 7) until tests/CMakeLists.txt adds tests/sweep itself (then drop this line).
-add_subdirectory(${CMAKE_SOURCE_DIR}/tests/sweep ${CMAKE_BINARY_DIR}/tests/sweep)

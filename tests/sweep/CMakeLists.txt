@@ -5,12 +5,10 @@
 # own work folder, so `ctest -j2` is safe.
 
 # The sweep's unit tests (tests/unit/test_sweep_*.cpp, made into executables by tests/CMakeLists.txt) test
-# tools/ecodrive/sweep.cpp, which is compiled into the ecodrive executable, not into a library: give it to
-# them here.
+# the eco_sweep library that the `sweep` subcommand runs.
 foreach(t test_sweep_plan test_sweep_table)
   if(TARGET ${t})
-    target_sources(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tools/ecodrive/sweep.cpp)
-    target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tools/ecodrive)
+    target_link_libraries(${t} PRIVATE eco_sweep)
   endif()
 endforeach()
 

@@ -26,11 +26,13 @@ namespace eco::cli {
 int runMpcReplay(const Args& args) {
   namespace po = boost::program_options;
   std::string record, backend, ini = params::defaultVehicleIni(), cache_dir, json;
+  int limit = 0;
   po::options_description desc("ecodrive mpc-replay options");
   desc.add_options()("help,h", "this help")("record", po::value(&record)->required(), "the file --record-mpc wrote")(
       "backend", po::value(&backend)->default_value("auto"), "cpu-serial | cpu-parallel | cuda | auto")(
       "config", po::value(&ini), "vehicle parameter file (default config/vehicle.ini; must be the recorded run's)")(
-      "cache-dir", po::value(&cache_dir), "route-DP cache directory")("json", po::value(&json), "write the results here");
+      "cache-dir", po::value(&cache_dir), "route-DP cache directory")(
+      "limit", po::value(&limit)->default_value(0), "replay only the first N solves (0: all)")("json", po::value(&json), "write the results here");
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).run(), vm);
   if (vm.count("help")) {
@@ -42,6 +44,8 @@ int runMpcReplay(const Args& args) {
   std::vector<mpcrec::Solve> solves;
   mpcrec::read(record, &h, &solves);
   if (solves.empty()) throw std::runtime_error(record + ": no solves recorded");
+  if (limit < 0) throw std::invalid_argument("--limit: expected >= 0");
+  if (limit > 0 && static_cast<size_t>(limit) < solves.size()) solves.resize(limit);
   const model::VehicleParams vp = params::loadVehicle(ini);
   const route::Route route = route::buildRoute(h.route);
   dp::GridOptions go;
