@@ -32,7 +32,8 @@ class LibsumoSim final : public detail::SumoSimBase<LibsumoApi> {
   ~LibsumoSim() override { close(); }
 
   void start(const SimStartSpec& spec) override {
-    if (spec.sumocfg_path.empty()) throw SimFatalError("libsumo: no SUMO configuration given (SimStartSpec.sumocfg_path)");
+    if (spec.sumocfg_path.empty())
+      throw SimFatalError("libsumo: no SUMO configuration given (SimStartSpec.sumocfg_path)");
     if (g_libsumo_in_use.exchange(true)) {
       throw SimFatalError("libsumo: a simulation is already running in this process (libsumo holds one at a time)");
     }

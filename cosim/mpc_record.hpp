@@ -8,6 +8,7 @@
 // Text, one item per line; floats with %.9g (exact for float) and times with %.17g (exact for double):
 //   ecodrive-mpc-record 1
 //   grid <paper|coarse|NV,...>  horizon_steps <N>  dd <m>  tf <s>  v_max <m/s>  yellow_decel <m/s2>  soc_start <x>
+//        gamma <g>
 //   route <name> <length_m> <dd_m>
 //   speed <n>      then n lines: from_m v_max_mps v_min_mps
 //   grade <n>      then n lines: from_m grade_rad
@@ -30,7 +31,7 @@ namespace eco::mpcrec {
 struct Header {
   std::string grid = "paper";
   int horizon_steps = 20;
-  float dd_m = 10.0f, tf_s = 80.0f, v_max_mps = 20.0f, yellow_decel_mps2 = 3.0f, soc_start = 0.5f;
+  float dd_m = 10.0f, tf_s = 80.0f, v_max_mps = 20.0f, yellow_decel_mps2 = 3.0f, soc_start = 0.5f, gamma = 0.8f;
   route::RouteSpec route;
 };
 
@@ -45,8 +46,9 @@ struct Solve {
 inline void writeHeader(std::ostream& o, const Header& h) {
   char b[256];
   o << "ecodrive-mpc-record 1\n";
-  std::snprintf(b, sizeof b, "grid %s horizon_steps %d dd %.9g tf %.9g v_max %.9g yellow_decel %.9g soc_start %.9g\n",
-                h.grid.c_str(), h.horizon_steps, h.dd_m, h.tf_s, h.v_max_mps, h.yellow_decel_mps2, h.soc_start);
+  std::snprintf(
+      b, sizeof b, "grid %s horizon_steps %d dd %.9g tf %.9g v_max %.9g yellow_decel %.9g soc_start %.9g gamma %.9g\n",
+      h.grid.c_str(), h.horizon_steps, h.dd_m, h.tf_s, h.v_max_mps, h.yellow_decel_mps2, h.soc_start, h.gamma);
   o << b;
   std::snprintf(b, sizeof b, "route %s %.9g %.9g\n", h.route.name.c_str(), h.route.length_m, h.route.dd_m);
   o << b << "speed " << h.route.speed.size() << "\n";
@@ -111,15 +113,17 @@ inline void read(const std::string& path, Header* h, std::vector<Solve>* solves)
   {
     auto is = next();
     int version = 0;
-    if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version != 1) fail("not an ecodrive MPC record (v1)");
+    if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version != 1)
+      fail("not an ecodrive MPC record (v1)");
   }
   {
     auto is = next();
-    std::string k[7];
-    if (!(is >> k[0] >> h->grid >> k[1] >> h->horizon_steps >> k[2] >> h->dd_m >> k[3] >> h->tf_s >> k[4] >> h->v_max_mps >>
-          k[5] >> h->yellow_decel_mps2 >> k[6] >> h->soc_start)) {
+    std::string k[8];
+    if (!(is >> k[0] >> h->grid >> k[1] >> h->horizon_steps >> k[2] >> h->dd_m >> k[3] >> h->tf_s >> k[4] >>
+          h->v_max_mps >> k[5] >> h->yellow_decel_mps2 >> k[6] >> h->soc_start)) {
       fail("bad grid line");
     }
+    if (is >> k[7] >> h->gamma && k[7] != "gamma") fail("bad grid line (gamma)");  // absent in early records
   }
   {
     auto is = next();
@@ -172,7 +176,8 @@ inline void read(const std::string& path, Header* h, std::vector<Solve>* solves)
       s.in.spat.signals.push_back(sig);
     }
     int feasible = 0;
-    if (!(is >> word >> s.status >> feasible >> s.t_eng_nm >> s.t_bsg_nm >> s.v_target_mps >> s.solve_ms) || word != "->") {
+    if (!(is >> word >> s.status >> feasible >> s.t_eng_nm >> s.t_bsg_nm >> s.v_target_mps >> s.solve_ms) ||
+        word != "->") {
       fail("bad solve result");
     }
     s.feasible = feasible != 0;

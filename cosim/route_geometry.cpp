@@ -18,7 +18,8 @@ RouteGeometry buildRouteGeometry(TrafficSim& sim, const std::vector<std::string>
   if (edges.empty()) throw std::invalid_argument("ego route: no edges");
   if (!(sample_step_m > 0.0)) throw std::invalid_argument("route geometry: sample_step_m must be > 0");
   for (const auto& e : edges) {
-    if (e.empty() || e[0] == ':') throw std::invalid_argument("ego route: edge '" + e + "' is an internal edge; give normal edges only");
+    if (e.empty() || e[0] == ':')
+      throw std::invalid_argument("ego route: edge '" + e + "' is an internal edge; give normal edges only");
     if (!sim.hasEdge(e)) throw std::invalid_argument("ego route: edge '" + e + "' is not in the network");
   }
   RouteGeometry g;
@@ -209,7 +210,8 @@ eco::route::RouteSpec RouteGeometry::toRouteSpec(const std::string& name, double
   }
   for (size_t k = 0; k + 1 < sample_s_m.size(); ++k) {
     const double ds = sample_s_m[k + 1] - sample_s_m[k];
-    const float theta = static_cast<float>(std::asin(std::clamp((elevation_m[k + 1] - elevation_m[k]) / ds, -1.0, 1.0)));
+    const float theta =
+        static_cast<float>(std::asin(std::clamp((elevation_m[k + 1] - elevation_m[k]) / ds, -1.0, 1.0)));
     if (!spec.grade.empty() && std::fabs(spec.grade.back().grade_rad - theta) < 1e-5f) continue;
     spec.grade.push_back({static_cast<float>(sample_s_m[k]), theta});
   }

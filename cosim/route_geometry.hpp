@@ -51,8 +51,8 @@ struct RouteStopSign {
 
 struct RouteGeometry {
   std::vector<std::string> edges;
-  std::vector<RouteSpan> spans;       // in driving order, contiguous from 0 to length_m
-  std::vector<double> edge_start_m;   // per route edge
+  std::vector<RouteSpan> spans;      // in driving order, contiguous from 0 to length_m
+  std::vector<double> edge_start_m;  // per route edge
   std::vector<RouteSignalRef> signals;
   std::vector<RouteStopSign> stop_signs;
   double length_m = 0.0;

@@ -11,7 +11,7 @@ namespace {
 constexpr double kStopLineMargin_m = 0.5;  // where the own driver aims to stop before a stop line
 constexpr double kStopSignWait_s = 1.0;    // how long it stands at a stop sign before going on
 
-constexpr double kOwnBrakeShare = 0.8;      // the own driver plans stops at this share of the type's decel
+constexpr double kOwnBrakeShare = 0.8;  // the own driver plans stops at this share of the type's decel
 
 std::string laneOf(const std::string& edge) { return edge + "_0"; }
 
@@ -29,7 +29,8 @@ ScriptedTrafficSim::ScriptedTrafficSim(ScriptedRoad road) : road_(std::move(road
   // Cut the road at every signal and stop sign, in order of position.
   std::vector<std::pair<double, int>> cuts;
   for (int i = 0; i < static_cast<int>(road_.signals.size()); ++i) cuts.emplace_back(road_.signals[i].position_m, i);
-  for (int i = 0; i < static_cast<int>(road_.stop_signs_m.size()); ++i) cuts.emplace_back(road_.stop_signs_m[i], -2 - i);
+  for (int i = 0; i < static_cast<int>(road_.stop_signs_m.size()); ++i)
+    cuts.emplace_back(road_.stop_signs_m[i], -2 - i);
   std::sort(cuts.begin(), cuts.end());
   double s = 0.0;
   for (const auto& [pos, kind] : cuts) {
@@ -132,7 +133,8 @@ void ScriptedTrafficSim::step() {
     if (road_.leader) {
       const double gap = leaderPos_m() - road_.leader->length_m - ego_pos_m_ - road_.ego_min_gap_m;
       const double vl = road_.leader->speed_mps;
-      if (leaderPos_m() - road_.leader->length_m > ego_pos_m_ - 1.0) v_safe = stopSpeed(gap + vl * vl / (2.0 * b), b, dt);
+      if (leaderPos_m() - road_.leader->length_m > ego_pos_m_ - 1.0)
+        v_safe = stopSpeed(gap + vl * vl / (2.0 * b), b, dt);
     }
     for (int k = 0; k + 1 < static_cast<int>(edge_ids_.size()); ++k) {
       const double line = edge_start_m_[k + 1];
@@ -192,7 +194,8 @@ void ScriptedTrafficSim::step() {
       const double lead_back = road_.leader->start_pos_m + road_.leader->speed_mps * t_next - road_.leader->length_m;
       const double lead_back_before = lead_back - road_.leader->speed_mps * dt;
       if (lead_back < road_.length_m && ego_pos_m_ > lead_back && old_pos <= lead_back_before) {
-        events_.collisions.push_back(CollisionEvent{ego_.id, road_.leader->id, "collision", laneOf(edge_ids_[0]), t_next});
+        events_.collisions.push_back(
+            CollisionEvent{ego_.id, road_.leader->id, "collision", laneOf(edge_ids_[0]), t_next});
       }
     }
     if (ego_pos_m_ >= road_.length_m) {
@@ -205,7 +208,8 @@ void ScriptedTrafficSim::step() {
 }
 
 EgoState ScriptedTrafficSim::egoState() {
-  if (!ego_in_) throw SimError("scripted at t=" + std::to_string(time_s_) + " s: egoState: the ego is not in the network");
+  if (!ego_in_)
+    throw SimError("scripted at t=" + std::to_string(time_s_) + " s: egoState: the ego is not in the network");
   EgoState s;
   int k = 0;
   while (k + 1 < static_cast<int>(edge_ids_.size()) && ego_pos_m_ >= edge_start_m_[k + 1]) ++k;
@@ -321,7 +325,8 @@ Point3 ScriptedTrafficSim::lanePoint(const std::string& lane_id, double pos_m) {
   return Point3{s, 0.0, road_.grade * s};
 }
 
-std::vector<std::string> ScriptedTrafficSim::findRoute(const std::string& from, const std::string& to, const std::string&) {
+std::vector<std::string> ScriptedTrafficSim::findRoute(const std::string& from, const std::string& to,
+                                                       const std::string&) {
   const int a = edgeIndex(from), b = edgeIndex(to);
   if (a < 0 || b < 0 || b < a) return {};
   return std::vector<std::string>(edge_ids_.begin() + a, edge_ids_.begin() + b + 1);

@@ -36,9 +36,9 @@ struct ScriptedLeader {
 struct ScriptedRoad {
   double length_m = 1000.0;
   double speed_limit_mps = 13.89;
-  double grade = 0.0;                  // rise/run, the whole road
+  double grade = 0.0;  // rise/run, the whole road
   std::vector<ScriptedSignal> signals;
-  std::vector<double> stop_signs_m;    // stop lines of stop signs
+  std::vector<double> stop_signs_m;  // stop lines of stop signs
   std::optional<ScriptedLeader> leader;
   double step_length_s = 0.1;
   // The ego's type.
@@ -79,7 +79,8 @@ class ScriptedTrafficSim final : public TrafficSim {
   LaneInfo laneInfo(const std::string& lane_id) override;
   std::vector<LaneLink> laneLinks(const std::string& lane_id) override;
   Point3 lanePoint(const std::string& lane_id, double pos_m) override;
-  std::vector<std::string> findRoute(const std::string& from, const std::string& to, const std::string& type_id) override;
+  std::vector<std::string> findRoute(const std::string& from, const std::string& to,
+                                     const std::string& type_id) override;
   std::vector<std::string> routeEdges(const std::string& route_id) override;
 
   // The live program of a scripted signal at time t_s (exposed for tests).

@@ -109,7 +109,8 @@ std::vector<SignalWindows> forecastSignals(const std::vector<SignalAhead>& ahead
                                            const SpatOptions& options) {
   std::vector<SignalWindows> out;
   out.reserve(ahead.size());
-  for (const auto& a : ahead) out.push_back(forecastSignal(a.program, a.link_index, t_now_s, a.distance_m, speed_mps, options));
+  for (const auto& a : ahead)
+    out.push_back(forecastSignal(a.program, a.link_index, t_now_s, a.distance_m, speed_mps, options));
   return out;
 }
 

@@ -32,19 +32,19 @@
 namespace eco::cosim {
 
 struct SpatOptions {
-  double horizon_s = 80.0;               // t_f (paper: 80 s for a 200 m horizon)
-  double comfortable_decel_mps2 = 3.0;   // a_comf of the yellow rule (DpSettings::yellow_decel_mps2)
+  double horizon_s = 80.0;              // t_f (paper: 80 s for a 200 m horizon)
+  double comfortable_decel_mps2 = 3.0;  // a_comf of the yellow rule (DpSettings::yellow_decel_mps2)
 };
 
 // One signal's forecast with what the bridge knows about it.
 struct SignalWindows {
   std::string tls_id;
   int link_index = -1;
-  int route_signal_id = -1;      // the Route's signal id (RouteGeometry::matchSignal), -1 until matched
-  double distance_m = 0.0;       // ego front to stop line at t_now
+  int route_signal_id = -1;  // the Route's signal id (RouteGeometry::matchSignal), -1 until matched
+  double distance_m = 0.0;   // ego front to stop line at t_now
   char state_now = 'r';
-  bool exact = true;             // fixed-time (exact) or conservative (actuated, other)
-  bool yellow_as_green = false;  // the running yellow was counted as green (car cannot stop)
+  bool exact = true;                           // fixed-time (exact) or conservative (actuated, other)
+  bool yellow_as_green = false;                // the running yellow was counted as green (car cannot stop)
   std::vector<eco::route::GreenWindow> green;  // absolute time
 };
 

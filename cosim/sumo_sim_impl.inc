@@ -49,7 +49,8 @@ class SumoSimBase : public TrafficSim {
     // Where the ego's next signal was before the step: if it is gone from getNextTLS after the step, the
     // ego crossed its stop line during the step, and SUMO's state of that link in that step decides.
     std::vector<libsumo::TraCINextTLSData> before;
-    if (ego_in_network_) before = guard("vehicle.getNextTLS", ego_.id, [&] { return Api::Vehicle::getNextTLS(ego_.id); });
+    if (ego_in_network_)
+      before = guard("vehicle.getNextTLS", ego_.id, [&] { return Api::Vehicle::getNextTLS(ego_.id); });
     guard("simulation.step", "", [&] {
       Api::Simulation::step();
       return 0;
@@ -173,13 +174,15 @@ class SumoSimBase : public TrafficSim {
 
   double egoMinGap_m() override {
     if (min_gap_m_ < 0.0) {
-      min_gap_m_ = guard("vehicletype.getMinGap", ego_.type_id, [&] { return Api::VehicleType::getMinGap(ego_.type_id); });
+      min_gap_m_ =
+          guard("vehicletype.getMinGap", ego_.type_id, [&] { return Api::VehicleType::getMinGap(ego_.type_id); });
     }
     return min_gap_m_;
   }
   double egoLength_m() override {
     if (length_m_ < 0.0) {
-      length_m_ = guard("vehicletype.getLength", ego_.type_id, [&] { return Api::VehicleType::getLength(ego_.type_id); });
+      length_m_ =
+          guard("vehicletype.getLength", ego_.type_id, [&] { return Api::VehicleType::getLength(ego_.type_id); });
     }
     return length_m_;
   }
@@ -252,7 +255,8 @@ class SumoSimBase : public TrafficSim {
     return Point3{p.x, p.y, p.z};
   }
 
-  std::vector<std::string> findRoute(const std::string& from, const std::string& to, const std::string& type_id) override {
+  std::vector<std::string> findRoute(const std::string& from, const std::string& to,
+                                     const std::string& type_id) override {
     requireRunning("findRoute");
     const auto stage = guard("simulation.findRoute", from + " -> " + to,
                              [&] { return Api::Simulation::findRoute(from, to, type_id); });
@@ -338,16 +342,18 @@ class SumoSimBase : public TrafficSim {
     for (const auto& c : guard("simulation.getCollisions", "", [&] { return Api::Simulation::getCollisions(); })) {
       events_.collisions.push_back(CollisionEvent{c.collider, c.victim, c.type, c.lane, time_s_});
     }
-    events_.teleported_ids = guard("simulation.getStartingTeleportIDList", "",
-                                   [&] { return Api::Simulation::getStartingTeleportIDList(); });
+    events_.teleported_ids =
+        guard("simulation.getStartingTeleportIDList", "", [&] { return Api::Simulation::getStartingTeleportIDList(); });
     if (!ego_inserted_) return;
-    for (const auto& id : guard("simulation.getDepartedIDList", "", [&] { return Api::Simulation::getDepartedIDList(); })) {
+    for (const auto& id :
+         guard("simulation.getDepartedIDList", "", [&] { return Api::Simulation::getDepartedIDList(); })) {
       if (id == ego_.id) {
         ego_in_network_ = true;
         events_.ego_departed = true;
       }
     }
-    for (const auto& id : guard("simulation.getArrivedIDList", "", [&] { return Api::Simulation::getArrivedIDList(); })) {
+    for (const auto& id :
+         guard("simulation.getArrivedIDList", "", [&] { return Api::Simulation::getArrivedIDList(); })) {
       if (id == ego_.id) {
         ego_in_network_ = false;
         ego_arrived_ = true;
@@ -359,7 +365,8 @@ class SumoSimBase : public TrafficSim {
     // ego arrived right behind it). SUMO's state of the link now is the state during this step's move
     // (signals switch at the start of a step, before vehicles move).
     std::vector<libsumo::TraCINextTLSData> after;
-    if (ego_in_network_) after = guard("vehicle.getNextTLS", ego_.id, [&] { return Api::Vehicle::getNextTLS(ego_.id); });
+    if (ego_in_network_)
+      after = guard("vehicle.getNextTLS", ego_.id, [&] { return Api::Vehicle::getNextTLS(ego_.id); });
     for (const auto& b : before) {
       // Same signal, not farther than before: still ahead. The link index is not compared, as a lane change
       // moves the ego onto another link of the same stop line; the distance tolerance covers the small
@@ -403,7 +410,8 @@ class SumoSimBase : public TrafficSim {
                                 [&] { return Api::TrafficLight::getAllProgramLogics(tls_id); });
       const auto it = std::find_if(logics.begin(), logics.end(),
                                    [&](const libsumo::TraCILogic& l) { return l.programID == p.program_id; });
-      if (it == logics.end()) throw SimError(msg("trafficlight program", tls_id, "program '" + p.program_id + "' not found"));
+      if (it == logics.end())
+        throw SimError(msg("trafficlight program", tls_id, "program '" + p.program_id + "' not found"));
       cache.program_id = p.program_id;
       cache.type = it->type == libsumo::TRAFFICLIGHT_TYPE_STATIC     ? SignalProgramType::kFixedTime
                    : it->type == libsumo::TRAFFICLIGHT_TYPE_ACTUATED ? SignalProgramType::kActuated
@@ -438,7 +446,8 @@ class SumoSimBase : public TrafficSim {
     if (tls_index_built_) return;
     tls_index_built_ = true;
     for (const auto& id : guard("trafficlight.getIDList", "", [&] { return Api::TrafficLight::getIDList(); })) {
-      const auto links = guard("trafficlight.getControlledLinks", id, [&] { return Api::TrafficLight::getControlledLinks(id); });
+      const auto links =
+          guard("trafficlight.getControlledLinks", id, [&] { return Api::TrafficLight::getControlledLinks(id); });
       for (int i = 0; i < static_cast<int>(links.size()); ++i) {
         for (const auto& l : links[i]) tls_links_.emplace(l.fromLane + "|" + l.toLane, std::make_pair(id, i));
       }
@@ -461,9 +470,9 @@ class SumoSimBase : public TrafficSim {
 
 // The SUMO command line for a run: ours first, then the user's (so theirs can override ours).
 inline std::vector<std::string> sumoArgs(const std::string& binary, const SimStartSpec& spec) {
-  std::vector<std::string> args{binary, "-c", spec.sumocfg_path, "--seed", std::to_string(spec.seed),
-                                "--no-step-log", "true", "--collision.action", "warn",
-                                "--collision.check-junctions", "true"};
+  std::vector<std::string> args{binary,          "-c",   spec.sumocfg_path,    "--seed", std::to_string(spec.seed),
+                                "--no-step-log", "true", "--collision.action", "warn",   "--collision.check-junctions",
+                                "true"};
   if (spec.step_length_s > 0.0) {
     args.push_back("--step-length");
     args.push_back(std::to_string(spec.step_length_s));

@@ -51,7 +51,8 @@ class TraciSim final : public detail::SumoSimBase<TraciApi> {
         return 0;
       });
     } else {
-      if (spec.sumocfg_path.empty()) throw SimFatalError("traci: no SUMO configuration given (SimStartSpec.sumocfg_path)");
+      if (spec.sumocfg_path.empty())
+        throw SimFatalError("traci: no SUMO configuration given (SimStartSpec.sumocfg_path)");
       guard("simulation.start", spec.sumocfg_path, [&] {
         libtraci::Simulation::start(detail::sumoArgs(spec.sumo_binary, spec), -1, spec.connect_retries);
         return 0;

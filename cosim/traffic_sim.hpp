@@ -42,15 +42,15 @@ class SimFatalError : public std::runtime_error {
 
 // How to start (or reach) the simulation.
 struct SimStartSpec {
-  std::string sumocfg_path;              // -c FILE; required for LibsumoSim and for a TraciSim we launch
-  std::vector<std::string> extra_args;   // passed to SUMO as they are (--sumo-arg), after ours
-  int seed = 42;                         // --seed; runs are deterministic for a given seed
-  double step_length_s = 0.1;            // --step-length; <= 0 keeps the config's value
+  std::string sumocfg_path;             // -c FILE; required for LibsumoSim and for a TraciSim we launch
+  std::vector<std::string> extra_args;  // passed to SUMO as they are (--sumo-arg), after ours
+  int seed = 42;                        // --seed; runs are deterministic for a given seed
+  double step_length_s = 0.1;           // --step-length; <= 0 keeps the config's value
   // TraciSim only: connect to a running `sumo --remote-port port` on host when port > 0; otherwise
   // launch `sumo_binary` ourselves with the arguments above.
   std::string host = "localhost";
   int port = 0;
-  int connect_retries = 10;              // one try per second
+  int connect_retries = 10;  // one try per second
   std::string sumo_binary = "sumo";
 };
 
@@ -116,12 +116,12 @@ struct LeaderInfo {
 
 // What the ego is doing after the last step.
 struct EgoState {
-  double distance_m = 0.0;         // along the route (route_geometry.hpp), internal lanes included
-  double odometer_m = 0.0;         // SUMO's driven distance since insertion (vehicle.getDistance)
+  double distance_m = 0.0;  // along the route (route_geometry.hpp), internal lanes included
+  double odometer_m = 0.0;  // SUMO's driven distance since insertion (vehicle.getDistance)
   double speed_mps = 0.0;
   double accel_mps2 = 0.0;
-  double grade = 0.0;              // rise/run at the ego's position (from SUMO's slope in degrees)
-  std::string lane_id;             // internal junction lanes start with ':'
+  double grade = 0.0;   // rise/run at the ego's position (from SUMO's slope in degrees)
+  std::string lane_id;  // internal junction lanes start with ':'
   double lane_pos_m = 0.0;
   int route_index = 0;             // index of the current (or last normal) edge in the route
   double allowed_speed_mps = 0.0;  // lane limit times the vehicle's speed factor
@@ -148,9 +148,9 @@ struct RedLightEvent {
 
 // Everything that happened during the last step.
 struct StepEvents {
-  std::vector<CollisionEvent> collisions;       // all vehicles, as SUMO reports them
-  std::vector<std::string> teleported_ids;      // vehicles that started a teleport this step
-  std::vector<RedLightEvent> ego_red_light;     // the ego's violations this step
+  std::vector<CollisionEvent> collisions;    // all vehicles, as SUMO reports them
+  std::vector<std::string> teleported_ids;   // vehicles that started a teleport this step
+  std::vector<RedLightEvent> ego_red_light;  // the ego's violations this step
   bool ego_departed = false;
   bool ego_arrived = false;
 };
@@ -159,8 +159,8 @@ struct StepEvents {
 struct EgoSpec {
   std::string id = "ego";
   std::string type_id = "ego";
-  std::string route_id;             // an existing route (e.g. "ego_route"); or
-  std::vector<std::string> edges;   // the route's edges (added as route "ecodrive_<id>_route"); wins if non-empty
+  std::string route_id;            // an existing route (e.g. "ego_route"); or
+  std::vector<std::string> edges;  // the route's edges (added as route "ecodrive_<id>_route"); wins if non-empty
   double depart_speed_mps = 0.0;
   std::string depart_lane = "best";
   double depart_pos_m = 0.0;

@@ -41,6 +41,37 @@ BenchStats benchSolver(DpSolver& solver, const std::vector<HorizonProblem>& prob
   return st;
 }
 
+BatchStats benchBatch(DpSolver& solver, const std::vector<HorizonProblem>& problems, int batch, int calls) {
+  BatchStats st;
+  st.backend = solver.backend();
+  st.batch = batch;
+  if (problems.empty() || batch < 1 || calls < 1) return st;
+  std::vector<HorizonProblem> chunk(batch);
+  std::vector<Policy> out;
+  size_t next = 0;
+  const auto fill = [&]() {
+    for (auto& p : chunk) {
+      p = problems[next];
+      next = (next + 1) % problems.size();
+    }
+  };
+  fill();
+  solver.solveBatch(chunk, &out);  // warm-up
+  std::vector<double> ms;
+  for (int i = 0; i < calls; ++i) {
+    fill();
+    const auto t0 = std::chrono::steady_clock::now();
+    solver.solveBatch(chunk, &out);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  st.calls = calls;
+  st.median_ms_per_call = calls % 2 ? ms[calls / 2] : 0.5 * (ms[calls / 2 - 1] + ms[calls / 2]);
+  st.max_ms_per_call = ms.back();
+  st.solves_per_s = 1000.0 * batch / st.median_ms_per_call;
+  return st;
+}
+
 WorkCount countWork(const HorizonProblem& p, const model::VehicleParams& vp) {
   const GridSpec& g = p.grid;
   WorkCount w;

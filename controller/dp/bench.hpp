@@ -24,6 +24,17 @@ struct BenchStats {
 // Solves every problem once (after one untimed warm-up solve) and times each solve.
 BenchStats benchSolver(DpSolver& solver, const std::vector<HorizonProblem>& problems);
 
+// Batched solves: the problems in consecutive batches of `batch` (the last one cycles back to the start
+// to fill it), after one untimed warm-up batch. Times each solveBatch call.
+struct BatchStats {
+  Backend backend = Backend::kCpuSerial;
+  int batch = 1;
+  int calls = 0;
+  double median_ms_per_call = 0.0, max_ms_per_call = 0.0;
+  double solves_per_s = 0.0;  // batch / median call time
+};
+BatchStats benchBatch(DpSolver& solver, const std::vector<HorizonProblem>& problems, int batch, int calls);
+
 // Work one solve really does on a problem (pruned by feasibility), for the bench's account of what
 // limits a backend: feasible (v, u) transitions, SoC evaluations, time-cell updates, bytes of J_{k+1}
 // read by the stencils (4 rows per (v, xi, u) of the n_t - shift cells + 1) and of J_k, mu_k written.

@@ -48,8 +48,13 @@ class DpMpcController final : public EgoController {
     go.v_max_mps = std::max(go.v_max_mps, std::ceil(v_top));
     grid_ = dp::makeGrid(go, vp_);
     settings_.yellow_decel_mps2 = static_cast<float>(o.filter_decel_mps2);
+    if (o.gamma >= 0.0) {
+      if (o.gamma > 1.0) throw std::invalid_argument("--gamma " + std::to_string(o.gamma) + ": expected 0..1");
+      settings_.gamma = static_cast<float>(o.gamma);
+    }
     dp::RouteValue terminal = dp::loadOrSolveRouteDp(route_, grid_, vp_, settings_, o.soc_start, o.cache_dir);
-    mpc_ = std::make_unique<mpc::DpMpc>(route_, grid_, vp_, settings_, std::move(terminal), dp::parseBackend(o.backend));
+    mpc_ =
+        std::make_unique<mpc::DpMpc>(route_, grid_, vp_, settings_, std::move(terminal), dp::parseBackend(o.backend));
     if (!o.record_path.empty()) {
       record_.open(o.record_path);
       if (!record_) throw std::runtime_error(o.record_path + ": cannot write the MPC record");
@@ -61,6 +66,7 @@ class DpMpcController final : public EgoController {
       h.v_max_mps = go.v_max_mps;
       h.yellow_decel_mps2 = settings_.yellow_decel_mps2;
       h.soc_start = o.soc_start;
+      h.gamma = settings_.gamma;
       h.route = g.toRouteSpec("ego_route", o.dd_m);
       mpcrec::writeHeader(record_, h);
     }
@@ -190,8 +196,8 @@ class DpMpcController final : public EgoController {
     const double b = opt_.filter_decel_mps2;
     if (in.leader.present) {
       const double vl = in.leader.speed_mps;
-      const double cap = stoppingSpeed(in.leader.gap_m - kLeaderStandstillGap_m + vl * vl / (2.0 * kLeaderDecelAssumed_mps2),
-                                       b, in.dt_s);
+      const double cap = stoppingSpeed(
+          in.leader.gap_m - kLeaderStandstillGap_m + vl * vl / (2.0 * kLeaderDecelAssumed_mps2), b, in.dt_s);
       if (cap < v_cmd) {
         v_cmd = cap;
         out.filter = "leader";
@@ -201,7 +207,8 @@ class DpMpcController final : public EgoController {
       if (w.distance_m > kFilterRange_m) break;
       // Stop unless the car arrives inside a green window at its commanded speed.
       const double t_arr = in.t_s + w.distance_m / std::max(v_cmd, 0.1);
-      const bool green_now = isGreenState(w.state_now) || (isYellowState(w.state_now) && v * v / (2.0 * b) >= w.distance_m);
+      const bool green_now =
+          isGreenState(w.state_now) || (isYellowState(w.state_now) && v * v / (2.0 * b) >= w.distance_m);
       const bool ok = isGreenAt(w, t_arr) || (green_now && w.distance_m < std::max(v_cmd, v) * in.dt_s * 3.0);
       if (!ok) {
         const double cap = stoppingSpeed(w.distance_m - kStopMargin_m, b, in.dt_s);
@@ -271,10 +278,10 @@ class DpMpcController final : public EgoController {
       if (!f.find(route_.signal_id[k])) {
         f.signals.push_back(eco::route::SignalForecast{route_.signal_id[k], {}});
         if (!warned_missing_) {
-          std::fprintf(stderr, "dp-mpc at t=%.1f s: route signal %d (at %.0f m) not reported by SUMO; taken as red\n",
-                       in.t_s, route_.signal_id[k], route_.signal_id[k] < static_cast<int>(signal_pos_m_.size())
-                                                           ? signal_pos_m_[route_.signal_id[k]]
-                                                           : -1.0);
+          std::fprintf(
+              stderr, "dp-mpc at t=%.1f s: route signal %d (at %.0f m) not reported by SUMO; taken as red\n", in.t_s,
+              route_.signal_id[k],
+              route_.signal_id[k] < static_cast<int>(signal_pos_m_.size()) ? signal_pos_m_[route_.signal_id[k]] : -1.0);
         }
         warned_missing_ = true;
       }

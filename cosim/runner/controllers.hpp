@@ -38,13 +38,13 @@ struct ControlInput {
 };
 
 struct ControlOutput {
-  double speed_cmd_mps = -1.0;           // < 0: SUMO's driver
-  std::optional<SplitCommand> split;     // absent: the baseline energy management
-  bool solved = false;                   // a horizon was solved this step
+  double speed_cmd_mps = -1.0;        // < 0: SUMO's driver
+  std::optional<SplitCommand> split;  // absent: the baseline energy management
+  bool solved = false;                // a horizon was solved this step
   double solve_ms = 0.0;
-  bool infeasible = false;               // that horizon had no feasible solution (fallback this step)
-  std::string filter;                    // "" or what capped the command: "leader", "signal"
-  double v_target_mps = -1.0;            // the DP's speed at the next station (trace)
+  bool infeasible = false;     // that horizon had no feasible solution (fallback this step)
+  std::string filter;          // "" or what capped the command: "leader", "signal"
+  double v_target_mps = -1.0;  // the DP's speed at the next station (trace)
 };
 
 class EgoController {
@@ -65,6 +65,7 @@ struct DpMpcOptions {
   double tf_s = 80.0;
   double resolve_interval_s = 1.0;  // re-solve while standing (waiting at a signal or behind a car)
   double filter_decel_mps2 = 3.0;   // the safety filter's braking (the yellow rule's a_comf too)
+  double gamma = -1.0;              // stage-cost weight of fuel vs time (< 0: DpSettings' default)
   std::string cache_dir;            // route-DP cache ("" = default)
   float soc_start = 0.5f;           // the SoC neutrality target of the route DP
   // Write every horizon solve (the MPC input: station, time, speed, SoC, SPaT; and the command it gave)

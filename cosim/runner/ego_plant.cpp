@@ -9,8 +9,8 @@
 namespace eco::cosim {
 namespace {
 
-constexpr float kForceTolerance_n = 5.0f;  // what counts as "delivered" in the engine correction
-constexpr int kBisections = 14;            // 2000 N m / 2^14 ~ 0.1 N m
+constexpr float kForceTolerance_n = 5.0f;        // what counts as "delivered" in the engine correction
+constexpr int kBisections = 14;                  // 2000 N m / 2^14 ~ 0.1 N m
 constexpr float kEngineTorqueLow_nm = -1000.0f;  // below any closed-throttle torque: the plant clamps
 constexpr float kEngineTorqueHigh_nm = 1000.0f;  // above any full-load torque: the plant clamps
 
@@ -26,7 +26,8 @@ plant::PlantStepOutput EgoPlant::step(float v0_mps, float accel_mps2, float grad
   const auto& p = cfg_.vehicle;
   const float f_want = model::effectiveMass_kg(p) * accel_mps2 + model::roadLoadForce_n(p, in.speed_mps, grade_rad);
   const bool standing_braking = in.speed_mps < 0.05f && accel_mps2 <= 0.0f;
-  const bool engine_on = plant::baselineEngineOn(cfg_.ems, in.speed_mps, standing_braking ? 0.0f : f_want, plant_.state().soc);
+  const bool engine_on =
+      plant::baselineEngineOn(cfg_.ems, in.speed_mps, standing_braking ? 0.0f : f_want, plant_.state().soc);
   auto trial = [&](float t_eng) {
     plant::Plant copy = plant_;
     plant::PlantStepInput t = in;

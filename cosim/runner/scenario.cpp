@@ -1,5 +1,7 @@
 #include "cosim/runner/scenario.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,8 +13,6 @@
 #include <optional>
 #include <regex>
 #include <sstream>
-
-#include <unistd.h>
 
 #include "cosim/libsumo_sim.hpp"
 #include "cosim/route_geometry.hpp"
@@ -38,10 +38,10 @@ namespace fs = std::filesystem;
 constexpr double kLitresPer100kmPerMpg = 235.2146;  // US gallon and mile
 constexpr double kStopBelow_mps = 0.1;              // a stop: below this after having been above kStopArm
 constexpr double kStopArm_mps = 1.0;
-constexpr double kOverrideTolerance_mps = 0.05;     // SUMO's speed differs from the command by more
-constexpr double kInsertTimeout_s = 300.0;          // the ego must find room on its first lane by then
-constexpr double kSignalRangeExtra_m = 50.0;        // signals reported beyond the DP horizon
-constexpr double kWarnEvery_s = 60.0;               // progress line period
+constexpr double kOverrideTolerance_mps = 0.05;  // SUMO's speed differs from the command by more
+constexpr double kInsertTimeout_s = 300.0;       // the ego must find room on its first lane by then
+constexpr double kSignalRangeExtra_m = 50.0;     // signals reported beyond the DP horizon
+constexpr double kWarnEvery_s = 60.0;            // progress line period
 
 std::string jsonString(const std::string& v) {
   std::string out = "\"";
@@ -133,9 +133,10 @@ CommandEgoType commandEgoType(const std::string& sumocfg, const std::string& ego
     << "<!-- written by ecodrive: the dp-mpc ego's vType, a Krauss copy of '" << ego_type
     << "' (see cosim/runner/scenario.cpp, commandEgoType) -->\n<additional>\n    <vType id=\"" << out.type_id
     << "\" carFollowModel=\"Krauss\" sigma=\"0\"";
-  static const std::vector<std::string> keep = {"vClass", "length", "minGap", "accel", "decel", "emergencyDecel",
-                                                "apparentDecel", "maxSpeed", "speedFactor", "speedDev", "tau", "width",
-                                                "height", "color", "emissionClass", "guiShape", "laneChangeModel"};
+  static const std::vector<std::string> keep = {
+      "vClass",        "length",      "minGap",         "accel", "decel", "emergencyDecel", "apparentDecel",
+      "maxSpeed",      "speedFactor", "speedDev",       "tau",   "width", "height",         "color",
+      "emissionClass", "guiShape",    "laneChangeModel"};
   const std::regex any_attr("\\b([A-Za-z_][A-Za-z0-9_.]*)=\"([^\"]*)\"");
   for (auto it = std::sregex_iterator(tag.begin(), tag.end(), any_attr); it != std::sregex_iterator(); ++it) {
     const std::string k = (*it)[1].str();
@@ -314,7 +315,8 @@ RunSummary runScenario(const ScenarioConfig& c) {
     } else {
       sum.sumocfg = c.sumo_host + ":" + std::to_string(c.sumo_port);
       if (c.controller == "glosa") {
-        std::fprintf(stderr, "ecodrive: glosa over --sumo-port: start SUMO with --device.glosa.explicit ego yourself\n");
+        std::fprintf(stderr,
+                     "ecodrive: glosa over --sumo-port: start SUMO with --device.glosa.explicit ego yourself\n");
       }
       sim = makeTraciSim();
     }
@@ -328,13 +330,15 @@ RunSummary runScenario(const ScenarioConfig& c) {
         if (!sim->hasEdge(e)) throw ScenarioError("--ego-from/--ego-to: edge '" + e + "' is not in the network");
       }
       edges = sim->findRoute(c.ego_from, c.ego_to, c.ego_type);
-      if (edges.empty()) throw ScenarioError("--ego-from " + c.ego_from + " --ego-to " + c.ego_to + ": SUMO finds no route");
+      if (edges.empty())
+        throw ScenarioError("--ego-from " + c.ego_from + " --ego-to " + c.ego_to + ": SUMO finds no route");
     }
     if (edges.empty()) {
       try {
         edges = sim->routeEdges("ego_route");
       } catch (const SimError&) {
-        throw ScenarioError("the network has no route 'ego_route': give --ego-route \"EDGE EDGE ...\" or --ego-from/--ego-to");
+        throw ScenarioError(
+            "the network has no route 'ego_route': give --ego-route \"EDGE EDGE ...\" or --ego-from/--ego-to");
       }
     }
     RouteGeometry geom;
@@ -359,6 +363,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
       o.cache_dir = c.cache_dir;
       o.soc_start = soc0;
       o.record_path = c.record_mpc;
+      o.gamma = c.gamma;
       ctl = makeDpMpcController(geom, vcfg, o);
       sum.backend = c.backend;
     }
@@ -461,14 +466,16 @@ RunSummary runScenario(const ScenarioConfig& c) {
       if (trace.f.is_open()) {
         const SignalWindows* w = in.signals.empty() ? nullptr : &in.signals.front();
         std::snprintf(line, sizeof line,
-                      "%.2f,%.3f,%.4f,%.4f,%.4f,%.3f,%d,%d,%.1f,%.3f,%.3f,%.5f,%.4f,%.3f,%.6f,%.5f,%.3f,%s,%s,%s,%s,%c,%d,%s,%s,%s\n",
+                      "%.2f,%.3f,%.4f,%.4f,%.4f,%.3f,%d,%d,%.1f,%.3f,%.3f,%.5f,%.4f,%.3f,%.6f,%.5f,%.3f,%s,%s,%s,%s,%c,"
+                      "%d,%s,%s,%s\n",
                       sim->time_s(), dist, s.speed_mps, accel, co.speed_cmd_mps, co.v_target_mps, po.gear + 1,
-                      po.engine_on ? 1 : 0, po.engine_speed_radps * 60.0 / (2.0 * 3.14159265358979), po.engine_torque_nm,
-                      po.bsg_torque_nm, po.fuel_rate_gps, fuel, po.battery_current_a, po.soc, s.grade,
-                      co.solved ? co.solve_ms : 0.0, in.leader.present ? num(in.leader.gap_m).c_str() : "",
+                      po.engine_on ? 1 : 0, po.engine_speed_radps * 60.0 / (2.0 * 3.14159265358979),
+                      po.engine_torque_nm, po.bsg_torque_nm, po.fuel_rate_gps, fuel, po.battery_current_a, po.soc,
+                      s.grade, co.solved ? co.solve_ms : 0.0, in.leader.present ? num(in.leader.gap_m).c_str() : "",
                       in.leader.present ? num(in.leader.speed_mps).c_str() : "", w ? w->tls_id.c_str() : "",
-                      w ? num(w->distance_m).c_str() : "", w ? w->state_now : '-', w ? (isGreenAt(*w, in.t_s) ? 1 : 0) : 0,
-                      s.lane_id.c_str(), override_cause.c_str(), co.filter.c_str());
+                      w ? num(w->distance_m).c_str() : "", w ? w->state_now : '-',
+                      w ? (isGreenAt(*w, in.t_s) ? 1 : 0) : 0, s.lane_id.c_str(), override_cause.c_str(),
+                      co.filter.c_str());
         trace.f << line;
       }
       if (!c.quiet && sim->time_s() >= next_note) {

@@ -26,34 +26,35 @@ class ScenarioError : public std::runtime_error {
 };
 
 struct ScenarioConfig {
-  std::string corridor = "urban";   // NAME (corridors_dir/NAME/NAME.sumocfg) or PATH ending in .sumocfg
-  std::string corridors_dir;        // "" = the build tree's sumo_networks (ECO_CORRIDORS_DIR)
-  std::string density = "none";     // none | light | medium | heavy: route file <stem>.<density>.rou.xml
+  std::string corridor = "urban";  // NAME (corridors_dir/NAME/NAME.sumocfg) or PATH ending in .sumocfg
+  std::string corridors_dir;       // "" = the build tree's sumo_networks (ECO_CORRIDORS_DIR)
+  std::string density = "none";    // none | light | medium | heavy: route file <stem>.<density>.rou.xml
   int seed = 42;
   std::string controller = "baseline";  // baseline | glosa | dp-mpc
-  double warmup_s = 120.0;          // background traffic before the ego enters
-  std::vector<std::string> ego_route;  // edges; else ego_from/ego_to (SUMO routes it); else route 'ego_route'
+  double warmup_s = 120.0;              // background traffic before the ego enters
+  std::vector<std::string> ego_route;   // edges; else ego_from/ego_to (SUMO routes it); else route 'ego_route'
   std::string ego_from, ego_to;
-  std::string ego_type = "ego";     // the corridor's ego vType; a user network may use DEFAULT_VEHTYPE
+  std::string ego_type = "ego";  // the corridor's ego vType; a user network may use DEFAULT_VEHTYPE
   std::string sumo_host = "localhost";
-  int sumo_port = 0;                // > 0: connect with libtraci instead of embedding libsumo
+  int sumo_port = 0;                   // > 0: connect with libtraci instead of embedding libsumo
   std::vector<std::string> sumo_args;  // passed to SUMO as they are (--sumo-arg)
-  bool sumo_output = false;         // fcd and tripinfo into the output folder
-  bool strict = false;              // SUMO's safe-speed and red-light checks off for the commanded ego
-  std::string out_dir;              // DIR; the run writes DIR/<controller>/; "" = no files
-  double max_drive_s = 3600.0;      // the ego must arrive within this after insertion
-  double leader_range_m = 150.0;    // sensing range for the leader
-  double glosa_range_m = 200.0;     // SUMO GLOSA device range (= the DP horizon N_H * dd)
-  bool quiet = false;               // no progress lines on stderr
+  bool sumo_output = false;            // fcd and tripinfo into the output folder
+  bool strict = false;                 // SUMO's safe-speed and red-light checks off for the commanded ego
+  std::string out_dir;                 // DIR; the run writes DIR/<controller>/; "" = no files
+  double max_drive_s = 3600.0;         // the ego must arrive within this after insertion
+  double leader_range_m = 150.0;       // sensing range for the leader
+  double glosa_range_m = 200.0;        // SUMO GLOSA device range (= the DP horizon N_H * dd)
+  bool quiet = false;                  // no progress lines on stderr
   // dp-mpc
   std::string backend = "auto";
   std::string grid = "paper";
   int horizon_steps = 20;
   double dd_m = 10.0;
   double tf_s = 80.0;
-  std::string vehicle_ini;          // "" = config/vehicle.ini
-  std::string cache_dir;            // route-DP cache
-  std::string record_mpc;           // write every horizon solve here (cosim/mpc_record.hpp)
+  double gamma = -1.0;      // DP stage-cost weight (fuel vs time); < 0: the DP's default
+  std::string vehicle_ini;  // "" = config/vehicle.ini
+  std::string cache_dir;    // route-DP cache
+  std::string record_mpc;   // write every horizon solve here (cosim/mpc_record.hpp)
 };
 
 struct RunSummary {
@@ -73,9 +74,9 @@ struct RunSummary {
   int teleports = 0;       // of the ego
   int collisions_all = 0;  // anywhere in the network, as SUMO reports them
   int teleports_all = 0;
-  int overrides = 0;       // steps where SUMO applied a speed other than the command
+  int overrides = 0;  // steps where SUMO applied a speed other than the command
   std::map<std::string, int> override_causes;
-  int filter_steps = 0;    // steps where the controller's own safety filter capped its command
+  int filter_steps = 0;  // steps where the controller's own safety filter capped its command
   int infeasible_horizons = 0;
   int solves = 0;
   double solver_ms_mean = 0.0, solver_ms_var = 0.0, solver_ms_max = 0.0;

@@ -40,7 +40,8 @@ std::string slurp(const fs::path& p) {
 
 // summary.json without the wall-clock keys (solver and run times differ from run to run by nature).
 std::string withoutTiming(const std::string& json) {
-  static const std::regex timing("  \"(solver_ms_mean|solver_ms_var|solver_ms_max|wall_s|real_time_factor)\": [^\n]*\n");
+  static const std::regex timing(
+      "  \"(solver_ms_mean|solver_ms_var|solver_ms_max|wall_s|real_time_factor)\": [^\n]*\n");
   return std::regex_replace(json, timing, "");
 }
 
@@ -55,8 +56,8 @@ TEST(CosimRunner, BaselineOnSmokeCompletesWithEveryOutput) {
   EXPECT_NEAR(s.distance_m, 1500.0, 80.0);
   const std::string json = slurp(fs::path(c.out_dir) / "baseline" / "summary.json");
   for (const char* key : {"controller", "complete", "fuel_g", "fuel_corrected_g", "travel_time_s", "stops", "soc_start",
-                          "soc_end", "red_light_violations", "collisions", "teleports", "overrides", "infeasible_horizons",
-                          "solver_ms_mean", "solver_ms_var", "solver_ms_max"}) {
+                          "soc_end", "red_light_violations", "collisions", "teleports", "overrides",
+                          "infeasible_horizons", "solver_ms_mean", "solver_ms_var", "solver_ms_max"}) {
     EXPECT_NE(json.find(std::string("\"") + key + "\":"), std::string::npos) << key;
   }
   const std::string trace = slurp(fs::path(c.out_dir) / "baseline" / "trace.csv");

@@ -143,8 +143,8 @@ TEST(SpatForecast, ActuatedWindowsHoldForEveryRealization) {
   SignalProgram p;
   p.tls_id = "A";
   p.type = SignalProgramType::kActuated;
-  p.phases = {phase("Gr", 15, 8, 25), phase("yr", 3), phase("rr", 1), phase("rG", 12, 6, 20), phase("ry", 3),
-              phase("rr", 1)};
+  p.phases = {phase("Gr", 15, 8, 25), phase("yr", 3), phase("rr", 1),
+              phase("rG", 12, 6, 20), phase("ry", 3), phase("rr", 1)};
   for (int trial = 0; trial < 300; ++trial) {
     p.current_phase = static_cast<int>(rng() % p.phases.size());
     const SignalPhase& cur = p.phases[p.current_phase];

@@ -20,6 +20,7 @@ namespace po = boost::program_options;
 int runBench(const Args& args) {
   std::string grid_text, backends_text, json_path, ini, cache_dir;
   int n_problems = 50;
+  int batch = 0;
   bool route_run = false;
   po::options_description desc("ecodrive bench: DP solve times on a realistic sequence of horizon problems");
   desc.add_options()("help,h", "this help")("grid", po::value(&grid_text)->default_value("paper"),
@@ -30,6 +31,8 @@ int runBench(const Args& args) {
       "json", po::value(&json_path), "write the results as JSON to this file")(
       "config", po::value(&ini)->default_value(params::defaultVehicleIni()), "vehicle parameter file")(
       "cache-dir", po::value(&cache_dir), "route-DP cache directory (default $XDG_CACHE_HOME/ecodrive)")(
+      "batch", po::value(&batch)->default_value(0),
+      "also time batched solves of K independent problems per call (solves per second against K)")(
       "route-run", po::bool_switch(&route_run),
       "also drive the whole bench route receding-horizon on each backend (no SUMO) and compare the runs");
   po::variables_map vm;
@@ -40,6 +43,7 @@ int runBench(const Args& args) {
   }
   po::notify(vm);
   if (n_problems < 1) throw std::invalid_argument("--problems " + std::to_string(n_problems) + ": expected >= 1");
+  if (batch < 0) throw std::invalid_argument("--batch " + std::to_string(batch) + ": expected >= 1 (0: no batch run)");
 
   const model::VehicleParams vp = params::loadVehicle(ini);
   dp::GridOptions opt;
@@ -85,6 +89,18 @@ int runBench(const Args& args) {
                   ref.median_ms / st.median_ms, ref.mean_ms / st.mean_ms);
     }
   }
+  std::vector<dp::BatchStats> batches;
+  if (batch > 0) {
+    std::printf("%-13s %6s %6s %16s %14s %12s\n", "batched", "K", "calls", "median_ms/call", "max_ms/call",
+                "solves/s");
+    for (const auto& solver : solvers) {
+      batches.push_back(dp::benchBatch(*solver, problems, batch, std::max(3, n_problems / batch)));
+      const dp::BatchStats& b = batches.back();
+      std::printf("%-13s %6d %6d %16.3f %14.3f %12.1f\n", dp::toString(b.backend), b.batch, b.calls,
+                  b.median_ms_per_call, b.max_ms_per_call, b.solves_per_s);
+      std::fflush(stdout);
+    }
+  }
   std::vector<mpc::RunResult> runs;
   if (route_run) {
     std::printf("%-13s %9s %8s %6s %8s %6s %11s %13s %12s\n", "route run", "fuel_g", "time_s", "stops", "soc_end",
@@ -117,6 +133,16 @@ int runBench(const Args& args) {
          << ", \"ns_per_eval\": " << st.ns_per_eval << ", \"evals_per_solve\": " << st.evals_per_solve << "}";
     }
     js << "\n  },";
+    if (!batches.empty()) {
+      js << "\n  \"batch\": {";
+      for (size_t i = 0; i < batches.size(); ++i) {
+        const dp::BatchStats& b = batches[i];
+        js << (i ? ",\n" : "\n") << "    \"" << dp::toString(b.backend) << "\": {\"k\": " << b.batch
+           << ", \"calls\": " << b.calls << ", \"median_ms_per_call\": " << b.median_ms_per_call
+           << ", \"max_ms_per_call\": " << b.max_ms_per_call << ", \"solves_per_s\": " << b.solves_per_s << "}";
+      }
+      js << "\n  },";
+    }
     if (!runs.empty()) {
       js << "\n  \"route_run\": {";
       for (size_t i = 0; i < runs.size(); ++i) {

@@ -23,13 +23,15 @@ int runCompare(const Args& args) {
   cosim::ScenarioConfig cfg;
   std::string ego_route, controllers_text;
   po::options_description desc("ecodrive compare options");
-  desc.add_options()("help,h", "this help")("controllers", po::value(&controllers_text)->default_value("baseline,glosa,dp-mpc"),
+  desc.add_options()("help,h", "this help")("controllers",
+                                            po::value(&controllers_text)->default_value("baseline,glosa,dp-mpc"),
                                             "comma-separated controllers to run");
   addScenarioOptions(desc, cfg, ego_route);
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).run(), vm);
   if (vm.count("help")) {
-    std::cout << "usage: ecodrive compare --corridor NAME|PATH.sumocfg [--density D] [--seed N] [--out DIR]\n" << desc << "\n";
+    std::cout << "usage: ecodrive compare --corridor NAME|PATH.sumocfg [--density D] [--seed N] [--out DIR]\n"
+              << desc << "\n";
     return 0;
   }
   po::notify(vm);
@@ -68,7 +70,8 @@ int runCompare(const Args& args) {
   if (!cfg.out_dir.empty()) {
     std::ofstream f(cfg.out_dir + "/compare.txt");
     f << table;
-    std::printf("wrote %s/compare.txt and %s/{%s}/\n", cfg.out_dir.c_str(), cfg.out_dir.c_str(), controllers_text.c_str());
+    std::printf("wrote %s/compare.txt and %s/{%s}/\n", cfg.out_dir.c_str(), cfg.out_dir.c_str(),
+                controllers_text.c_str());
   }
   return failed ? 1 : 0;
 #endif

@@ -3,8 +3,8 @@
 // This is how the CUDA backend is timed on the real co-simulation problem sequence on a GPU machine that has
 // no SUMO: the co-simulation's wall time there is the recorded run's wall time minus its solve time plus the
 // replayed solve time (the SUMO and plant part does not depend on the backend).
-#include <boost/program_options.hpp>
 #include <algorithm>
+#include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,8 +31,9 @@ int runMpcReplay(const Args& args) {
   desc.add_options()("help,h", "this help")("record", po::value(&record)->required(), "the file --record-mpc wrote")(
       "backend", po::value(&backend)->default_value("auto"), "cpu-serial | cpu-parallel | cuda | auto")(
       "config", po::value(&ini), "vehicle parameter file (default config/vehicle.ini; must be the recorded run's)")(
-      "cache-dir", po::value(&cache_dir), "route-DP cache directory")(
-      "limit", po::value(&limit)->default_value(0), "replay only the first N solves (0: all)")("json", po::value(&json), "write the results here");
+      "cache-dir", po::value(&cache_dir), "route-DP cache directory")("limit", po::value(&limit)->default_value(0),
+                                                                      "replay only the first N solves (0: all)")(
+      "json", po::value(&json), "write the results here");
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).run(), vm);
   if (vm.count("help")) {
@@ -57,6 +58,7 @@ int runMpcReplay(const Args& args) {
   const dp::GridSpec grid = dp::makeGrid(go, vp);
   dp::DpSettings settings;
   settings.yellow_decel_mps2 = h.yellow_decel_mps2;
+  settings.gamma = h.gamma;
   const auto t0 = std::chrono::steady_clock::now();
   dp::RouteValue terminal = dp::loadOrSolveRouteDp(route, grid, vp, settings, h.soc_start, cache_dir);
   const double route_dp_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -72,7 +74,8 @@ int runMpcReplay(const Args& args) {
                       o.cmd.t_eng_nm == s.t_eng_nm && o.cmd.t_bsg_nm == s.t_bsg_nm && o.v_target_mps == s.v_target_mps;
     if (!same) {
       if (mismatches < 5) {
-        std::fprintf(stderr, "mismatch at station %d t=%.2f: status %d/%d T_eng %.3f/%.3f T_bsg %.3f/%.3f v %.4f/%.4f\n",
+        std::fprintf(stderr,
+                     "mismatch at station %d t=%.2f: status %d/%d T_eng %.3f/%.3f T_bsg %.3f/%.3f v %.4f/%.4f\n",
                      s.in.station, s.in.t_s, static_cast<int>(o.status), s.status, o.cmd.t_eng_nm, s.t_eng_nm,
                      o.cmd.t_bsg_nm, s.t_bsg_nm, o.v_target_mps, s.v_target_mps);
       }
@@ -95,20 +98,20 @@ int runMpcReplay(const Args& args) {
   double mean, var, mx, mean1, var1, mx1;
   stats(ms, 0, &mean, &var, &mx);
   stats(ms, 1, &mean1, &var1, &mx1);
-  std::printf("ecodrive mpc-replay: %s, %zu solves, grid %s, backend %s\n", record.c_str(), solves.size(), h.grid.c_str(),
-              dp::toString(mpc.backend()));
+  std::printf("ecodrive mpc-replay: %s, %zu solves, grid %s, backend %s\n", record.c_str(), solves.size(),
+              h.grid.c_str(), dp::toString(mpc.backend()));
   std::printf("  route DP (terminal cost): %.1f s (cache or solve)\n", route_dp_s);
-  std::printf("  solve ms: mean %.2f  variance %.2f  max %.2f   (without the first: mean %.2f var %.2f max %.2f)\n", mean,
-              var, mx, mean1, var1, mx1);
-  std::printf("  recorded solve ms mean %.2f; total solve time here %.1f s vs recorded %.1f s\n", rec_sum / solves.size(),
-              mean * solves.size() / 1000.0, rec_sum / 1000.0);
+  std::printf("  solve ms: mean %.2f  variance %.2f  max %.2f   (without the first: mean %.2f var %.2f max %.2f)\n",
+              mean, var, mx, mean1, var1, mx1);
+  std::printf("  recorded solve ms mean %.2f; total solve time here %.1f s vs recorded %.1f s\n",
+              rec_sum / solves.size(), mean * solves.size() / 1000.0, rec_sum / 1000.0);
   std::printf("  commands identical to the record: %zu of %zu (max |dv_target| %.3g m/s)\n", solves.size() - mismatches,
               solves.size(), max_dt);
   if (!json.empty()) {
     std::ofstream f(json);
-    f << "{\"record\": \"" << record << "\", \"backend\": \"" << dp::toString(mpc.backend()) << "\", \"solves\": " << solves.size()
-      << ", \"solver_ms_mean\": " << mean << ", \"solver_ms_var\": " << var << ", \"solver_ms_max\": " << mx
-      << ", \"solver_ms_mean_warm\": " << mean1 << ", \"solver_ms_max_warm\": " << mx1
+    f << "{\"record\": \"" << record << "\", \"backend\": \"" << dp::toString(mpc.backend())
+      << "\", \"solves\": " << solves.size() << ", \"solver_ms_mean\": " << mean << ", \"solver_ms_var\": " << var
+      << ", \"solver_ms_max\": " << mx << ", \"solver_ms_mean_warm\": " << mean1 << ", \"solver_ms_max_warm\": " << mx1
       << ", \"recorded_ms_mean\": " << rec_sum / solves.size() << ", \"mismatches\": " << mismatches << "}\n";
   }
   return 0;

@@ -48,7 +48,8 @@ int runRun(const Args& args) {
   std::printf("ecodrive run: %s on %s, density %s, seed %d%s\n", cfg.controller.c_str(), cfg.corridor.c_str(),
               cfg.density.c_str(), cfg.seed, cfg.strict ? ", strict" : "");
   std::printf("%s", comparisonTable({s}).c_str());
-  if (!cfg.out_dir.empty()) std::printf("wrote %s/%s/{summary.json,trace.csv}\n", cfg.out_dir.c_str(), cfg.controller.c_str());
+  if (!cfg.out_dir.empty())
+    std::printf("wrote %s/%s/{summary.json,trace.csv}\n", cfg.out_dir.c_str(), cfg.controller.c_str());
   return 0;
 #endif
 }

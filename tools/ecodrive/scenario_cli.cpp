@@ -19,11 +19,12 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "background traffic: none | light | medium | heavy (the corridor's <name>.<density>.rou.xml)")(
       "seed", po::value(&c.seed)->default_value(42), "SUMO's random seed (demand and drivers)")(
       "out", po::value(&c.out_dir), "write DIR/CONTROLLER/{summary.json,trace.csv} (and SUMO's outputs)")(
-      "warmup-s", po::value(&c.warmup_s)->default_value(120.0), "background traffic simulated before the ego enters [s]")(
+      "warmup-s", po::value(&c.warmup_s)->default_value(120.0),
+      "background traffic simulated before the ego enters [s]")(
       "ego-route", po::value(&ego_route_text), "the ego's edges, \"EDGE EDGE ...\" (default: the route 'ego_route')")(
       "ego-from", po::value(&c.ego_from), "with --ego-to: the ego's route as SUMO's router finds it")(
-      "ego-to", po::value(&c.ego_to), "see --ego-from")(
-      "ego-type", po::value(&c.ego_type)->default_value("ego"), "vType of the ego (a user network: DEFAULT_VEHTYPE)")(
+      "ego-to", po::value(&c.ego_to), "see --ego-from")("ego-type", po::value(&c.ego_type)->default_value("ego"),
+                                                        "vType of the ego (a user network: DEFAULT_VEHTYPE)")(
       "sumo-port", po::value(&c.sumo_port)->default_value(0),
       "connect through libtraci to a running `sumo -c X.sumocfg --remote-port P` instead of embedding libsumo")(
       "sumo-host", po::value(&c.sumo_host)->default_value("localhost"), "host of --sumo-port")(
@@ -37,11 +38,13 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "horizon-steps", po::value(&c.horizon_steps)->default_value(20), "N_H: spatial steps per horizon")(
       "dd", po::value(&c.dd_m)->default_value(10.0), "spatial step [m]")(
       "tf", po::value(&c.tf_s)->default_value(80.0), "t_f: the time the horizon may take, and the SPaT window [s]")(
+      "gamma", po::value(&c.gamma)->default_value(-1.0),
+      "DP stage cost (gamma fuel + (1 - gamma)) dt: lower favours travel time (default: the DP's, 0.8)")(
       "config", po::value(&c.vehicle_ini), "vehicle parameter file (default config/vehicle.ini)")(
       "cache-dir", po::value(&c.cache_dir), "route-DP cache directory (default $XDG_CACHE_HOME/ecodrive)")(
       "record-mpc", po::value(&c.record_mpc), "dp-mpc: write every horizon solve to FILE (for ecodrive mpc-replay)")(
-      "max-drive-s", po::value(&c.max_drive_s)->default_value(3600.0), "fail when the ego has not arrived after this [s]")(
-      "quiet", po::bool_switch(&c.quiet), "no progress lines");
+      "max-drive-s", po::value(&c.max_drive_s)->default_value(3600.0),
+      "fail when the ego has not arrived after this [s]")("quiet", po::bool_switch(&c.quiet), "no progress lines");
 }
 
 void finishScenarioConfig(cosim::ScenarioConfig& c, const std::string& ego_route_text) {
@@ -95,7 +98,8 @@ std::string comparisonTable(const std::vector<cosim::RunSummary>& runs) {
   row("fuel [L/100 km]", [&](const auto& r) { return f("%13.3f", r.fuel_l_per_100km); });
   row("SoC-corrected fuel [g]", [&](const auto& r) { return f("%13.1f", r.fuel_corrected_g); });
   row("saving vs baseline [%]", [&](const auto& r) {
-    return base ? f("%13.1f", 100.0 * (1.0 - r.fuel_corrected_g / base->fuel_corrected_g)) : std::string("            -");
+    return base ? f("%13.1f", 100.0 * (1.0 - r.fuel_corrected_g / base->fuel_corrected_g))
+                : std::string("            -");
   });
   row("travel time [s]", [&](const auto& r) { return f("%13.1f", r.travel_time_s); });
   row("travel time vs baseline [%]", [&](const auto& r) {
