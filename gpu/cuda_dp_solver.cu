@@ -20,7 +20,10 @@
 #include <cuda_runtime.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -330,13 +333,18 @@ class CudaDpSolver final : public dp::DpSolver {
     ECO_CUDA_CHECK(cudaFuncSetAttribute(relaxKernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
                                         static_cast<int>(smem_bytes_)));
     ECO_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
+    ECO_CUDA_CHECK(cudaEventCreate(&start_));
+    ECO_CUDA_CHECK(cudaEventCreate(&stop_));
     vp_dev_ = deviceAlloc<model::VehicleParams>(sizeof(model::VehicleParams));
     ECO_CUDA_CHECK(cudaMemcpy(vp_dev_.get(), &vp_, sizeof(model::VehicleParams), cudaMemcpyHostToDevice));
     reserve(1);
   }
 
   ~CudaDpSolver() override {
+    if (profile_.calls > 0 && std::getenv("ECO_CUDA_PROFILE")) profile_.print();
     for (auto& [key, exec] : graphs_) cudaGraphExecDestroy(exec);
+    if (start_) cudaEventDestroy(start_);
+    if (stop_) cudaEventDestroy(stop_);
     if (stream_) cudaStreamDestroy(stream_);
   }
 
@@ -425,6 +433,8 @@ class CudaDpSolver final : public dp::DpSolver {
   }
 
   void solvePacked(const dp::HorizonProblem* problems, int batch, dp::Policy* out) {
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
     reserve(batch);
     int max_steps = 0;
     for (int i = 0; i < batch; ++i) {
@@ -434,12 +444,20 @@ class CudaDpSolver final : public dp::DpSolver {
     const cudaGraphExec_t exec = graphFor(batch, max_steps);
     ECO_CUDA_CHECK(cudaMemcpyAsync(packed_dev_.get(), packed_host_.get(), packed_layout_.stride * batch,
                                    cudaMemcpyHostToDevice, stream_));
+    ECO_CUDA_CHECK(cudaEventRecord(start_, stream_));
     ECO_CUDA_CHECK(cudaGraphLaunch(exec, stream_));
+    ECO_CUDA_CHECK(cudaEventRecord(stop_, stream_));
     ECO_CUDA_CHECK(cudaMemcpyAsync(out_host_.get(), out_dev_.get(), out_layout_.stride * batch,
                                    cudaMemcpyDeviceToHost, stream_));
+    const auto t1 = Clock::now();
     ECO_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    const auto t2 = Clock::now();
+    float graph_ms = 0.0f;
+    ECO_CUDA_CHECK(cudaEventElapsedTime(&graph_ms, start_, stop_));
+    double unpack_ms = 0.0, finish_ms = 0.0;
     const size_t ns = static_cast<size_t>(grid_.nStates());
     for (int i = 0; i < batch; ++i) {
+      const auto u0 = Clock::now();
       const dp::HorizonProblem& p = problems[i];
       dp::Policy& pol = out[i];
       pol.resize(p.grid, p.n_steps);
@@ -447,9 +465,38 @@ class CudaDpSolver final : public dp::DpSolver {
       std::memcpy(pol.cost_to_go.data(), block, (p.n_steps + 1) * ns * sizeof(float));
       std::memcpy(pol.control.data(), block + out_layout_.j_floats * sizeof(float),
                   p.n_steps * ns * sizeof(std::int16_t));
+      const auto u1 = Clock::now();
       dp::finishPolicy(p, vp_, &pol);
+      unpack_ms += std::chrono::duration<double, std::milli>(u1 - u0).count();
+      finish_ms += std::chrono::duration<double, std::milli>(Clock::now() - u1).count();
     }
+    profile_.add(std::chrono::duration<double, std::milli>(t1 - t0).count(),
+                 std::chrono::duration<double, std::milli>(t2 - t1).count(), graph_ms, unpack_ms, finish_ms);
   }
+
+  // Where a solve's time goes (ECO_CUDA_PROFILE=1 prints the means when the solver is destroyed).
+  struct Profile {
+    long calls = 0;
+    double enqueue_ms = 0, wait_ms = 0, graph_ms = 0, unpack_ms = 0, finish_ms = 0;
+    void add(double enq, double wait, double graph, double unpack, double finish) {
+      ++calls;
+      enqueue_ms += enq;
+      wait_ms += wait;
+      graph_ms += graph;
+      unpack_ms += unpack;
+      finish_ms += finish;
+    }
+    void print() const {
+      const double n = static_cast<double>(calls);
+      std::fprintf(stderr,
+                   "cuda profile, mean of %ld calls [ms]: pack+upload+launch %.3f, wait for device %.3f (graph on "
+                   "device %.3f), copy into Policy %.3f, finishPolicy (host) %.3f\n",
+                   calls, enqueue_ms / n, wait_ms / n, graph_ms / n, unpack_ms / n, finish_ms / n);
+    }
+  };
+  Profile profile_;
+  cudaEvent_t start_ = nullptr;
+  cudaEvent_t stop_ = nullptr;
 
   GridSpec grid_;
   model::VehicleParams vp_;

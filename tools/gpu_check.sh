@@ -70,6 +70,7 @@ tail -2 "$OUT/racecheck.log"
 
 n=50
 [[ $quick == 1 ]] && n=10
+export ECO_CUDA_PROFILE=1  # the CUDA solver prints where a solve's time goes
 "$bench" bench --grid paper --backend cuda,cpu-parallel,cpu-serial --problems $n --json "$OUT/bench_paper.json" \
   2>&1 | tee "$OUT/bench_paper.txt" || status=1
 "$bench" bench --grid paper --backend cuda --problems 200 --json "$OUT/bench_paper_cuda200.json" \
@@ -79,5 +80,16 @@ for k in 1 4 16 64; do
     | tail -3 || status=1
 done > "$OUT/bench_batch.txt"
 cat "$OUT/bench_batch.txt"
+
+# A recorded co-simulation (`ecodrive run --controller dp-mpc --record-mpc FILE` on a machine with SUMO),
+# re-solved here: the same horizons on the GPU and on all CPU cores.
+for rec in ${ECO_MPC_RECORDS:-out/*.mpc}; do
+  [[ -f $rec ]] || continue
+  for b in cuda cpu-parallel; do
+    "$bench" mpc-replay --record "$rec" --backend $b --json "$OUT/replay_$(basename "$rec" .mpc)_$b.json" 2>&1 \
+      | tail -4 || status=1
+  done
+done > "$OUT/replay.txt"
+cat "$OUT/replay.txt"
 echo "gpu_check: status $status"
 exit $status
