@@ -253,7 +253,7 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
       tr.ft_shift = r.ft_shift;
       const float f = (signal && r.stops)
                           ? dp::signalStopCandidate(j_next, *vp, g, lim, next_green, tr, r.soc_next, r.i_aux_a, it)
-                          : dp::moveCandidate(j_next, g, tr, r.rows, it);
+                          : dp::moveCandidate(j_next, g, lim, tr, r.rows, it);
       if (f < best) {
         best = f;
         best_c = c;
@@ -304,6 +304,18 @@ PinnedBuffer pinnedAlloc(size_t bytes) {
   void* p = nullptr;
   ECO_CUDA_CHECK(cudaMallocHost(&p, bytes));
   return PinnedBuffer(static_cast<unsigned char*>(p));
+}
+
+// Copies the downloaded policy (4.4 MB on the paper grid) out of the pinned buffer on all cores: one core's
+// memcpy would take longer than the transfer from the device.
+void parallelCopy(void* dst, const void* src, size_t bytes) {
+  constexpr size_t kChunk = 256 * 1024;
+  const long chunks = static_cast<long>((bytes + kChunk - 1) / kChunk);
+#pragma omp parallel for schedule(static) if (chunks > 1)
+  for (long c = 0; c < chunks; ++c) {
+    const size_t at = static_cast<size_t>(c) * kChunk;
+    std::memcpy(static_cast<char*>(dst) + at, static_cast<const char*>(src) + at, std::min(kChunk, bytes - at));
+  }
 }
 
 class CudaDpSolver final : public dp::DpSolver {
@@ -462,9 +474,9 @@ class CudaDpSolver final : public dp::DpSolver {
       dp::Policy& pol = out[i];
       pol.resize(p.grid, p.n_steps);
       const unsigned char* block = out_host_.get() + static_cast<size_t>(i) * out_layout_.stride;
-      std::memcpy(pol.cost_to_go.data(), block, (p.n_steps + 1) * ns * sizeof(float));
-      std::memcpy(pol.control.data(), block + out_layout_.j_floats * sizeof(float),
-                  p.n_steps * ns * sizeof(std::int16_t));
+      parallelCopy(pol.cost_to_go.data(), block, (p.n_steps + 1) * ns * sizeof(float));
+      parallelCopy(pol.control.data(), block + out_layout_.j_floats * sizeof(float),
+                   p.n_steps * ns * sizeof(std::int16_t));
       const auto u1 = Clock::now();
       dp::finishPolicy(p, vp_, &pol);
       unpack_ms += std::chrono::duration<double, std::milli>(u1 - u0).count();
