@@ -253,7 +253,7 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
       tr.ft_shift = r.ft_shift;
       const float f = (signal && r.stops)
                           ? dp::signalStopCandidate(j_next, *vp, g, lim, next_green, tr, r.soc_next, r.i_aux_a, it)
-                          : dp::moveCandidate(j_next, g, lim, tr, r.rows, it);
+                          : dp::moveCandidate(j_next, g, tr, r.rows, it);
       if (f < best) {
         best = f;
         best_c = c;

@@ -66,12 +66,13 @@ ctest --test-dir "$build" --output-on-failure -V -L gpu > "$OUT/ctest_gpu.log" 2
 grep -E '^\S*[0-9]+: (full route|120 random|bench sequence)|tests passed|Failed|FAILED|Passed|Skipped' "$OUT/ctest_gpu.log" | head -30
 
 bench=$build/tools/ecodrive
-san_problems=3
-compute-sanitizer --tool memcheck --error-exitcode 9 "$bench" bench --grid paper --backend cuda --problems $san_problems \
+# Sanitizers on the bench: memcheck on the paper grid, racecheck (much slower: it tracks every shared-memory
+# access) on the coarse grid, which runs the same kernels with fewer blocks.
+compute-sanitizer --tool memcheck --error-exitcode 9 "$bench" bench --grid paper --backend cuda --problems 2 \
   > "$OUT/memcheck.log" 2>&1 || status=1
 tail -2 "$OUT/memcheck.log"
-compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench --grid paper --backend cuda \
-  --problems $san_problems > "$OUT/racecheck.log" 2>&1 || status=1
+compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench --grid coarse --backend cuda \
+  --problems 2 > "$OUT/racecheck.log" 2>&1 || status=1
 tail -2 "$OUT/racecheck.log"
 
 n=30

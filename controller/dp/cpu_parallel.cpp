@@ -6,7 +6,7 @@
 //     power, tries the feasible controls in ascending index order and, per control, computes the SoC
 //     transition once, then the whole time axis as a shifted stencil:
 //     B[l'] = bilerp(J_{k+1}, rows, l') for the nodes the axis reaches, then
-//     F[l] = stage + tlerp(B[l + shift], B[l + shift + 1], ft, boundaryNearest) and a branch-free argmin update.
+//     F[l] = stage + tlerp(B[l + shift], B[l + shift + 1], ft) and a branch-free argmin update.
 // The values are bit-for-bit those of cpu-serial (same ECO_HD functions, same order, no contraction):
 // bilerp at a node is the same expression whether computed once (here) or twice (interpNext).
 #include <omp.h>
@@ -24,15 +24,14 @@ namespace {
 // minimum per time node.
 // Compiled for AVX-512, AVX2 and the baseline; the loader picks one at run time (same IEEE results: no FMA).
 __attribute__((target_clones("avx512f", "avx2", "default"))) void relaxTimeAxis(
-    const float* __restrict j_next, const CellRows& rows, float stage, int shift, int d1, float ft,
-    bool boundary_nearest, int n_out, int control, float* __restrict b, float* __restrict best,
-    int* __restrict best_c) {
+    const float* __restrict j_next, const CellRows& rows, float stage, int shift, int d1, float ft, int n_out,
+    int control, float* __restrict b, float* __restrict best, int* __restrict best_c) {
   const int n_b = n_out + d1;
   for (int l = 0; l < n_b; ++l) b[l] = bilerp(j_next, rows, shift + l);
   // Branch-free argmin (if-converted by the vectorizer): strict <, so an equal cost keeps the lower index.
   const float* __restrict bn = b + d1;
   for (int l = 0; l < n_out; ++l) {
-    const float f = stage + tlerp(b[l], bn[l], ft, boundary_nearest);
+    const float f = stage + tlerp(b[l], bn[l], ft);
     const float old = best[l];
     const int mask = -static_cast<int>(f < old);
     best[l] = f < old ? f : old;
@@ -198,8 +197,7 @@ class CpuParallelSolver final : public DpSolver {
       const int n_out = g.n_t - tr.it_shift - d1;
       if (n_out <= 0) continue;
       const CellRows rows = cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
-      relaxTimeAxis(j_next, rows, tr.stage_cost, tr.it_shift, d1, tr.ft_shift, boundaryNearest(lim), n_out, c, b, best,
-                    best_c);
+      relaxTimeAxis(j_next, rows, tr.stage_cost, tr.it_shift, d1, tr.ft_shift, n_out, c, b, best, best_c);
     }
     float* j = out->cost_to_go.data() + static_cast<size_t>(k) * ns + g.stateIndex(iv, isoc, 0);
     std::int16_t* mu = out->control.data() + static_cast<size_t>(k) * ns + g.stateIndex(iv, isoc, 0);

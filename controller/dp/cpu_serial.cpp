@@ -58,7 +58,7 @@ class CpuSerialSolver final : public DpSolver {
               for (int it = 0; it < it_end; ++it) {
                 const float f = stop_at_signal ? signalStopCandidate(j_next, vp_, g, lim, next_green_.data(), tr,
                                                                      soc_next, i_aux, it)
-                                               : moveCandidate(j_next, g, lim, tr, rows, it);
+                                               : moveCandidate(j_next, g, tr, rows, it);
                 const int s = g.stateIndex(iv, isoc, it);
                 if (f < j[s]) {
                   j[s] = f;

@@ -32,7 +32,7 @@ namespace eco::dp {
 struct DpSettings {
   float gamma = 0.8f;              // stage cost (gamma * mdot_f + (1 - gamma)) * dt; mdot_f in g/s, dt in s
   float accel_min_mps2 = -2.5f;    // a_min (comfort), eq. 8d
-  float accel_max_mps2 = 2.5f;     // a_max (comfort)
+  float accel_max_mps2 = 1.5f;     // a_max (comfort)
   float yellow_decel_mps2 = 3.0f;  // deceleration of the yellow rule (critical braking distance)
 };
 

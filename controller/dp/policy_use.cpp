@@ -50,7 +50,7 @@ Command controlAt(const HorizonProblem& p, const Policy& pol, const model::Vehic
         if (!auxCurrent(vp, soc_next, &i_aux)) continue;
         f = signalStopCandidate(j_next, vp, g, lim, next_green.data(), tr, soc_next, i_aux, 0);
       } else {
-        f = moveCandidate(j_next, g, lim, tr, cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f), 0);
+        f = moveCandidate(j_next, g, tr, cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f), 0);
       }
       if (f < best_f) {
         best_f = f;

@@ -203,47 +203,25 @@ ECO_HD CellRows cellRows(const GridSpec& g, int iv, float fv, int isoc, float fs
   return c;
 }
 
-// Interpolation of J between two neighbouring nodes at fraction f. Where exactly one of them is
-// penalized (J >= kPenalty: from there a constraint cannot be met -- a red crossing, a speed limit ahead
-// that the comfort deceleration cannot reach, t_f, the SoC window), the constraint boundary lies somewhere
-// between the nodes; the plain lerp would put it on the clean node. Because the next state almost never
-// lands on a node, every step upstream rounded the boundary against the car once more: on the paper grid
-// a speed-limit drop 20 m after a signal made the DP cross the signal 1.2 m/s (two v nodes) below what it
-// could, and a green ending 15 steps ahead was given up ~10 s before it ended, so the DP planned stops at
-// greens it could reach and crept. Taking the nearer node there rounds to the nearest node instead (error
-// +-0.5 node, no one-sided drift); the forward simulation of the policy (simulateHorizon) still checks
-// every constraint on the continuous state.
-ECO_HD float lerpJ(float j0, float j1, float f) {
-  if ((j0 >= kPenalty) != (j1 >= kPenalty)) return f < 0.5f ? j0 : j1;
-  return j0 + f * (j1 - j0);
-}
-
-// Bilinear J_{k+1} in (v, xi) at time node it: lerpJ over xi, then over v.
+// Bilinear J_{k+1} in (v, xi) at time node it: lerp over xi, then over v.
 ECO_HD float bilerp(const float* j_next, const CellRows& c, int it) {
   const float a0 = j_next[c.r00 + it];
   const float a1 = j_next[c.r01 + it];
   const float b0 = j_next[c.r10 + it];
   const float b1 = j_next[c.r11 + it];
-  const float a = lerpJ(a0, a1, c.fs);
-  const float b = lerpJ(b0, b1, c.fs);
-  return lerpJ(a, b, c.fv);
+  const float a = a0 + c.fs * (a1 - a0);
+  const float b = b0 + c.fs * (b1 - b0);
+  return a + c.fv * (b - a);
 }
 
-// Time lerp between two bilinear values (the last of the three axes): lerpJ, except on the step into a
-// signal position (boundary_nearest false), where the plain lerp between a green and a red node is the
-// exact crossing test (greenAt: both nodes green) and must stay strict.
-ECO_HD float tlerp(float j0, float j1, float ft, bool boundary_nearest) {
-  return boundary_nearest ? lerpJ(j0, j1, ft) : j0 + ft * (j1 - j0);
-}
-
-// Whether step s uses lerpJ's boundary rule in time: every step except one ending at a signal.
-ECO_HD bool boundaryNearest(const StepLimits& s) { return s.end_feature != kEndSignal; }
+// Time lerp between two bilinear values (the last of the three axes).
+ECO_HD float tlerp(float j0, float j1, float ft) { return j0 + ft * (j1 - j0); }
 
 // Trilinear J_{k+1} at time position it0 + ft (it0 + 1 is read only when ft > 0).
-ECO_HD float interpNext(const float* j_next, const CellRows& c, int it0, float ft, bool boundary_nearest) {
+ECO_HD float interpNext(const float* j_next, const CellRows& c, int it0, float ft) {
   const float j0 = bilerp(j_next, c, it0);
   const float j1 = bilerp(j_next, c, ft > 0.0f ? it0 + 1 : it0);
-  return tlerp(j0, j1, ft, boundary_nearest);
+  return tlerp(j0, j1, ft);
 }
 
 // next_green[z] = smallest z' >= z with green[z'] = 1, n_t where none; next_green has n_t + 1 entries.
@@ -291,13 +269,11 @@ ECO_HD bool greenAt(const std::uint8_t* green, const GridSpec& g, float t_rel_s)
 // (controls tried in ascending index: ties keep the lowest index); then J_k = best + nodePenalty, and a
 // state whose best is still kInfeasibleCost keeps control kNoControl.
 
-// Moving on (no stop at a signal) from time node it: F = stage + trilinear J_{k+1} (tlerp's boundary rule
-// per boundaryNearest(s)); kInfeasibleCost beyond t_f.
-ECO_HD float moveCandidate(const float* j_next, const GridSpec& g, const StepLimits& s, const Transition& tr,
-                           const CellRows& rows, int it) {
+// Moving on (no stop at a signal) from time node it: F = stage + trilinear J_{k+1}; kInfeasibleCost beyond t_f.
+ECO_HD float moveCandidate(const float* j_next, const GridSpec& g, const Transition& tr, const CellRows& rows, int it) {
   const int it0 = it + tr.it_shift;
   if (it0 + (tr.ft_shift > 0.0f ? 1 : 0) > g.n_t - 1) return kInfeasibleCost;
-  return tr.stage_cost + interpNext(j_next, rows, it0, tr.ft_shift, boundaryNearest(s));
+  return tr.stage_cost + interpNext(j_next, rows, it0, tr.ft_shift);
 }
 
 // Stopping at a signal (tr.stops at a kEndSignal position) from time node it with SoC soc_next on arrival

@@ -172,10 +172,14 @@ class DpMpcController final : public EgoController {
       }
       out.infeasible = infeasible_;
     }
-    if (infeasible_ && !hold) return out;  // SUMO's driver and the baseline split for this step
-
+    // A horizon without a feasible solution hands the step to SUMO's driver and the baseline split, but
+    // the safety filter below still caps SUMO's speed: in strict mode SUMO's driver has no red-light and no
+    // safe-speed check of its own (scenario.urban.light.dp-mpc crossed TL02 in red on such a fallback).
+    const bool fallback = infeasible_ && !hold;
     double v_cmd = 0.0;
-    if (!hold) {
+    if (fallback) {
+      v_cmd = in.ego.speed_without_traci_mps;
+    } else if (!hold) {
       double s_t = (st + 1) * dd;
       const double v_t = std::max(0.0, static_cast<double>(v_target_));
       if (v_t < 0.05 && route_.feature[st + 1] != eco::route::Feature::kNone) s_t = lineOf(st + 1) - kStopMargin_m;
@@ -219,6 +223,7 @@ class DpMpcController final : public EgoController {
       }
       break;  // the nearest signal only: the car must stop there first anyway
     }
+    if (fallback && out.filter.empty()) return out;  // nothing to cap: SUMO's driver as it is
     out.speed_cmd_mps = std::max(0.0, v_cmd);
     if (hold) out.split.reset();
     return out;

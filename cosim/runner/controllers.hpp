@@ -12,7 +12,7 @@
 //            and before a signal showing red (or a yellow it can stop for). In normal mode SUMO's own checks
 //            still apply on top; in strict mode (SUMO's safe-speed and red-light checks off) this filter is
 //            what keeps the car safe. A horizon without a feasible solution hands that step to SUMO's
-//            driver and the baseline split (counted).
+//            driver and the baseline split (counted), still capped by the safety filter.
 #include <memory>
 #include <optional>
 #include <string>
