@@ -85,8 +85,8 @@ def main():
                     mean.append(m)
                     lo_b.append(m - s)
                     hi_b.append(m + s)
-                    yerr_lo.append(m - mn)
-                    yerr_hi.append(mx - m)
+                    yerr_lo.append(max(0.0, m - mn))  # rounding: equal values give -1e-16
+                    yerr_hi.append(max(0.0, mx - m))
                     ax.scatter([di + offset] * len(vals), vals, color=color, s=10, alpha=0.35, lw=0)
                 if not px:
                     continue
