@@ -114,18 +114,10 @@ __device__ const std::uint8_t* greenRowOf(const ProblemView& pv, const GridSpec&
   return k == 0 ? nullptr : pv.green + static_cast<size_t>(k - 1) * g.n_t;
 }
 
-// Step k's limits (solver_common's stepLimits).
+// Step k's limits (the same stepLimitsAt as solver_common's stepLimits on the host).
 __device__ dp::StepLimits stepLimitsOf(const ProblemView& pv, int k) {
-  dp::StepLimits lim;
-  lim.grade_rad = pv.grade[k];
-  lim.v_min_next_mps = pv.v_min[k + 1];
-  lim.v_max_next_mps = pv.v_max[k + 1];
-  lim.end_feature = pv.end_feature[k];
-  lim.gamma = pv.header->gamma;
-  lim.accel_min_mps2 = pv.header->accel_min_mps2;
-  lim.accel_max_mps2 = pv.header->accel_max_mps2;
-  lim.snap = pv.header->snap_fraction;
-  return lim;
+  return dp::stepLimitsAt(pv.grade, pv.v_min, pv.v_max, pv.end_feature, pv.header->gamma, pv.header->accel_min_mps2,
+                          pv.header->accel_max_mps2, pv.header->snap_fraction, k);
 }
 
 // Output block of one problem: J for positions 0..grid.n_steps, then mu for steps 0..grid.n_steps-1.

@@ -20,16 +20,8 @@ namespace eco::dp {
 void checkProblem(const GridSpec& grid, const HorizonProblem& p);
 
 inline StepLimits stepLimits(const HorizonProblem& p, int k) {
-  StepLimits s;
-  s.grade_rad = p.grade_rad[k];
-  s.v_min_next_mps = p.v_min_mps[k + 1];
-  s.v_max_next_mps = p.v_max_mps[k + 1];
-  s.end_feature = p.end_feature[k];
-  s.gamma = p.gamma;
-  s.accel_min_mps2 = p.accel_min_mps2;
-  s.accel_max_mps2 = p.accel_max_mps2;
-  s.snap = p.snap_fraction;
-  return s;
+  return stepLimitsAt(p.grade_rad.data(), p.v_min_mps.data(), p.v_max_mps.data(), p.end_feature.data(), p.gamma,
+                      p.accel_min_mps2, p.accel_max_mps2, p.snap_fraction, k);
 }
 
 // Green row of position k (n_t bytes), null where position k has no signal (position 0 never has one).
