@@ -11,6 +11,7 @@ Needs Debian's python3-matplotlib: run with /usr/bin/python3 (pyenv's python3 do
 import csv
 import json
 import math
+import argparse
 import os
 import sys
 
@@ -210,6 +211,20 @@ def route_features(folder, controllers, traces):
         warn(f"{folder}: no <controller>/stop_signs.csv: stop signs not marked")
         stops = []
     return signals, stops
+
+
+def load_compare(description):
+    """Command line (a compare folder, --out, --title) and the folder's runs: (args, controllers, traces, signals,
+    stops), shared by the plots of one compare."""
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("dir")
+    ap.add_argument("--out", default="")
+    ap.add_argument("--title", default="")
+    a = ap.parse_args()
+    controllers = find_controllers(a.dir)
+    traces = {x: read_trace(a.dir, x) for x in controllers}
+    signals, stops = route_features(a.dir, controllers, traces)
+    return a, controllers, traces, signals, stops
 
 
 def describe_run(folder, controllers):

@@ -6,12 +6,11 @@ DIR holds <controller>/trace.csv (the --out folder of `ecodrive compare`, or a s
 seed<S>); signals (dashed) and stop signs (dotted) are marked at their stop lines. Default PNG: DIR/compare.png.
 Needs Debian's python3-matplotlib: run with /usr/bin/python3 (or `ecodrive plot compare DIR`).
 """
-import argparse
 import math
 import os
 
-from plot_common import (line_width, KMH_PER_MPS, controller_color, describe_run, find_controllers, plt, read_summary,
-                         read_trace, route_features, save)
+from plot_common import (line_width, KMH_PER_MPS, controller_color, describe_run, load_compare, plt, read_summary,
+                         save)
 
 
 def legend_label(name, trace, summary):
@@ -24,14 +23,7 @@ def legend_label(name, trace, summary):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("dir")
-    ap.add_argument("--out", default="")
-    ap.add_argument("--title", default="")
-    a = ap.parse_args()
-    controllers = find_controllers(a.dir)
-    traces = {x: read_trace(a.dir, x) for x in controllers}
-    signals, stops = route_features(a.dir, controllers, traces)
+    a, controllers, traces, signals, stops = load_compare(__doc__.splitlines()[0])
 
     fig, ax = plt.subplots(3, 1, figsize=(12, 9), sharex=True)
     for i, x in enumerate(controllers):

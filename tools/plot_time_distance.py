@@ -9,11 +9,10 @@ timings at a signal (actuated programs respond to traffic and to the ego), each 
 side, edged in its colour. Default PNG: DIR/time_distance.png.
 Needs Debian's python3-matplotlib: run with /usr/bin/python3 (or `ecodrive plot time-distance DIR`).
 """
-import argparse
 import os
 
-from plot_common import (line_width, RED_STATES, YELLOW_STATES, controller_color, describe_run, find_controllers, plt,
-                         read_signals, read_trace, route_features, save, warn)
+from plot_common import (line_width, RED_STATES, YELLOW_STATES, controller_color, describe_run, load_compare, plt,
+                         read_signals, save, warn)
 
 BAR_COLORS = {"red": "#d62728", "yellow": "#ffbf00"}
 
@@ -48,14 +47,7 @@ def merge(bar_sets):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("dir")
-    ap.add_argument("--out", default="")
-    ap.add_argument("--title", default="")
-    a = ap.parse_args()
-    controllers = find_controllers(a.dir)
-    traces = {x: read_trace(a.dir, x) for x in controllers}
-    signals, stops = route_features(a.dir, controllers, traces)
+    a, controllers, traces, signals, stops = load_compare(__doc__.splitlines()[0])
     t_lo = min(t["time_s"][0] for t in traces.values())
     t_hi = max(t["time_s"][-1] for t in traces.values())
     d_lo = min(min(t["distance_m"]) for t in traces.values())

@@ -9,21 +9,11 @@
 #include "dp/route_dp.hpp"
 #include "dp/transition.hpp"
 #include "mpc/dp_mpc.hpp"
+#include "dp_test_fixtures.hpp"
 #include "params/vehicle_config.hpp"
 
 namespace eco::dp {
 namespace {
-
-const model::VehicleParams& vehicle() {
-  static const model::VehicleParams vp = params::loadVehicle(params::defaultVehicleIni());
-  return vp;
-}
-
-GridSpec coarseGrid() {
-  GridOptions opt;
-  opt.sizes = kCoarseSizes;
-  return makeGrid(opt, vehicle());
-}
 
 TEST(Spat, YellowRuleAndIndicatorSampling) {
   // Green 0..30 s, yellow 30..33 s, red 33..60 s, cycle 60 s.

@@ -13,21 +13,11 @@
 #include "dp/route_dp.hpp"
 #include "dp/solver_common.hpp"
 #include "dp/transition.hpp"
+#include "dp_test_fixtures.hpp"
 #include "params/vehicle_config.hpp"
 
 namespace eco::dp {
 namespace {
-
-const model::VehicleParams& vehicle() {
-  static const model::VehicleParams vp = params::loadVehicle(params::defaultVehicleIni());
-  return vp;
-}
-
-GridSpec coarseGrid() {
-  GridOptions opt;
-  opt.sizes = kCoarseSizes;
-  return makeGrid(opt, vehicle());
-}
 
 std::string cacheDir() { return std::string(ECO_BINARY_DIR) + "/test-cache"; }
 
