@@ -60,7 +60,7 @@ struct ProblemHeader {
 
 // Byte offsets of the arrays inside one packed problem block (sized for the solver's grid.n_steps).
 struct PackedLayout {
-  size_t v_max, v_min, grade, terminal, end_feature, green, stride;
+  size_t v_max, v_min, grade, terminal, end_feature, windows, stride;
 };
 
 size_t align16(size_t x) { return (x + 15) & ~static_cast<size_t>(15); }
@@ -76,11 +76,11 @@ PackedLayout packedLayout(const GridSpec& g) {
   l.grade = at;
   at = align16(at + s * sizeof(float));
   l.terminal = at;
-  at = align16(at + static_cast<size_t>(g.nVSoc()) * sizeof(float));
+  at = align16(at + static_cast<size_t>(g.nStates()) * sizeof(float));
   l.end_feature = at;
   at = align16(at + s);
-  l.green = at;
-  at = align16(at + s * static_cast<size_t>(g.n_t));
+  l.windows = at;
+  at = align16(at + s * dp::kGreenWindowFloats * sizeof(float));
   l.stride = at;
   return l;
 }
@@ -93,7 +93,7 @@ struct ProblemView {
   const float* grade;
   const float* terminal;
   const std::uint8_t* end_feature;
-  const std::uint8_t* green;
+  const float* windows;
 };
 
 __device__ ProblemView viewOf(const unsigned char* packed, const PackedLayout& l, int problem) {
@@ -105,13 +105,13 @@ __device__ ProblemView viewOf(const unsigned char* packed, const PackedLayout& l
   v.grade = reinterpret_cast<const float*>(b + l.grade);
   v.terminal = reinterpret_cast<const float*>(b + l.terminal);
   v.end_feature = b + l.end_feature;
-  v.green = b + l.green;
+  v.windows = reinterpret_cast<const float*>(b + l.windows);
   return v;
 }
 
-// Green row of position k (solver_common's greenRow): null at position 0, which has no signal constraint.
-__device__ const std::uint8_t* greenRowOf(const ProblemView& pv, const GridSpec& g, int k) {
-  return k == 0 ? nullptr : pv.green + static_cast<size_t>(k - 1) * g.n_t;
+// Green windows of step k's end position, null where it has no signal (HorizonProblem::signalWindows).
+__device__ const float* signalWindowsOf(const ProblemView& pv, int k) {
+  return pv.end_feature[k] == dp::kEndSignal ? pv.windows + static_cast<size_t>(k) * dp::kGreenWindowFloats : nullptr;
 }
 
 // Step k's limits (the same stepLimitsAt as solver_common's stepLimits on the host).
@@ -152,9 +152,7 @@ __global__ void terminalKernel(const model::VehicleParams* __restrict__ vp, Grid
   if (s >= g.nStates()) return;
   const ProblemView pv = viewOf(packed, pl, problem);
   const int n = pv.header->n_steps;
-  const int it = s % g.n_t;
-  const int pair = s / g.n_t;
-  jOf(out, ol, problem, n, g.nStates())[s] = pv.terminal[pair] + dp::nodePenalty(greenRowOf(pv, g, n), it);
+  jOf(out, ol, problem, n, g.nStates())[s] = pv.terminal[s];
 }
 
 // Kernel 1: the transition table of step k over (v, T_eng, T_bsg).
@@ -198,12 +196,12 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   const int iv = pair / g.n_soc, isoc = pair % g.n_soc;
   const float soc = g.soc(isoc);
   const dp::StepLimits lim = stepLimitsOf(pv, k);
-  const bool signal = lim.end_feature == dp::kEndSignal;
+  const float* windows = signalWindowsOf(pv, k);
+  const bool signal = windows != nullptr;
 
   ControlRecord* rec = reinterpret_cast<ControlRecord*>(smem);
   float* best_all = reinterpret_cast<float*>(rec + nc);
   int* best_c_all = reinterpret_cast<int*>(best_all + groups * g.n_t);
-  std::int16_t* next_green = reinterpret_cast<std::int16_t*>(best_c_all + groups * g.n_t);
 
   // Phase A: per-control records of this speed row at this SoC.
   const Transition* row = table + (static_cast<size_t>(problem) * g.n_v + iv) * nc;
@@ -226,7 +224,6 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
     }
     rec[c] = r;
   }
-  if (signal && threadIdx.x == 0) dp::nextGreenNodes(pv.green + static_cast<size_t>(k) * g.n_t, g.n_t, next_green);
   __syncthreads();
 
   // Phase B: thread (group, it) tries controls group, group + groups, ... in ascending order.
@@ -244,8 +241,8 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
       tr.it_shift = r.it_shift;
       tr.ft_shift = r.ft_shift;
       const float f = (signal && r.stops)
-                          ? dp::signalStopCandidate(j_next, *vp, g, lim, next_green, tr, r.soc_next, r.i_aux_a, it)
-                          : dp::moveCandidate(j_next, g, tr, r.rows, it);
+                          ? dp::signalStopCandidate(j_next, *vp, g, lim, windows, tr, r.soc_next, r.i_aux_a, it)
+                          : dp::moveCandidate(j_next, g, tr, r.rows, it, windows);
       if (f < best) {
         best = f;
         best_c = c;
@@ -266,9 +263,8 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
         best_c = c;
       }
     }
-    // J_k = best + phi_k (red-node penalty of position k), as cpu-serial.
     const int s = g.stateIndex(iv, isoc, it);
-    jOf(out, ol, problem, k, ns)[s] = best + dp::nodePenalty(greenRowOf(pv, g, k), it);
+    jOf(out, ol, problem, k, ns)[s] = best;
     muOf(out, ol, problem, k, ns)[s] = static_cast<std::int16_t>(best_c);
   }
 }
@@ -323,8 +319,7 @@ class CudaDpSolver final : public dp::DpSolver {
     groups_ = std::max(1, kTargetRelaxThreads / grid.n_t);
     groups_ = std::min(groups_, std::max(1, 1024 / grid.n_t));
     smem_bytes_ = static_cast<size_t>(grid.nControls()) * sizeof(ControlRecord) +
-                  static_cast<size_t>(groups_) * grid.n_t * (sizeof(float) + sizeof(int)) +
-                  static_cast<size_t>(grid.n_t + 1) * sizeof(std::int16_t);
+                  static_cast<size_t>(groups_) * grid.n_t * (sizeof(float) + sizeof(int));
     int device = 0;
     ECO_CUDA_CHECK(cudaGetDevice(&device));
     int smem_optin = 0;
@@ -389,7 +384,7 @@ class CudaDpSolver final : public dp::DpSolver {
     std::memcpy(block + packed_layout_.grade, p.grade_rad.data(), p.grade_rad.size() * sizeof(float));
     std::memcpy(block + packed_layout_.terminal, p.terminal_cost.data(), p.terminal_cost.size() * sizeof(float));
     std::memcpy(block + packed_layout_.end_feature, p.end_feature.data(), p.end_feature.size());
-    std::memcpy(block + packed_layout_.green, p.green.data(), p.green.size());
+    std::memcpy(block + packed_layout_.windows, p.green_windows.data(), p.green_windows.size() * sizeof(float));
   }
 
   // The backward recursion of `batch` problems whose longest horizon has max_steps steps, as launches on

@@ -49,8 +49,6 @@ class CpuParallelSolver final : public DpSolver {
       : grid_(grid),
         vp_(vp),
         lims_(grid.n_steps),
-        phi_(static_cast<size_t>(grid.n_steps) * grid.n_t),
-        next_green_(static_cast<size_t>(grid.n_steps) * (grid.n_t + 1)),
         n_threads_(omp_get_max_threads()),
         parallel_(static_cast<double>(grid.nVSoc()) * grid.nControls() * grid.n_t >= kMinParallelWork),
         stride_(padded(2 * (grid.n_t + 1) + 2 * grid.nControls())),
@@ -70,13 +68,8 @@ class CpuParallelSolver final : public DpSolver {
     out->resize(p.grid, p.n_steps);
     initTerminal(p, out);
     const GridSpec& g = grid_;
-    for (int k = 0; k < p.n_steps; ++k) {
-      lims_[k] = stepLimits(p, k);
-      if (lims_[k].end_feature == kEndSignal) {
-        nextGreenNodes(p.green.data() + static_cast<size_t>(k) * g.n_t, g.n_t, nextGreen(k));
-      }
-      penaltyRow(p, k, phi_.data() + static_cast<size_t>(k) * g.n_t);
-    }
+    for (int k = 0; k < p.n_steps; ++k) lims_[k] = stepLimits(p, k);
+    problem_ = &p;
     const int n_last = p.n_steps - 1;
 #pragma omp parallel num_threads(n_threads_) if (parallel_)
     {
@@ -123,8 +116,6 @@ class CpuParallelSolver final : public DpSolver {
   // cache line (false sharing on the running minimum halved the speed of two threads).
   static size_t padded(int n) { return (static_cast<size_t>(n) + 63) / 64 * 64 + 64; }
 
-  std::int16_t* nextGreen(int k) { return next_green_.data() + static_cast<size_t>(k) * (grid_.n_t + 1); }
-
   void buildRow(int k, int iv, StepTable* t) {
     const GridSpec& g = grid_;
     const int nc = g.nControls();
@@ -154,7 +145,7 @@ class CpuParallelSolver final : public DpSolver {
     const int nc = g.nControls();
     const float* j_next = out->cost_to_go.data() + static_cast<size_t>(k + 1) * ns;
     const StepLimits& lim = lims_[k];
-    const bool signal = lim.end_feature == kEndSignal;
+    const float* windows = problem_->signalWindows(k);
     const int tid = omp_get_thread_num();
     float* b = scratch_.data() + static_cast<size_t>(tid) * stride_;
     float* best = b + (g.n_t + 1);
@@ -181,11 +172,13 @@ class CpuParallelSolver final : public DpSolver {
       float soc_next = 0.0f;
       AxisPos ps;
       if (!socFromCurrent(vp_, g, soc, cur[slot[i]], tr.dt_s, lim.snap, &soc_next, &ps)) continue;
-      if (signal && tr.stops) {
+      if (windows) {  // a signal ahead: crossings tested per node (one or two steps of a horizon)
         float i_aux = 0.0f;
-        if (!auxCurrent(vp_, soc_next, &i_aux)) continue;
+        if (tr.stops && !auxCurrent(vp_, soc_next, &i_aux)) continue;
+        const CellRows rows = cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
         for (int it = 0; it < g.n_t; ++it) {
-          const float f = signalStopCandidate(j_next, vp_, g, lim, nextGreen(k), tr, soc_next, i_aux, it);
+          const float f = tr.stops ? signalStopCandidate(j_next, vp_, g, lim, windows, tr, soc_next, i_aux, it)
+                                   : moveCandidate(j_next, g, tr, rows, it, windows);
           if (f < best[it]) {
             best[it] = f;
             best_c[it] = c;
@@ -201,9 +194,8 @@ class CpuParallelSolver final : public DpSolver {
     }
     float* j = out->cost_to_go.data() + static_cast<size_t>(k) * ns + g.stateIndex(iv, isoc, 0);
     std::int16_t* mu = out->control.data() + static_cast<size_t>(k) * ns + g.stateIndex(iv, isoc, 0);
-    const float* phi = phi_.data() + static_cast<size_t>(k) * g.n_t;
     for (int it = 0; it < g.n_t; ++it) {
-      j[it] = best[it] + phi[it];
+      j[it] = best[it];
       mu[it] = static_cast<std::int16_t>(best_c[it]);
     }
   }
@@ -212,8 +204,7 @@ class CpuParallelSolver final : public DpSolver {
   model::VehicleParams vp_;
   StepTable tables_[2];                   // steps of even / odd index
   std::vector<StepLimits> lims_;          // per step
-  std::vector<float> phi_;                // per step: red-node penalty of its end position
-  std::vector<std::int16_t> next_green_;  // per step: nextGreenNodes of its end position
+  const HorizonProblem* problem_ = nullptr;  // the problem being solved (its green windows)
   int n_threads_;
   bool parallel_;               // grids too small to pay for a barrier per step run on one thread
   size_t stride_;

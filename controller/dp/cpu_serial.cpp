@@ -4,7 +4,7 @@
 // Break conditions: an infeasible (v, u) skips its SoC and time loops, an infeasible SoC transition skips
 // its time loop, and the time loop stops at the first node whose arrival lies beyond t_f (every later
 // node arrives later still). Each state sees the controls in ascending index order (strict <: ties keep
-// the lowest index). After all controls J_k = best + phi_k (the red-node penalty of position k).
+// the lowest index). J_k = best.
 #include <vector>
 
 #include "dp/cpu_backends.hpp"
@@ -17,7 +17,7 @@ namespace {
 class CpuSerialSolver final : public DpSolver {
  public:
   CpuSerialSolver(const GridSpec& grid, const model::VehicleParams& vp)
-      : grid_(grid), vp_(vp), phi_(grid.n_t), next_green_(grid.n_t + 1) {}
+      : grid_(grid), vp_(vp) {}
 
   Backend backend() const override { return Backend::kCpuSerial; }
 
@@ -36,9 +36,7 @@ class CpuSerialSolver final : public DpSolver {
         mu[s] = kNoControl;
       }
       const StepLimits lim = stepLimits(p, k);
-      const bool signal = lim.end_feature == kEndSignal;
-      if (signal) nextGreenNodes(p.green.data() + static_cast<size_t>(k) * g.n_t, g.n_t, next_green_.data());
-      penaltyRow(p, k, phi_.data());
+      const float* windows = p.signalWindows(k);
       for (int iv = 0; iv < g.n_v; ++iv) {
         for (int ie = 0; ie < g.n_te; ++ie) {
           for (int ib = 0; ib < g.n_tb; ++ib) {
@@ -50,15 +48,15 @@ class CpuSerialSolver final : public DpSolver {
               AxisPos ps;
               if (!socTransition(vp_, g, g.soc(isoc), tr.bat_power_w, tr.dt_s, lim.snap, &soc_next, &ps)) continue;
               const CellRows rows = cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
-              const bool stop_at_signal = signal && tr.stops;
+              const bool stop_at_signal = windows && tr.stops;
               float i_aux = 0.0f;
               if (stop_at_signal && !auxCurrent(vp_, soc_next, &i_aux)) continue;
               // Moving on: the last node whose arrival stays within t_f (break condition on t).
               const int it_end = stop_at_signal ? g.n_t : g.n_t - tr.it_shift - (tr.ft_shift > 0.0f ? 1 : 0);
               for (int it = 0; it < it_end; ++it) {
-                const float f = stop_at_signal ? signalStopCandidate(j_next, vp_, g, lim, next_green_.data(), tr,
-                                                                     soc_next, i_aux, it)
-                                               : moveCandidate(j_next, g, tr, rows, it);
+                const float f = stop_at_signal
+                                    ? signalStopCandidate(j_next, vp_, g, lim, windows, tr, soc_next, i_aux, it)
+                                    : moveCandidate(j_next, g, tr, rows, it, windows);
                 const int s = g.stateIndex(iv, isoc, it);
                 if (f < j[s]) {
                   j[s] = f;
@@ -69,7 +67,6 @@ class CpuSerialSolver final : public DpSolver {
           }
         }
       }
-      for (int s = 0; s < ns; ++s) j[s] += phi_[s % g.n_t];
     }
     finishPolicy(p, vp_, out);
   }
@@ -77,8 +74,6 @@ class CpuSerialSolver final : public DpSolver {
  private:
   GridSpec grid_;
   model::VehicleParams vp_;
-  std::vector<float> phi_;
-  std::vector<std::int16_t> next_green_;
 };
 
 }  // namespace

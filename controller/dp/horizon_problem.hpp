@@ -12,12 +12,15 @@
 // Per-step data (n_steps entries, index k = data of step k and of the position k+1 it ends at):
 //   grade_rad[k]                road grade over step k
 //   end_feature[k]              route::Feature of position k+1 (0 none, 1 signal, 2 stop sign) as uint8
-//   green[k * n_t + it]         I_G of position k+1 (eq. 9): 1 when t_it = it * dt_grid_s (relative to
-//                               t_s) is green or position k+1 has no signal, 0 when red
+//   green_windows[k * kGreenWindowFloats + 2 w + {0, 1}]  the green windows [start, end) of the signal at
+//                               position k+1 in s relative to t_s (the paper's T_G, eq. 9, as intervals
+//                               instead of a sampled indicator): sorted, unused pairs start = end; read only
+//                               where end_feature[k] is a signal. Beyond the forecast: red.
 // Terminal data:
-//   terminal_cost[iv * n_soc + isoc]  c_T(v, xi) at position n_steps, the offline full-route DP's value
-//                               function (constant along t: travel time is priced by the stage costs).
-//                               Route-DP nodes without a feasible control hold kInfeasibleCost (transition.hpp).
+//   terminal_cost[state]        c_T(v, xi, t) at position n_steps on the state layout of grid.hpp: the
+//                               offline full-route DP's value (the same along t), or the look-ahead DP's
+//                               cost-to-go there, which prices arriving late or early at the signals beyond
+//                               the horizon (mpc/lookahead.hpp). kInfeasibleCost where infeasible.
 // Scalars: gamma, acceleration limits, the start station and time t_s, the measured initial state.
 //
 // n_steps may be below grid.n_steps near the route end (the horizon is cut at the last station).
@@ -25,8 +28,11 @@
 #include <vector>
 
 #include "dp/grid.hpp"
+#include "dp/transition.hpp"
 
 namespace eco::dp {
+
+constexpr int kGreenWindowFloats = 2 * kMaxGreenWindows;
 
 // Weights of the stage cost and comfort limits; not vehicle data, set by the controller configuration.
 struct DpSettings {
@@ -34,6 +40,7 @@ struct DpSettings {
   float accel_min_mps2 = -2.5f;    // a_min (comfort), eq. 8d
   float accel_max_mps2 = 1.5f;     // a_max (comfort)
   float yellow_decel_mps2 = 3.0f;  // deceleration of the yellow rule (critical braking distance)
+  float v_min_moving_mps = 1.0f;   // lowest speed at a station without a stop line (no crawling to wait)
 };
 
 // The measured state of the car (off-grid in general).
@@ -58,10 +65,14 @@ struct HorizonProblem {
   std::vector<float> v_min_mps;           // n_steps + 1
   std::vector<float> grade_rad;           // n_steps
   std::vector<std::uint8_t> end_feature;  // n_steps
-  std::vector<std::uint8_t> green;        // n_steps * grid.n_t
-  std::vector<float> terminal_cost;       // grid.n_v * grid.n_soc
+  std::vector<float> green_windows;       // n_steps * kGreenWindowFloats
+  std::vector<float> terminal_cost;       // grid.nStates()
 
   CarState initial;  // measured state at position 0 (initial.t_rel_s is 0)
+
+  const float* windows(int k) const { return green_windows.data() + static_cast<size_t>(k) * kGreenWindowFloats; }
+  // Step k's windows for a candidate: null where position k+1 has no signal.
+  const float* signalWindows(int k) const { return end_feature[k] == kEndSignal ? windows(k) : nullptr; }
 
   // Throws std::invalid_argument naming the field whose size or value is wrong.
   void validate() const;

@@ -12,6 +12,7 @@
 // status tells whether the policy, simulated forward from the measured initial state, meets every constraint
 // (simulateHorizon); a caller must check it before using the policy (never a silent zero).
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "dp/grid.hpp"
@@ -33,6 +34,7 @@ struct Policy {
   SolveStatus status = SolveStatus::kInfeasible;
   bool feasible = false;      // status == kOk
   float initial_cost = 0.0f;  // F of the control chosen at the initial state (controlAt)
+  std::string violation;      // kInfeasible: what the forward simulation broke first (simulateHorizon)
 
   // Sizes the tables for grid g and n steps (keeps capacity: no reallocation when reused).
   void resize(const GridSpec& g, int n);

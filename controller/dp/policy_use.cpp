@@ -1,6 +1,5 @@
 #include "dp/policy_use.hpp"
 
-#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -31,9 +30,7 @@ Command controlAt(const HorizonProblem& p, const Policy& pol, const model::Vehic
   }
   const GridSpec& g = p.grid;
   const StepLimits lim = stepLimits(p, k);
-  const bool signal = lim.end_feature == kEndSignal;
-  std::vector<std::int16_t> next_green(g.n_t + 1);
-  if (signal) nextGreenNodes(p.green.data() + static_cast<size_t>(k) * g.n_t, g.n_t, next_green.data());
+  const float* windows = p.signalWindows(k);
   const float* j_next = pol.costAt(k + 1);
   Command best;
   float best_f = kInfeasibleCost;
@@ -45,12 +42,12 @@ Command controlAt(const HorizonProblem& p, const Policy& pol, const model::Vehic
       AxisPos ps;
       if (!socTransition(vp, g, x.soc, tr.bat_power_w, tr.dt_s, lim.snap, &soc_next, &ps)) continue;
       float f;
-      if (signal && tr.stops) {
+      if (windows && tr.stops) {
         float i_aux = 0.0f;
         if (!auxCurrent(vp, soc_next, &i_aux)) continue;
-        f = signalStopCandidate(j_next, vp, g, lim, next_green.data(), tr, soc_next, i_aux, 0);
+        f = signalStopCandidate(j_next, vp, g, lim, windows, tr, soc_next, i_aux, 0);
       } else {
-        f = moveCandidate(j_next, g, tr, cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f), 0);
+        f = moveCandidate(j_next, g, tr, cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f), 0, windows);
       }
       if (f < best_f) {
         best_f = f;
@@ -74,7 +71,6 @@ HorizonTrajectory simulateHorizon(const HorizonProblem& p, const Policy& pol, co
   pt.soc = x0.soc;
   pt.t_rel_s = x0.t_rel_s;
   out.points.push_back(pt);
-  std::vector<std::int16_t> next_green(g.n_t + 1);
   for (int k = 0; k < p.n_steps; ++k) {
     HorizonPoint& cur = out.points.back();
     const CarState x{cur.v_mps, cur.soc, cur.t_rel_s};
@@ -91,27 +87,32 @@ HorizonTrajectory simulateHorizon(const HorizonProblem& p, const Policy& pol, co
       out.violation = "model rejects the command at position " + std::to_string(k);
       return out;
     }
+    // Arrival time as the DP judged it (the snapped shift of controlAt, arrivalTime).
+    Transition shift;
+    shift.dt_s = r.dt_s;
+    if (!offGridShift(g, x.t_rel_s, p.snap_fraction, &shift)) {
+      out.violation = "arrival beyond t_f at position " + std::to_string(k + 1);
+      return out;
+    }
     HorizonPoint nx;
     nx.k = k + 1;
     nx.v_mps = r.v_next_mps;
     nx.soc = model::socAfter(vp, x.soc, i_a, r.dt_s);
-    nx.t_rel_s = x.t_rel_s + r.dt_s;
+    nx.t_rel_s = arrivalTime(g, 0, shift.it_shift, shift.ft_shift);
     nx.fuel_g = cur.fuel_g + r.fuel_g;
     nx.accel_mps2 = r.accel_mps2;
-    const std::uint8_t* green = p.green.data() + static_cast<size_t>(k) * g.n_t;
-    if (feature == kEndSignal && r.v_next_mps > 0.0f && !greenAt(green, g, nx.t_rel_s)) {
+    const float* windows = p.signalWindows(k);
+    if (windows && r.v_next_mps > 0.0f && !greenAtTime(windows, nx.t_rel_s)) {
       out.violation = "crossing in red at position " + std::to_string(k + 1);
       return out;
     }
-    if (feature == kEndSignal && r.v_next_mps == 0.0f) {
-      // The policy's time jump: wait for the first green node at or after the arrival.
-      nextGreenNodes(green, g.n_t, next_green.data());
-      const int arrive_ceil = static_cast<int>(std::ceil(nx.t_rel_s / g.dt_grid_s));
-      if (arrive_ceil >= g.n_t || next_green[arrive_ceil] >= g.n_t) {
+    if (windows && r.v_next_mps == 0.0f) {
+      // The policy's time jump: wait for the next green.
+      const float t_dep = departureTime(windows, nx.t_rel_s);
+      if (t_dep < 0.0f || t_dep > g.t(g.n_t - 1)) {
         out.violation = "no green within t_f at position " + std::to_string(k + 1);
         return out;
       }
-      const float t_dep = g.t(next_green[arrive_ceil]);
       nx.wait_s = t_dep - nx.t_rel_s;
       float i_aux = 0.0f;
       if (!auxCurrent(vp, nx.soc, &i_aux)) {

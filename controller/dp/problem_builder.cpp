@@ -33,10 +33,13 @@ void buildHorizonProblem(const route::Route& route, int station, double t_now_s,
   p.v_min_mps.resize(n + 1);
   p.grade_rad.resize(n);
   p.end_feature.resize(n);
-  p.green.assign(static_cast<size_t>(n) * grid.n_t, 1);
+  p.green_windows.assign(static_cast<size_t>(n) * kGreenWindowFloats, 0.0f);
   for (int k = 0; k <= n; ++k) {
-    p.v_max_mps[k] = route.v_max_mps[station + k];
-    p.v_min_mps[k] = route.v_min_mps[station + k];
+    const int s = station + k;
+    p.v_max_mps[k] = route.v_max_mps[s];
+    // Between stop lines the car keeps moving: waiting belongs at the line (the time jump), not in a crawl.
+    const bool stop_line = route.feature[s] != route::Feature::kNone;
+    p.v_min_mps[k] = stop_line || k == 0 ? route.v_min_mps[s] : std::max(route.v_min_mps[s], settings.v_min_moving_mps);
   }
   for (int k = 0; k < n; ++k) {
     const int s = station + k + 1;
@@ -48,12 +51,15 @@ void buildHorizonProblem(const route::Route& route, int station, double t_now_s,
         throw std::invalid_argument("buildHorizonProblem: signal " + std::to_string(route.signal_id[s]) +
                                     " at station " + std::to_string(s) + " is missing from the SPaT forecast");
       }
-      route::sampleGreenIndicator(*f, spat.t_now_s + spat.horizon_s, t_now_s, grid.dt_grid_s, grid.n_t,
-                                  p.green.data() + static_cast<size_t>(k) * grid.n_t);
+      route::relativeGreenWindows(*f, spat.t_now_s + spat.horizon_s, t_now_s, kMaxGreenWindows,
+                                  p.green_windows.data() + static_cast<size_t>(k) * kGreenWindowFloats);
     }
   }
   const float* tc = terminal.at(station + n);
-  p.terminal_cost.assign(tc, tc + grid.nVSoc());
+  p.terminal_cost.resize(grid.nStates());
+  for (int pair = 0; pair < grid.nVSoc(); ++pair) {
+    std::fill_n(p.terminal_cost.begin() + static_cast<std::ptrdiff_t>(pair) * grid.n_t, grid.n_t, tc[pair]);
+  }
   p.initial = x;
   p.initial.t_rel_s = 0.0f;
 }

@@ -10,9 +10,9 @@
 namespace eco::dp {
 
 // Horizon from station `station` at absolute time t_now_s in state x (x.t_rel_s ignored, set to 0):
-// n_steps = min(grid.n_steps, last station - station); limits, grades and features of the stations;
-// green rows sampled from the forecast at t_now_s + it * dt_grid_s (positions without a signal: all 1);
-// terminal cost = route value at station + n_steps. Throws std::invalid_argument when a signal of the
+// n_steps = min(grid.n_steps, last station - station); limits, grades and features of the stations (the
+// minimum speed settings.v_min_moving_mps between stop lines); green windows of the forecast relative to
+// t_now_s; terminal cost = route value at station + n_steps (the same at every time node). Throws std::invalid_argument when a signal of the
 // window is missing from the forecast or the station is the last one. Reuses out's storage.
 void buildHorizonProblem(const route::Route& route, int station, double t_now_s, const route::SpatForecast& spat,
                          const RouteValue& terminal, const GridSpec& grid, const DpSettings& settings,

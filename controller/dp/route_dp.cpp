@@ -17,7 +17,7 @@ namespace eco::dp {
 
 namespace {
 
-constexpr char kMagic[8] = {'E', 'C', 'O', 'R', 'D', 'P', '1', '\0'};
+constexpr char kMagic[8] = {'E', 'C', 'O', 'R', 'D', 'P', '2', '\0'};
 
 struct Fnv {
   std::uint64_t h = 1469598103934665603ull;

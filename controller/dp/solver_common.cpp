@@ -24,22 +24,9 @@ void checkProblem(const GridSpec& grid, const HorizonProblem& p) {
   p.validate();
 }
 
-void penaltyRow(const HorizonProblem& p, int k, float* phi) {
-  const std::uint8_t* green = greenRow(p, k);
-  for (int it = 0; it < p.grid.n_t; ++it) phi[it] = nodePenalty(green, it);
-}
-
 void initTerminal(const HorizonProblem& p, Policy* out) {
-  const GridSpec& g = p.grid;
-  std::vector<float> phi(g.n_t);
-  penaltyRow(p, p.n_steps, phi.data());
-  float* j = out->cost_to_go.data() + static_cast<size_t>(p.n_steps) * g.nStates();
-  for (int iv = 0; iv < g.n_v; ++iv) {
-    for (int isoc = 0; isoc < g.n_soc; ++isoc) {
-      const float c = p.terminal_cost[iv * g.n_soc + isoc];
-      for (int it = 0; it < g.n_t; ++it) j[g.stateIndex(iv, isoc, it)] = c + phi[it];
-    }
-  }
+  std::copy(p.terminal_cost.begin(), p.terminal_cost.end(),
+            out->cost_to_go.begin() + static_cast<std::ptrdiff_t>(p.n_steps) * p.grid.nStates());
 }
 
 void finishPolicy(const HorizonProblem& p, const model::VehicleParams& vp, Policy* out) {
@@ -56,6 +43,7 @@ void finishPolicy(const HorizonProblem& p, const model::VehicleParams& vp, Polic
   out->feasible = tr.feasible;
   out->status = tr.feasible ? SolveStatus::kOk : SolveStatus::kInfeasible;
   out->initial_cost = tr.points.front().cmd.expected_cost;
+  out->violation = tr.violation;
 }
 
 }  // namespace eco::dp

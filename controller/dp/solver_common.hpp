@@ -5,9 +5,6 @@
 //   checkProblem(grid, p); out->resize(p.grid, p.n_steps); initTerminal(p, out);
 //   for k = n_steps-1 .. 0: J_k, mu_k from J_{k+1} (backend specific; same arithmetic everywhere)
 //   finishPolicy(p, vp, out);
-//
-// The node penalty phi_k (transition.hpp: nodePenalty) of position k uses greenRow(p, k); position 0 is
-// where the car is, so it has none.
 #include <cstdint>
 
 #include "dp/horizon_problem.hpp"
@@ -24,16 +21,7 @@ inline StepLimits stepLimits(const HorizonProblem& p, int k) {
                       p.accel_min_mps2, p.accel_max_mps2, p.snap_fraction, k);
 }
 
-// Green row of position k (n_t bytes), null where position k has no signal (position 0 never has one).
-inline const std::uint8_t* greenRow(const HorizonProblem& p, int k) {
-  if (k == 0 || p.end_feature[k - 1] != kEndSignal) return nullptr;
-  return p.green.data() + static_cast<size_t>(k - 1) * p.grid.n_t;
-}
-
-// phi[it] = nodePenalty of position k (n_t floats).
-void penaltyRow(const HorizonProblem& p, int k, float* phi);
-
-// J_N(iv, isoc, it) = terminal_cost(iv, isoc) + phi_N(it).
+// J_N = terminal_cost (the state layout of both is grid.hpp's).
 void initTerminal(const HorizonProblem& p, Policy* out);
 
 // Sets out->status, feasible and initial_cost: kInitialOutOfGrid outside the grid, else kOk when the forward

@@ -28,27 +28,34 @@
 //    interpolation in v). Elsewhere a transition that would stop the car is infeasible.
 //  * a step never starts and ends at rest (v_bar = 0, spatialStep rejects it); leaving from rest is a
 //    normal step (v_bar = v_{k+1} / 2 > 0).
-//  * standing at a signal is the paper's time jump (eq. 6c, first case): on arrival at the stop line at
-//    node position a = l + dt / dt_grid, the car waits until the first green node z >= ceil(a) of the
-//    indicator vector (signalDeparture), so t_{k+1} = z exactly (no interpolation in t). The wait costs
-//    (1 - gamma) * wait plus gamma * the engine restart fuel (start-stop: the engine is off while
-//    standing), and the auxiliary load drains the battery over the wait. At a stop sign the car touches
-//    v = 0 and leaves (no wait).
+//  * standing at a signal is the paper's time jump (eq. 6c, first case), on continuous time: the car arrives
+//    at the stop line at a = t_l + dt and leaves at the start of the next green window (departureTime; at
+//    once when it is green), t_{k+1} = that departure, interpolated on the time axis like any other next
+//    state. The wait costs (1 - gamma) * wait plus gamma * the engine restart fuel (start-stop: the engine
+//    is off while standing), and the auxiliary load drains the battery over the wait. At a stop sign the car
+//    touches v = 0 and leaves (no wait).
 //
-// Constraints and penalties (paper eq. 10: F = c + phi + J_{k+1}, "a value orders of magnitude larger
-// than the stage cost", finite: no inf/NaN arithmetic, which differs across compilers and devices).
+// Signals as exact constraints on the transition, not as penalties on nodes. The paper puts phi = penalty on
+// the time nodes in red and interpolates J_{k+1} across them; a linear interpolation with any weight on a
+// penalised node then looks infeasible, so each step upstream rounds the green window's end against the
+// car by up to a node (measured: greens 10 steps ahead lost by ~20 s, docs/TUNING.md). Here a crossing is
+// tested at its continuous arrival time against the forecast's green windows (greenAtTime: up to
+// kMaxGreenWindows [start, end) intervals per signal position, relative to t_s), and J_{k+1} at a signal
+// position is the cost-to-go from beyond the line, without a penalty.
+//
+// Infeasible nodes. A node from which no control is feasible holds kInfeasibleCost (a speed above what the
+// comfort deceleration can bring down to the next limit, SoC that cannot be held, no time left before
+// t_f). Interpolation treats such corners as missing (lerpFeasible): between a feasible and an infeasible
+// corner it takes the feasible value when the point lies nearer to it, else the point is infeasible. The
+// boundary of the feasible set is so rounded to the nearest node each step, which leaves no drift (a
+// plain lerp would shift it by up to a node per step against the car); the forward simulation of the
+// policy (policy_use.hpp) then checks every constraint exactly at the continuous states.
 //  * Hard: a candidate (x, u) without a defined next state on the grid is not a candidate at all: model
 //    infeasible (torque limits, engine speed), acceleration limits, speed limits of the next position on
-//    the continuous v_{k+1}, v_{k+1} != 0 at a stop sign, v or SoC outside the grid, arrival beyond t_f,
-//    battery current limits. A state with no candidate gets J = kInfeasibleCost and control kNoControl.
-//  * Soft, on the nodes: phi_k(x) = kPenalty at a signal position for time nodes in red (t not in T_G,
-//    eq. 8c/9). J_k = min_u F + phi_k. Interpolating J_{k+1} across a green/red boundary then gives a cost
-//    graded by the weight on the red node, so the argmin steers towards the green set rather than
-//    declaring a cliff: this is why the penalties are finite. A hard cut there would shrink the green set by
-//    up to one time node per step upstream (interpolation reads the red neighbour), which on the paper grid
-//    (shift ~0.4 node per step) would eat ~20 s of a green window 10 steps ahead.
-//  * Feasible cell: J < kPenalty. Feasible horizon: the forward simulation of the policy from the measured
-//    initial state (policy_use.hpp) meets every constraint exactly, crossings in green included (greenAt).
+//    the continuous v_{k+1}, v_{k+1} != 0 at a stop sign, a signal crossed outside its green windows, v or
+//    SoC outside the grid, arrival beyond t_f, battery current limits. A state with no candidate gets
+//    J = kInfeasibleCost and control kNoControl.
+//  * Finite arithmetic throughout (no inf/NaN, which differ across compilers and devices).
 #include <math.h>
 
 #include <cstdint>
@@ -59,8 +66,10 @@
 
 namespace eco::dp {
 
-constexpr float kPenalty = 1.0e6f;         // phi at a red node; stage costs are O(1), a horizon O(10)
+constexpr float kPenalty = 1.0e6f;         // soft penalty (route DP's SoC neutrality); stage costs are O(1)
 constexpr float kInfeasibleCost = 1.0e7f;  // J of a state without any candidate control
+constexpr float kFeasibleLimit = 0.5f * kInfeasibleCost;  // J below this: a feasible node (penalised or not)
+constexpr int kMaxGreenWindows = 6;        // green windows per signal position (t_f / cycle; later ones: red)
 constexpr float kSnapFraction = 1.0e-4f;   // interpolation fractions below this are 0 (no read of that node)
 constexpr std::int16_t kNoControl = -1;
 
@@ -220,19 +229,31 @@ ECO_HD CellRows cellRows(const GridSpec& g, int iv, float fv, int isoc, float fs
   return c;
 }
 
-// Bilinear J_{k+1} in (v, xi) at time node it: lerp over xi, then over v.
+// Linear interpolation that treats an infeasible end (J >= kFeasibleLimit) as missing: both feasible ->
+// lerp; one feasible -> its value when f puts the point nearer to it (f <= 0.5 for a, f >= 0.5 for b), else
+// kInfeasibleCost; none -> kInfeasibleCost. Written with selects only, so that it vectorizes.
+ECO_HD float lerpFeasible(float a, float b, float f) {
+  const bool fa = a < kFeasibleLimit;
+  const bool fb = b < kFeasibleLimit;
+  const float both = a + f * (b - a);
+  const float only_a = f <= 0.5f ? a : kInfeasibleCost;
+  const float only_b = f >= 0.5f ? b : kInfeasibleCost;
+  return fa ? (fb ? both : only_a) : (fb ? only_b : kInfeasibleCost);
+}
+
+// Bilinear J_{k+1} in (v, xi) at time node it: over xi, then over v (lerpFeasible).
 ECO_HD float bilerp(const float* j_next, const CellRows& c, int it) {
   const float a0 = j_next[c.r00 + it];
   const float a1 = j_next[c.r01 + it];
   const float b0 = j_next[c.r10 + it];
   const float b1 = j_next[c.r11 + it];
-  const float a = a0 + c.fs * (a1 - a0);
-  const float b = b0 + c.fs * (b1 - b0);
-  return a + c.fv * (b - a);
+  const float a = lerpFeasible(a0, a1, c.fs);
+  const float b = lerpFeasible(b0, b1, c.fs);
+  return lerpFeasible(a, b, c.fv);
 }
 
-// Time lerp between two bilinear values (the last of the three axes).
-ECO_HD float tlerp(float j0, float j1, float ft) { return j0 + ft * (j1 - j0); }
+// Time interpolation between two bilinear values (the last of the three axes).
+ECO_HD float tlerp(float j0, float j1, float ft) { return lerpFeasible(j0, j1, ft); }
 
 // Trilinear J_{k+1} at time position it0 + ft (it0 + 1 is read only when ft > 0).
 ECO_HD float interpNext(const float* j_next, const CellRows& c, int it0, float ft) {
@@ -241,22 +262,28 @@ ECO_HD float interpNext(const float* j_next, const CellRows& c, int it0, float f
   return tlerp(j0, j1, ft);
 }
 
-// next_green[z] = smallest z' >= z with green[z'] = 1, n_t where none; next_green has n_t + 1 entries.
-ECO_HD void nextGreenNodes(const std::uint8_t* green, int n_t, std::int16_t* next_green) {
-  next_green[n_t] = static_cast<std::int16_t>(n_t);
-  for (int z = n_t - 1; z >= 0; --z) next_green[z] = green[z] ? static_cast<std::int16_t>(z) : next_green[z + 1];
+// Arrival time (relative to t_s) from time node it with a transition's snapped shift: the one expression
+// every backend and the forward simulation use, so that a crossing is judged identically everywhere.
+ECO_HD float arrivalTime(const GridSpec& g, int it, int it_shift, float ft_shift) {
+  return g.dt_grid_s * (static_cast<float>(it + it_shift) + ft_shift);
 }
 
-// Stop at a red/green signal from time node it with time shift (it_shift, ft_shift): arrival at node
-// position a = it + it_shift + ft_shift, departure at the first green node z >= ceil(a). Returns z
-// (n_t: no green within t_f -> infeasible) and the wait in seconds.
-ECO_HD int signalDeparture(const std::int16_t* next_green, const GridSpec& g, int it, int it_shift, float ft_shift,
-                           float* wait_s) {
-  const int arrive_ceil = it + it_shift + (ft_shift > 0.0f ? 1 : 0);
-  if (arrive_ceil >= g.n_t) return g.n_t;
-  const int z = next_green[arrive_ceil];
-  *wait_s = (static_cast<float>(z - it - it_shift) - ft_shift) * g.dt_grid_s;
-  return z;
+// Green windows of one signal position: kMaxGreenWindows pairs (start, end) in s relative to t_s, sorted;
+// unused pairs hold start = end (never green).
+ECO_HD bool greenAtTime(const float* windows, float t_s) {
+  bool green = false;
+  for (int w = 0; w < kMaxGreenWindows; ++w) green = green || (windows[2 * w] <= t_s && t_s < windows[2 * w + 1]);
+  return green;
+}
+
+// When a car standing at the line from time a_s may leave: a_s itself in green, else the start of the next
+// window; a negative value when no green comes within the forecast.
+ECO_HD float departureTime(const float* windows, float a_s) {
+  if (greenAtTime(windows, a_s)) return a_s;
+  for (int w = 0; w < kMaxGreenWindows; ++w) {
+    if (windows[2 * w] > a_s && windows[2 * w] < windows[2 * w + 1]) return windows[2 * w];
+  }
+  return -1.0f;
 }
 
 // Cost of standing wait_s at a signal: time, plus the start-stop restart fuel.
@@ -270,43 +297,38 @@ ECO_HD bool auxCurrent(const model::VehicleParams& vp, float soc, float* i_aux_a
   return model::batteryCurrent_a(vp, soc, vp.aux_power_w, i_aux_a);
 }
 
-// phi_k at time node it of a position with green row `green` (null: no signal): kPenalty in red, else 0.
-ECO_HD float nodePenalty(const std::uint8_t* green, int it) { return green && !green[it] ? kPenalty : 0.0f; }
-
-// Continuous-time green test of the sampled indicator: t_rel_s is green when the time nodes on both sides
-// of it are green (exactly on a node: that node). The exact check of a crossing in forward simulation.
-ECO_HD bool greenAt(const std::uint8_t* green, const GridSpec& g, float t_rel_s) {
-  const AxisPos pt = axisPos(t_rel_s, 0.0f, g.dt_grid_s, g.n_t, kSnapFraction);
-  if (!pt.inside) return false;
-  return green[pt.i] && (pt.f == 0.0f || green[pt.i + 1]);
-}
-
 // Candidates F = c + J_{k+1}(f(x, u)) of the recursion, in the one order of operations every backend uses.
 // Backward recursion per state: best starts at kInfeasibleCost, a candidate replaces it when F < best
-// (controls tried in ascending index: ties keep the lowest index); then J_k = best + nodePenalty, and a
-// state whose best is still kInfeasibleCost keeps control kNoControl.
+// (controls tried in ascending index: ties keep the lowest index); J_k = best, and a state whose best is
+// still kInfeasibleCost keeps control kNoControl.
 
-// Moving on (no stop at a signal) from time node it: F = stage + trilinear J_{k+1}; kInfeasibleCost beyond t_f.
-ECO_HD float moveCandidate(const float* j_next, const GridSpec& g, const Transition& tr, const CellRows& rows, int it) {
+// Moving on (no stop at a signal) from time node it: F = stage + trilinear J_{k+1}; kInfeasibleCost beyond
+// t_f, or when position k+1 is a signal (windows non-null) that is not green at the arrival time.
+ECO_HD float moveCandidate(const float* j_next, const GridSpec& g, const Transition& tr, const CellRows& rows, int it,
+                           const float* windows) {
   const int it0 = it + tr.it_shift;
   if (it0 + (tr.ft_shift > 0.0f ? 1 : 0) > g.n_t - 1) return kInfeasibleCost;
+  if (windows && !greenAtTime(windows, arrivalTime(g, it, tr.it_shift, tr.ft_shift))) return kInfeasibleCost;
   return tr.stage_cost + interpNext(j_next, rows, it0, tr.ft_shift);
 }
 
-// Stopping at a signal (tr.stops at a kEndSignal position) from time node it with SoC soc_next on arrival
-// and auxiliary current i_aux_a (auxCurrent at soc_next): F = (stage + waitCost) + J_{k+1}(v = 0, SoC after
-// the wait, departure node); kInfeasibleCost when no green comes within t_f or the wait drains the SoC out
-// of the window.
+// Stopping at a signal (tr.stops at a kEndSignal position with green windows `windows`) from time node it
+// with SoC soc_next on arrival and auxiliary current i_aux_a (auxCurrent at soc_next): F = (stage + waitCost)
+// + J_{k+1}(v = 0, SoC after the wait, departure time); kInfeasibleCost when no green comes within the
+// forecast or t_f, or the wait drains the SoC out of the window.
 ECO_HD float signalStopCandidate(const float* j_next, const model::VehicleParams& vp, const GridSpec& g,
-                                 const StepLimits& s, const std::int16_t* next_green, const Transition& tr,
-                                 float soc_next, float i_aux_a, int it) {
-  float wait_s = 0.0f;
-  const int z = signalDeparture(next_green, g, it, tr.it_shift, tr.ft_shift, &wait_s);
-  if (z >= g.n_t) return kInfeasibleCost;
+                                 const StepLimits& s, const float* windows, const Transition& tr, float soc_next,
+                                 float i_aux_a, int it) {
+  const float a_s = arrivalTime(g, it, tr.it_shift, tr.ft_shift);
+  const float dep_s = departureTime(windows, a_s);
+  if (dep_s < 0.0f) return kInfeasibleCost;
+  const AxisPos pt = axisPos(dep_s, 0.0f, g.dt_grid_s, g.n_t, s.snap);
+  if (!pt.inside) return kInfeasibleCost;
+  const float wait_s = dep_s - a_s;
   const AxisPos ps = axisPos(model::socAfter(vp, soc_next, i_aux_a, wait_s), g.soc0, g.dsoc, g.n_soc, s.snap);
   if (!ps.inside) return kInfeasibleCost;
   const CellRows rows = cellRows(g, 0, 0.0f, ps.i, ps.f);
-  return (tr.stage_cost + waitCost(vp, s.gamma, wait_s)) + bilerp(j_next, rows, z);
+  return (tr.stage_cost + waitCost(vp, s.gamma, wait_s)) + interpNext(j_next, rows, pt.i, pt.f);
 }
 
 }  // namespace eco::dp

@@ -12,22 +12,32 @@
 namespace eco::mpc {
 
 DpMpc::DpMpc(const route::Route& route, const dp::GridSpec& grid, const model::VehicleParams& vp,
-             const dp::DpSettings& settings, dp::RouteValue terminal, dp::Backend backend)
+             const dp::DpSettings& settings, dp::RouteValue terminal, dp::Backend backend,
+             const LookaheadOptions* lookahead)
     : route_(route),
       grid_(grid),
       vp_(vp),
       settings_(settings),
       terminal_(std::move(terminal)),
-      solver_(dp::makeSolver(backend, grid, vp)) {}
+      solver_(dp::makeSolver(backend, grid, vp)) {
+  if (lookahead) lookahead_ = std::make_unique<Lookahead>(route_, grid_, vp_, settings_, backend, *lookahead);
+}
+
+float DpMpc::forecastHorizon_s() const { return lookahead_ ? std::max(lookahead_->tf_s(), grid_.tf_s()) : grid_.tf_s(); }
 
 MpcOutput DpMpc::step(const MpcInput& in) {
   MpcOutput out;
   dp::CarState x{in.v_mps, in.soc, 0.0f};
-  dp::buildHorizonProblem(route_, in.station, in.t_s, in.spat, terminal_, grid_, settings_, x, &problem_);
   const auto t0 = std::chrono::steady_clock::now();
+  dp::buildHorizonProblem(route_, in.station, in.t_s, in.spat, terminal_, grid_, settings_, x, &problem_);
+  if (lookahead_) {
+    lookahead_->setTerminal(in.station, in.t_s, in.spat, x, &problem_);
+    out.lookahead_ms = lookahead_->lastSolveMs();
+  }
   solver_->solveInto(problem_, &policy_);
   out.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out.status = policy_.status;
+  out.violation = policy_.violation;
   if (policy_.feasible) {
     out.cmd = dp::controlAt(problem_, policy_, vp_, 0, x);
     if (out.cmd.feasible) {
@@ -82,8 +92,9 @@ dp::Command fallbackBrake(const dp::GridSpec& g, const model::VehicleParams& vp,
 
 RunResult runRecedingHorizon(const route::Route& route, const std::vector<route::FixedTimeSignal>& signals,
                              const dp::GridSpec& grid, const model::VehicleParams& vp, const dp::DpSettings& settings,
-                             const dp::RouteValue& terminal, float soc_start, dp::Backend backend) {
-  DpMpc mpc(route, grid, vp, settings, terminal, backend);
+                             const dp::RouteValue& terminal, float soc_start, dp::Backend backend,
+                             const LookaheadOptions* lookahead) {
+  DpMpc mpc(route, grid, vp, settings, terminal, backend, lookahead);
   RunResult res;
   RunPoint pt;
   pt.soc = soc_start;
@@ -95,7 +106,7 @@ RunResult runRecedingHorizon(const route::Route& route, const std::vector<route:
     in.t_s = pt.t_s;
     in.v_mps = pt.v_mps;
     in.soc = pt.soc;
-    in.spat = dp::forecastFixedTime(route, signals, s, pt.t_s, pt.v_mps, grid.tf_s(), settings);
+    in.spat = dp::forecastFixedTime(route, signals, s, pt.t_s, pt.v_mps, mpc.forecastHorizon_s(), settings);
     const MpcOutput o = mpc.step(in);
     solve_sum += o.solve_ms;
     res.solve_ms_max = std::max(res.solve_ms_max, o.solve_ms);

@@ -15,6 +15,7 @@
 #include "dp/policy_use.hpp"
 #include "dp/problem_builder.hpp"
 #include "dp/route_dp.hpp"
+#include "mpc/lookahead.hpp"
 #include "route/route.hpp"
 
 namespace eco::mpc {
@@ -30,16 +31,22 @@ struct MpcInput {
 struct MpcOutput {
   dp::Command cmd;  // torques to apply over the next dd (cmd.feasible false: horizon infeasible)
   dp::SolveStatus status = dp::SolveStatus::kInfeasible;
-  double solve_ms = 0.0;      // wall time of the horizon solve
+  double solve_ms = 0.0;      // wall time of the horizon solve (the look-ahead's included)
+  double lookahead_ms = 0.0;  // of which the look-ahead DP
   float v_target_mps = 0.0f;  // speed at the next station the command leads to (model prediction)
+  std::string violation;      // status kInfeasible: the constraint the policy broke first
 };
 
 class DpMpc {
  public:
-  // terminal: the route DP (loadOrSolveRouteDp) for the same route, grid and settings.
+  // terminal: the route DP (loadOrSolveRouteDp) for the same route, grid and settings. lookahead: when
+  // given, the look-ahead DP (mpc/lookahead.hpp) sets the terminal cost of every horizon instead.
   DpMpc(const route::Route& route, const dp::GridSpec& grid, const model::VehicleParams& vp,
-        const dp::DpSettings& settings, dp::RouteValue terminal, dp::Backend backend);
+        const dp::DpSettings& settings, dp::RouteValue terminal, dp::Backend backend,
+        const LookaheadOptions* lookahead = nullptr);
   MpcOutput step(const MpcInput& in);
+  // The span a forecast given to step() must cover: the horizon's t_f, or the look-ahead's when longer.
+  float forecastHorizon_s() const;
   const dp::HorizonProblem& lastProblem() const { return problem_; }
   const dp::Policy& lastPolicy() const { return policy_; }
   dp::Backend backend() const { return solver_->backend(); }
@@ -51,6 +58,7 @@ class DpMpc {
   dp::DpSettings settings_;
   dp::RouteValue terminal_;
   std::unique_ptr<dp::DpSolver> solver_;
+  std::unique_ptr<Lookahead> lookahead_;
   dp::HorizonProblem problem_;
   dp::Policy policy_;
 };
@@ -82,6 +90,7 @@ struct RunResult {
 // the strongest braking that the model allows (fuel cut, full regeneration), counted in infeasible_steps.
 RunResult runRecedingHorizon(const route::Route& route, const std::vector<route::FixedTimeSignal>& signals,
                              const dp::GridSpec& grid, const model::VehicleParams& vp, const dp::DpSettings& settings,
-                             const dp::RouteValue& terminal, float soc_start, dp::Backend backend);
+                             const dp::RouteValue& terminal, float soc_start, dp::Backend backend,
+                             const LookaheadOptions* lookahead = nullptr);
 
 }  // namespace eco::mpc

@@ -109,21 +109,23 @@ SignalForecast FixedTimeSignal::forecast(double t_now_s, double horizon_s, doubl
   return out;
 }
 
-void sampleGreenIndicator(const SignalForecast& sig, double horizon_end_s, double t_start_s, double dt_grid_s, int n_t,
-                          std::uint8_t* out) {
-  for (int z = 0; z < n_t; ++z) {
-    const double t = t_start_s + dt_grid_s * z;
-    std::uint8_t g = 0;
-    if (t <= horizon_end_s) {
-      for (const GreenWindow& w : sig.green) {
-        if (t >= w.start_s && t < w.end_s) {
-          g = 1;
-          break;
-        }
-      }
+int relativeGreenWindows(const SignalForecast& sig, double horizon_end_s, double t_start_s, int max_windows,
+                         float* out) {
+  for (int i = 0; i < 2 * max_windows; ++i) out[i] = 0.0f;
+  int n = 0, dropped = 0;
+  for (const GreenWindow& w : sig.green) {
+    const double a = std::max(w.start_s, t_start_s);
+    const double b = std::min(w.end_s, horizon_end_s);
+    if (!(b > a)) continue;
+    if (n == max_windows) {
+      ++dropped;
+      continue;
     }
-    out[z] = g;
+    out[2 * n] = static_cast<float>(a - t_start_s);
+    out[2 * n + 1] = static_cast<float>(b - t_start_s);
+    ++n;
   }
+  return dropped;
 }
 
 }  // namespace eco::route

@@ -12,8 +12,8 @@
 // applied by whoever builds the forecast (FixedTimeSignal::forecast here, the SUMO bridge in cosim/);
 // the DP sees green/red only.
 //
-// sampleGreenIndicator() turns a forecast into the paper's indicator vector I_G (eq. 9): element z is 1
-// when the light is green (or the position holds no signal) at time t_start + z * dt_grid, 0 when red.
+// relativeGreenWindows() turns a forecast into what the DP reads: the green windows relative to a horizon's
+// start time (the paper's indicator vector I_G, eq. 9, kept as intervals instead of samples).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -100,9 +100,11 @@ struct FixedTimeSignal {
   SignalForecast forecast(double t_now_s, double horizon_s, double dist_m, double v_mps, double decel_mps2) const;
 };
 
-// Indicator vector of one position (paper eq. 9): out[z] = 1 when t_start_s + z * dt_grid_s lies in a
-// green window of sig, 0 otherwise (red, or beyond the forecast horizon). n_t elements.
-void sampleGreenIndicator(const SignalForecast& sig, double horizon_end_s, double t_start_s, double dt_grid_s, int n_t,
-                          std::uint8_t* out);
+// The first max_windows green windows of sig that overlap [t_start_s, horizon_end_s], clipped to it, relative
+// to t_start_s, as pairs out[2 w] = start, out[2 w + 1] = end; unused pairs are (0, 0) (never green). A
+// window cut by horizon_end_s ends there (beyond the forecast: red). Returns the number of windows dropped
+// because max_windows were full (they count as red: the conservative side).
+int relativeGreenWindows(const SignalForecast& sig, double horizon_end_s, double t_start_s, int max_windows,
+                         float* out);
 
 }  // namespace eco::route

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <stdexcept>
 
@@ -53,8 +54,14 @@ class DpMpcController final : public EgoController {
       settings_.gamma = static_cast<float>(o.gamma);
     }
     dp::RouteValue terminal = dp::loadOrSolveRouteDp(route_, grid_, vp_, settings_, o.soc_start, o.cache_dir);
-    mpc_ =
-        std::make_unique<mpc::DpMpc>(route_, grid_, vp_, settings_, std::move(terminal), dp::parseBackend(o.backend));
+    mpc::LookaheadOptions la;
+    la.n_steps = o.lookahead_steps;
+    la.tf_s = static_cast<float>(o.lookahead_tf_s);
+    la.soc_target = o.soc_start;
+    la.cache_dir = o.cache_dir;
+    lookahead_steps_ = o.lookahead_steps;
+    mpc_ = std::make_unique<mpc::DpMpc>(route_, grid_, vp_, settings_, std::move(terminal), dp::parseBackend(o.backend),
+                                        o.lookahead_steps > 0 ? &la : nullptr);
     if (!o.record_path.empty()) {
       record_.open(o.record_path);
       if (!record_) throw std::runtime_error(o.record_path + ": cannot write the MPC record");
@@ -67,6 +74,8 @@ class DpMpcController final : public EgoController {
       h.yellow_decel_mps2 = settings_.yellow_decel_mps2;
       h.soc_start = o.soc_start;
       h.gamma = settings_.gamma;
+      h.lookahead_steps = o.lookahead_steps;
+      h.lookahead_tf_s = static_cast<float>(o.lookahead_tf_s);
       h.route = g.toRouteSpec("ego_route", o.dd_m);
       mpcrec::writeHeader(record_, h);
     }
@@ -130,7 +139,7 @@ class DpMpcController final : public EgoController {
     bool spat_changed = false;
     if (!hold && have_plan_ && st == station_ && interval_ok) {
       spat = forecastFor(in, st);
-      spat_changed = changed(last_spat_, spat, solve_t_s_ + grid_.tf_s());
+      spat_changed = changed(last_spat_, spat, solve_t_s_ + mpc_->forecastHorizon_s());
     }
     const bool resolve = !have_plan_ || st != station_ || (interval_ok && (v < kStandingSpeed_mps || spat_changed));
     if (resolve && !hold) {
@@ -159,6 +168,10 @@ class DpMpcController final : public EgoController {
           mpcrec::writeSolve(record_, r);
         }
         infeasible_ = !(mo.status == dp::SolveStatus::kOk && mo.cmd.feasible);
+        if (infeasible_ && std::getenv("ECO_DEBUG_MPC")) {
+          std::fprintf(stderr, "dp-mpc t=%.1f station %d v=%.2f: infeasible (%s)\n", in.t_s, st, v,
+                       mo.violation.empty() ? dp::toString(mo.status) : mo.violation.c_str());
+        }
         if (!infeasible_) {
           v_target_ = mo.v_target_mps;
           split_ = SplitCommand{mo.cmd.t_eng_nm, mo.cmd.t_bsg_nm};
@@ -276,8 +289,8 @@ class DpMpcController final : public EgoController {
   // The SPaT forecast for the horizon from station st: every route signal of the window must be in it;
   // one SUMO did not report (it should not happen) goes in as red, the conservative reading.
   eco::route::SpatForecast forecastFor(const ControlInput& in, int st) {
-    eco::route::SpatForecast f = toRouteForecast(in.signals, in.t_s, grid_.tf_s());
-    const int end = std::min(st + grid_.n_steps, route_.stations() - 1);
+    eco::route::SpatForecast f = toRouteForecast(in.signals, in.t_s, mpc_->forecastHorizon_s());
+    const int end = std::min(st + std::max(grid_.n_steps, lookahead_steps_), route_.stations() - 1);
     for (int k = st + 1; k <= end; ++k) {
       if (route_.feature[k] != eco::route::Feature::kSignal) continue;
       if (!f.find(route_.signal_id[k])) {
@@ -302,6 +315,7 @@ class DpMpcController final : public EgoController {
   std::unique_ptr<mpc::DpMpc> mpc_;
   std::vector<double> signal_pos_m_;
   std::vector<double> line_m_;  // per station: the real stop line of its feature, -1 if none
+  int lookahead_steps_ = 0;
   int station_ = -1;
   double solve_t_s_ = -1e9;
   eco::route::SpatForecast last_spat_;  // the forecast of the last solve

@@ -360,6 +360,8 @@ RunSummary runScenario(const ScenarioConfig& c) {
       o.horizon_steps = c.horizon_steps;
       o.dd_m = c.dd_m;
       o.tf_s = c.tf_s;
+      o.lookahead_steps = c.lookahead_steps;
+      o.lookahead_tf_s = c.lookahead_tf_s;
       o.cache_dir = c.cache_dir;
       o.soc_start = soc0;
       o.record_path = c.record_mpc;
@@ -389,9 +391,10 @@ RunSummary runScenario(const ScenarioConfig& c) {
     if (!out.empty()) trace.open(out / "trace.csv");
     EgoPlant plant(vcfg, soc0);
     const double dt = sim->stepLength_s();
-    const double signal_range = c.horizon_steps * c.dd_m + kSignalRangeExtra_m;
+    const bool lookahead = commands && c.lookahead_steps > 0;
+    const double signal_range = std::max(c.horizon_steps, lookahead ? c.lookahead_steps : 0) * c.dd_m + kSignalRangeExtra_m;
     SpatOptions spat;
-    spat.horizon_s = c.tf_s;
+    spat.horizon_s = lookahead ? std::max(c.tf_s, c.lookahead_tf_s) : c.tf_s;
     spat.comfortable_decel_mps2 = 3.0;
     EgoState s = sim->egoState();
     double dist = geom.distanceOf(s.route_index, s.lane_id, s.lane_pos_m);

@@ -51,6 +51,8 @@ struct ScenarioConfig {
   int horizon_steps = 20;
   double dd_m = 10.0;
   double tf_s = 80.0;
+  int lookahead_steps = 80;      // look-ahead DP window (mpc/lookahead.hpp); 0: off (the paper's terminal cost)
+  double lookahead_tf_s = 180.0;  // its time axis, and then the SPaT window
   double gamma = -1.0;      // DP stage-cost weight (fuel vs time); < 0: the DP's default
   std::string vehicle_ini;  // "" = config/vehicle.ini
   std::string cache_dir;    // route-DP cache

@@ -62,7 +62,13 @@ int runMpcReplay(const Args& args) {
   const auto t0 = std::chrono::steady_clock::now();
   dp::RouteValue terminal = dp::loadOrSolveRouteDp(route, grid, vp, settings, h.soc_start, cache_dir);
   const double route_dp_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  mpc::DpMpc mpc(route, grid, vp, settings, std::move(terminal), dp::parseBackend(backend));
+  mpc::LookaheadOptions la;
+  la.n_steps = h.lookahead_steps;
+  la.tf_s = h.lookahead_tf_s;
+  la.soc_target = h.soc_start;
+  la.cache_dir = cache_dir;
+  mpc::DpMpc mpc(route, grid, vp, settings, std::move(terminal), dp::parseBackend(backend),
+                 h.lookahead_steps > 0 ? &la : nullptr);
   std::vector<double> ms;
   int mismatches = 0;
   double rec_sum = 0.0, max_dt = 0.0;

@@ -38,6 +38,10 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "horizon-steps", po::value(&c.horizon_steps)->default_value(20), "N_H: spatial steps per horizon")(
       "dd", po::value(&c.dd_m)->default_value(10.0), "spatial step [m]")(
       "tf", po::value(&c.tf_s)->default_value(80.0), "t_f: the time the horizon may take, and the SPaT window [s]")(
+      "lookahead-steps", po::value(&c.lookahead_steps)->default_value(80),
+      "look-ahead DP over this many spatial steps beyond the car, whose cost-to-go is the horizon's terminal cost "
+      "(0: off, the route DP's as in the paper)")(
+      "lookahead-tf", po::value(&c.lookahead_tf_s)->default_value(180.0), "the look-ahead DP's time axis [s]")(
       "gamma", po::value(&c.gamma)->default_value(-1.0),
       "DP stage cost (gamma fuel + (1 - gamma)) dt: lower favours travel time (default: the DP's, 0.8)")(
       "config", po::value(&c.vehicle_ini), "vehicle parameter file (default config/vehicle.ini)")(
@@ -63,6 +67,9 @@ void finishScenarioConfig(cosim::ScenarioConfig& c, const std::string& ego_route
   if (c.horizon_steps < 1) throw std::invalid_argument("--horizon-steps: expected >= 1");
   if (!(c.dd_m > 0.0)) throw std::invalid_argument("--dd: expected > 0 m");
   if (!(c.tf_s > 0.0)) throw std::invalid_argument("--tf: expected > 0 s");
+  if (c.lookahead_steps != 0 && (c.lookahead_steps < c.horizon_steps || c.lookahead_tf_s < c.tf_s)) {
+    throw std::invalid_argument("--lookahead-steps / --lookahead-tf: expected 0 (off) or at least --horizon-steps / --tf");
+  }
   if (c.backend != "auto") dp::parseBackend(c.backend);  // throws with the name
   dp::parseGridSizes(c.grid);
   c.glosa_range_m = c.horizon_steps * c.dd_m;
