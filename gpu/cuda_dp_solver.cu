@@ -11,12 +11,19 @@
 //     neighbouring J_{k+1} entries (coalesced). The G partial minima per time node are merged in shared
 //     memory (lower cost, then lower control index), so there are no atomics and the argmin is that of
 //     cpu-serial: the lowest index among the minimal costs.
-// Every value comes from the same ECO_HD functions of dp/transition.hpp that the CPU backends call, in
-// the same order, compiled without FMA contraction (-fmad=false; the host uses -ffp-contract=off).
+// After the recursion, forwardKernel (one block per problem) simulates the policy forward from the
+// measured state, as finishPolicy does on the host: per step its threads evaluate the controls at the
+// continuous state (dp::forwardCandidate), a block argmin picks the lowest F (ties: the lowest index),
+// and one thread drives the car to the next position (dp::advanceCar). It writes the ForwardSummary
+// (status, first command, violation) that the host turns into the Policy's fields.
+// Every value comes from the same ECO_HD functions of dp/transition.hpp and dp/forward_step.hpp that the
+// CPU backends call, in the same order, compiled without FMA contraction (-fmad=false; the host uses
+// -ffp-contract=off).
 //
 // Data movement per solve: one host->device copy of the packed problems (pinned staging buffer), the
-// steps as one CUDA graph (no host round trip between steps), one device->host copy of cost-to-go and
-// policy. Device buffers are allocated once per solver and grown only when a batch is larger.
+// steps and the forward simulation as one CUDA graph (no host round trip between steps), one
+// device->host copy of the summaries and the cost-to-go and policy tables. Device buffers are allocated
+// once per solver and grown only when a batch is larger.
 #include <cuda_runtime.h>
 
 #include <algorithm>
@@ -34,6 +41,7 @@
 
 #include "cuda_check.hpp"
 #include "dp/cuda_hook.hpp"
+#include "dp/forward_step.hpp"
 #include "dp/solver_common.hpp"
 #include "dp/transition.hpp"
 
@@ -48,6 +56,8 @@ using dp::Transition;
 
 constexpr int kTransitionThreads = 256;
 constexpr int kTargetRelaxThreads = 256;
+constexpr int kForwardThreads = 1024;  // one block per problem, a thread per control (690 on the paper grid)
+constexpr int kWarp = 32;
 
 // Per-problem header at the start of its packed block.
 struct ProblemHeader {
@@ -56,6 +66,7 @@ struct ProblemHeader {
   float accel_min_mps2;
   float accel_max_mps2;
   float snap_fraction;
+  dp::CarState initial;  // where the forward simulation starts
 };
 
 // Byte offsets of the arrays inside one packed problem block (sized for the solver's grid.n_steps).
@@ -120,28 +131,50 @@ __device__ dp::StepLimits stepLimitsOf(const ProblemView& pv, int k) {
                           pv.header->accel_max_mps2, pv.header->snap_fraction, k);
 }
 
-// Output block of one problem: J for positions 0..grid.n_steps, then mu for steps 0..grid.n_steps-1.
+// The forward simulation's result of one problem, as downloaded; begin/end: the device's global timer (ns)
+// around the simulation, for the profile.
+struct ForwardRecord {
+  dp::ForwardSummary summary;
+  unsigned long long begin_ns;
+  unsigned long long end_ns;
+};
+
+// The output buffer of a batch of `capacity` problems, one allocation (and one pinned mirror on the host):
+//   [capacity ForwardRecords][per problem: J for positions 0..grid.n_steps, then mu for steps 0..n_steps-1]
+// so that a solve downloads one contiguous range of it.
 struct OutLayout {
   size_t j_floats;   // (n_steps + 1) * n_states
   size_t mu_shorts;  // n_steps * n_states
-  size_t stride;     // bytes per problem
+  size_t stride;     // table bytes per problem
+  size_t records;    // byte offset of the ForwardRecords (0)
+  size_t tables;     // byte offset of the first problem's tables
+  size_t bytes;      // the whole buffer
 };
 
-OutLayout outLayout(const GridSpec& g) {
+OutLayout outLayout(const GridSpec& g, int capacity) {
   OutLayout o{};
+  const size_t cap = static_cast<size_t>(capacity);
   o.j_floats = static_cast<size_t>(g.n_steps + 1) * g.nStates();
   o.mu_shorts = static_cast<size_t>(g.n_steps) * g.nStates();
   o.stride = align16(o.j_floats * sizeof(float) + o.mu_shorts * sizeof(std::int16_t));
+  o.records = 0;
+  o.tables = align16(cap * sizeof(ForwardRecord));
+  o.bytes = o.tables + cap * o.stride;
   return o;
 }
 
-__device__ float* jOf(unsigned char* out, const OutLayout& o, int problem, int k, int n_states) {
-  return reinterpret_cast<float*>(out + static_cast<size_t>(problem) * o.stride) + static_cast<size_t>(k) * n_states;
+__host__ __device__ float* jOf(unsigned char* out, const OutLayout& o, int problem, int k, int n_states) {
+  return reinterpret_cast<float*>(out + o.tables + static_cast<size_t>(problem) * o.stride) +
+         static_cast<size_t>(k) * n_states;
 }
 
-__device__ std::int16_t* muOf(unsigned char* out, const OutLayout& o, int problem, int k, int n_states) {
-  float* j_end = reinterpret_cast<float*>(out + static_cast<size_t>(problem) * o.stride) + o.j_floats;
+__host__ __device__ std::int16_t* muOf(unsigned char* out, const OutLayout& o, int problem, int k, int n_states) {
+  float* j_end = reinterpret_cast<float*>(out + o.tables + static_cast<size_t>(problem) * o.stride) + o.j_floats;
   return reinterpret_cast<std::int16_t*>(j_end) + static_cast<size_t>(k) * n_states;
+}
+
+__host__ __device__ ForwardRecord* recordOf(unsigned char* out, const OutLayout& o, int problem) {
+  return reinterpret_cast<ForwardRecord*>(out + o.records) + problem;
 }
 
 // J_N of each problem at its own n_steps (solver_common's initTerminal).
@@ -269,6 +302,117 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   }
 }
 
+// The lower of two candidates (F, control): lower F, then lower index. A control is only ever recorded with
+// F < kInfeasibleCost, so equal F means both hold a control or neither does: this is the order in which the
+// host's ascending strict-< loop keeps its first minimum.
+__device__ bool lowerCandidate(float f, int c, float best_f, int best_c) {
+  return f < best_f || (f == best_f && c < best_c);
+}
+
+// Block argmin of the threads' (f, c); the result is valid in thread 0. Every thread of the block calls it
+// (full-warp shuffles); warp_f / warp_c hold one entry per warp.
+__device__ void blockArgmin(float* f, int* c, float* warp_f, int* warp_c) {
+  for (int off = kWarp / 2; off > 0; off /= 2) {
+    const float of = __shfl_down_sync(0xffffffffu, *f, off);
+    const int oc = __shfl_down_sync(0xffffffffu, *c, off);
+    if (lowerCandidate(of, oc, *f, *c)) {
+      *f = of;
+      *c = oc;
+    }
+  }
+  const int warp = threadIdx.x / kWarp, lane = threadIdx.x % kWarp;
+  if (lane == 0) {
+    warp_f[warp] = *f;
+    warp_c[warp] = *c;
+  }
+  __syncthreads();
+  if (threadIdx.x == 0) {
+    for (int w = 1; w < static_cast<int>(blockDim.x) / kWarp; ++w) {
+      if (lowerCandidate(warp_f[w], warp_c[w], *f, *c)) {
+        *f = warp_f[w];
+        *c = warp_c[w];
+      }
+    }
+  }
+}
+
+__device__ unsigned long long globalTimerNs() {
+  unsigned long long t;
+  asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(t));
+  return t;
+}
+
+// The forward simulation of finishPolicy (solver_common.cpp: forwardSummary) for one problem per block,
+// from its measured state over its own n_steps, on the J tables the recursion left in `out`.
+// blockDim.x = kForwardThreads.
+__global__ void __launch_bounds__(kForwardThreads)
+    forwardKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
+                  const unsigned char* __restrict__ packed, unsigned char* __restrict__ out) {
+  __shared__ float warp_f[kForwardThreads / kWarp];
+  __shared__ int warp_c[kForwardThreads / kWarp];
+  __shared__ dp::CarState car;
+  __shared__ dp::ForwardSummary summary;
+  __shared__ int done;
+  __shared__ unsigned long long begin_ns;
+  const int problem = blockIdx.x;
+  const ProblemView pv = viewOf(packed, pl, problem);
+  const int n = pv.header->n_steps;
+  const int nc = g.nControls();
+  if (threadIdx.x == 0) {
+    begin_ns = globalTimerNs();
+    car = pv.header->initial;
+    summary = dp::ForwardSummary{dp::SolveStatus::kInitialOutOfGrid, dp::ForwardViolation::kNone, -1, dp::kNoControl,
+                                 dp::kInfeasibleCost};
+    done = dp::initialInGrid(g, car) ? 0 : 1;
+  }
+  __syncthreads();
+  for (int k = 0; k < n && !done; ++k) {
+    const dp::StepLimits lim = stepLimitsOf(pv, k);
+    const float* windows = signalWindowsOf(pv, k);
+    const float* j_next = jOf(out, ol, problem, k + 1, g.nStates());
+    const dp::CarState x = car;  // read by all before blockArgmin's barrier; thread 0 writes it after
+    float best = dp::kInfeasibleCost;
+    int best_c = dp::kNoControl;
+    for (int c = threadIdx.x; c < nc; c += blockDim.x) {
+      const float f = dp::forwardCandidate(*vp, g, lim, windows, j_next, x, c);
+      if (f < best) {
+        best = f;
+        best_c = c;
+      }
+    }
+    blockArgmin(&best, &best_c, warp_f, warp_c);
+    if (threadIdx.x == 0) {
+      if (k == 0) {
+        summary.first_control = best_c;
+        summary.first_cost = best;
+      }
+      dp::ForwardViolation v = dp::ForwardViolation::kNoFeasibleControl;
+      if (best_c != dp::kNoControl) {
+        const dp::CarStep st = dp::advanceCar(*vp, g, lim, windows, x, 0.0f, g.tEng(best_c / g.n_tb),
+                                              g.tBsg(best_c % g.n_tb));  // fuel is not reported
+        v = st.violation;
+        car = st.next;
+      }
+      if (v != dp::ForwardViolation::kNone) {
+        summary.violation = v;
+        summary.violation_step = static_cast<std::int16_t>(k);
+        done = 1;
+      }
+    }
+    __syncthreads();
+  }
+  if (threadIdx.x == 0) {
+    if (dp::initialInGrid(g, pv.header->initial)) {
+      summary.status =
+          summary.violation == dp::ForwardViolation::kNone ? dp::SolveStatus::kOk : dp::SolveStatus::kInfeasible;
+    }
+    ForwardRecord* r = recordOf(out, ol, problem);
+    r->summary = summary;
+    r->begin_ns = begin_ns;
+    r->end_ns = globalTimerNs();
+  }
+}
+
 // Pinned host memory, freed with cudaFreeHost.
 struct PinnedDeleter {
   void operator()(unsigned char* p) const { cudaFreeHost(p); }
@@ -309,7 +453,7 @@ void parallelCopy(void* dst, const void* src, size_t bytes) {
 class CudaDpSolver final : public dp::DpSolver {
  public:
   CudaDpSolver(const GridSpec& grid, const model::VehicleParams& vp)
-      : grid_(grid), vp_(vp), packed_layout_(packedLayout(grid)), out_layout_(outLayout(grid)) {
+      : grid_(grid), vp_(vp), packed_layout_(packedLayout(grid)), out_layout_(outLayout(grid, 0)) {
     std::string why;
     if (!cudaDeviceAvailable(&why)) throw std::runtime_error("backend cuda: " + why);
     if (grid.n_t > 1024 || grid.nControls() > 32767) {
@@ -365,11 +509,12 @@ class CudaDpSolver final : public dp::DpSolver {
   void reserve(int batch) {
     if (batch <= capacity_) return;
     const size_t nc = static_cast<size_t>(grid_.nControls());
+    out_layout_ = outLayout(grid_, batch);
     packed_dev_ = deviceAlloc<unsigned char>(packed_layout_.stride * batch);
-    out_dev_ = deviceAlloc<unsigned char>(out_layout_.stride * batch);
+    out_dev_ = deviceAlloc<unsigned char>(out_layout_.bytes);
     table_dev_ = deviceAlloc<Transition>(sizeof(Transition) * grid_.n_v * nc * batch);
     packed_host_ = pinnedAlloc(packed_layout_.stride * batch);
-    out_host_ = pinnedAlloc(out_layout_.stride * batch);
+    out_host_ = pinnedAlloc(out_layout_.bytes);
     for (auto& [key, exec] : graphs_) cudaGraphExecDestroy(exec);
     graphs_.clear();  // they captured the old buffers
     capacity_ = batch;
@@ -377,7 +522,7 @@ class CudaDpSolver final : public dp::DpSolver {
 
   void pack(const dp::HorizonProblem& p, unsigned char* block) const {
     std::memset(block, 0, packed_layout_.stride);
-    ProblemHeader h{p.n_steps, p.gamma, p.accel_min_mps2, p.accel_max_mps2, p.snap_fraction};
+    ProblemHeader h{p.n_steps, p.gamma, p.accel_min_mps2, p.accel_max_mps2, p.snap_fraction, p.initial};
     std::memcpy(block, &h, sizeof h);
     std::memcpy(block + packed_layout_.v_max, p.v_max_mps.data(), p.v_max_mps.size() * sizeof(float));
     std::memcpy(block + packed_layout_.v_min, p.v_min_mps.data(), p.v_min_mps.size() * sizeof(float));
@@ -387,8 +532,8 @@ class CudaDpSolver final : public dp::DpSolver {
     std::memcpy(block + packed_layout_.windows, p.green_windows.data(), p.green_windows.size() * sizeof(float));
   }
 
-  // The backward recursion of `batch` problems whose longest horizon has max_steps steps, as launches on
-  // stream_ (captured into a graph by graphFor).
+  // The backward recursion of `batch` problems whose longest horizon has max_steps steps and their forward
+  // simulations, as launches on stream_ (captured into a graph by graphFor).
   void enqueueSteps(int batch, int max_steps) {
     const GridSpec g = grid_;
     const dim3 term_grid((g.nStates() + 255) / 256, batch);
@@ -407,6 +552,9 @@ class CudaDpSolver final : public dp::DpSolver {
                                                                        table_dev_.get(), out_dev_.get());
       ECO_CUDA_CHECK_LAUNCH();
     }
+    forwardKernel<<<batch, kForwardThreads, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_,
+                                                          packed_dev_.get(), out_dev_.get());
+    ECO_CUDA_CHECK_LAUNCH();
   }
 
   cudaGraphExec_t graphFor(int batch, int max_steps) {
@@ -446,51 +594,52 @@ class CudaDpSolver final : public dp::DpSolver {
     ECO_CUDA_CHECK(cudaEventRecord(start_, stream_));
     ECO_CUDA_CHECK(cudaGraphLaunch(exec, stream_));
     ECO_CUDA_CHECK(cudaEventRecord(stop_, stream_));
-    ECO_CUDA_CHECK(cudaMemcpyAsync(out_host_.get(), out_dev_.get(), out_layout_.stride * batch,
+    ECO_CUDA_CHECK(cudaMemcpyAsync(out_host_.get(), out_dev_.get(), out_layout_.tables + out_layout_.stride * batch,
                                    cudaMemcpyDeviceToHost, stream_));
     const auto t1 = Clock::now();
     ECO_CUDA_CHECK(cudaStreamSynchronize(stream_));
     const auto t2 = Clock::now();
     float graph_ms = 0.0f;
     ECO_CUDA_CHECK(cudaEventElapsedTime(&graph_ms, start_, stop_));
-    double unpack_ms = 0.0, finish_ms = 0.0;
+    unsigned long long forward_begin = ~0ull, forward_end = 0;  // the forward kernel's span over the batch
     const size_t ns = static_cast<size_t>(grid_.nStates());
     for (int i = 0; i < batch; ++i) {
-      const auto u0 = Clock::now();
       const dp::HorizonProblem& p = problems[i];
       dp::Policy& pol = out[i];
       pol.resize(p.grid, p.n_steps);
-      const unsigned char* block = out_host_.get() + static_cast<size_t>(i) * out_layout_.stride;
-      parallelCopy(pol.cost_to_go.data(), block, (p.n_steps + 1) * ns * sizeof(float));
-      parallelCopy(pol.control.data(), block + out_layout_.j_floats * sizeof(float),
+      parallelCopy(pol.cost_to_go.data(), jOf(out_host_.get(), out_layout_, i, 0, grid_.nStates()),
+                   (p.n_steps + 1) * ns * sizeof(float));
+      parallelCopy(pol.control.data(), muOf(out_host_.get(), out_layout_, i, 0, grid_.nStates()),
                    p.n_steps * ns * sizeof(std::int16_t));
-      const auto u1 = Clock::now();
-      dp::finishPolicy(p, vp_, &pol);
-      unpack_ms += std::chrono::duration<double, std::milli>(u1 - u0).count();
-      finish_ms += std::chrono::duration<double, std::milli>(Clock::now() - u1).count();
+      const ForwardRecord& r = *recordOf(out_host_.get(), out_layout_, i);
+      dp::applyForwardSummary(r.summary, &pol);
+      forward_begin = std::min(forward_begin, r.begin_ns);
+      forward_end = std::max(forward_end, r.end_ns);
     }
+    const double forward_ms = 1e-6 * static_cast<double>(forward_end - forward_begin);
     profile_.add(std::chrono::duration<double, std::milli>(t1 - t0).count(),
-                 std::chrono::duration<double, std::milli>(t2 - t1).count(), graph_ms, unpack_ms, finish_ms);
+                 std::chrono::duration<double, std::milli>(t2 - t1).count(), graph_ms, forward_ms,
+                 std::chrono::duration<double, std::milli>(Clock::now() - t2).count());
   }
 
   // Where a solve's time goes (ECO_CUDA_PROFILE=1 prints the means when the solver is destroyed).
   struct Profile {
     long calls = 0;
-    double enqueue_ms = 0, wait_ms = 0, graph_ms = 0, unpack_ms = 0, finish_ms = 0;
-    void add(double enq, double wait, double graph, double unpack, double finish) {
+    double enqueue_ms = 0, wait_ms = 0, graph_ms = 0, forward_ms = 0, unpack_ms = 0;
+    void add(double enq, double wait, double graph, double forward, double unpack) {
       ++calls;
       enqueue_ms += enq;
       wait_ms += wait;
       graph_ms += graph;
+      forward_ms += forward;
       unpack_ms += unpack;
-      finish_ms += finish;
     }
     void print() const {
       const double n = static_cast<double>(calls);
       std::fprintf(stderr,
-                   "cuda profile, mean of %ld calls [ms]: pack+upload+launch %.3f, wait for device %.3f (graph on "
-                   "device %.3f), copy into Policy %.3f, finishPolicy (host) %.3f\n",
-                   calls, enqueue_ms / n, wait_ms / n, graph_ms / n, unpack_ms / n, finish_ms / n);
+                   "cuda profile, mean of %ld calls [ms]: pack+upload+launch %.3f, wait for device and download %.3f "
+                   "(graph on device %.3f, of which forward simulation %.3f), copy into Policy %.3f\n",
+                   calls, enqueue_ms / n, wait_ms / n, graph_ms / n, forward_ms / n, unpack_ms / n);
     }
   };
   Profile profile_;

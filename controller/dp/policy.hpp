@@ -10,7 +10,13 @@
 //   state = ((iv * n_soc) + isoc) * n_t + it (grid.hpp).
 //
 // status tells whether the policy, simulated forward from the measured initial state, meets every constraint
-// (simulateHorizon); a caller must check it before using the policy (never a silent zero).
+// (simulateHorizon); a caller must check it before using the policy (never a silent zero). first_command is
+// that simulation's first step, controlAt(p, policy, vp, 0, p.initial), set by every backend.
+//
+// Tables held. By default the Policy holds every layer. A caller that reads only the status and the first
+// command (the MPC) can tell the solver so (DpSolver::setKeepTables(false)); a backend that would have to
+// copy the tables (cuda) then leaves out the control table and all cost-to-go layers but at most one
+// (DpSolver::setHostLayer), and costAt / controlsAt throw for what it left out.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -26,6 +32,15 @@ enum class SolveStatus : std::uint8_t {
 };
 const char* toString(SolveStatus s);
 
+// A control applied at a measured state (policy_use.hpp: controlAt).
+struct Command {
+  bool feasible = false;  // false: no control keeps the state feasible (the caller falls back)
+  int control = -1;       // control index ie * n_tb + ib, -1 when none
+  float t_eng_nm = 0.0f;  // engine torque command (below closed throttle: fuel cut + brakes)
+  float t_bsg_nm = 0.0f;
+  float expected_cost = 0.0f;  // F of the chosen control
+};
+
 struct Policy {
   GridSpec grid;
   int n_steps = 0;
@@ -35,11 +50,18 @@ struct Policy {
   bool feasible = false;      // status == kOk
   float initial_cost = 0.0f;  // F of the control chosen at the initial state (controlAt)
   std::string violation;      // kInfeasible: what the forward simulation broke first (simulateHorizon)
+  Command first_command;      // the command at the initial state (not feasible when kInitialOutOfGrid)
 
-  // Sizes the tables for grid g and n steps (keeps capacity: no reallocation when reused).
+  bool full_tables = true;  // false: no control table, cost-to-go of position cost_layer only
+  int cost_layer = -1;      // with !full_tables: the one position whose J is held (-1: none)
+
+  // Sizes the tables for grid g and n steps, all layers (keeps capacity: no reallocation when reused).
   void resize(const GridSpec& g, int n);
-  const float* costAt(int k) const { return cost_to_go.data() + static_cast<size_t>(k) * grid.nStates(); }
-  const std::int16_t* controlsAt(int k) const { return control.data() + static_cast<size_t>(k) * grid.nStates(); }
+  // Sizes for the summary only: the J of position `layer` (-1: none), no control table.
+  void resizeOneLayer(const GridSpec& g, int n, int layer);
+  // J_k and mu_k; throw std::out_of_range naming k when the layer is not held.
+  const float* costAt(int k) const;
+  const std::int16_t* controlsAt(int k) const;
 };
 
 }  // namespace eco::dp

@@ -10,24 +10,19 @@
 // torques can violate the torque, acceleration or speed limits at the actual speed; the look-ahead
 // checks every constraint at the actual state and reuses the cost-to-go, which is the smooth object.
 // Cost: n_te * n_tb model evaluations per step (690 on the paper grid), negligible beside a solve.
+// The per-control and per-step arithmetic is dp/forward_step.hpp's, shared with the CUDA forward kernel.
 #include <string>
 #include <vector>
 
+#include "dp/forward_step.hpp"
 #include "dp/horizon_problem.hpp"
 #include "dp/policy.hpp"
 #include "model/vehicle_params.hpp"
 
 namespace eco::dp {
 
-struct Command {
-  bool feasible = false;  // false: no control keeps the state feasible (the caller falls back)
-  int control = -1;       // control index ie * n_tb + ib, -1 when none
-  float t_eng_nm = 0.0f;  // engine torque command (below closed throttle: fuel cut + brakes)
-  float t_bsg_nm = 0.0f;
-  float expected_cost = 0.0f;  // F of the chosen control
-};
-
 // The control at step k (0 .. n_steps-1) for measured state x (x.t_rel_s relative to the horizon start).
+// Reads J_{k+1} (pol.costAt(k + 1)).
 Command controlAt(const HorizonProblem& p, const Policy& pol, const model::VehicleParams& vp, int k, const CarState& x);
 
 // One point per position of the horizon forward simulation.
@@ -43,13 +38,19 @@ struct HorizonPoint {
 };
 struct HorizonTrajectory {
   bool feasible = false;             // every step had a feasible command and every signal was crossed in green
-  std::string violation;             // what went wrong first, empty when feasible
-  std::vector<HorizonPoint> points;  // n_steps + 1 when feasible
+  ForwardViolation cause = ForwardViolation::kNone;  // what went wrong first
+  int cause_step = -1;               // at which step (-1: none)
+  std::string violation;             // violationText(cause, cause_step), empty when feasible
+  std::vector<HorizonPoint> points;  // n_steps + 1 when feasible, else up to position cause_step
 };
 
+// "crossing in red at position 7": the violation of step k in words (empty for kNone).
+std::string violationText(ForwardViolation v, int k);
+
 // Forward simulation of the horizon from x with controlAt at every step and the model as plant; at a
-// signal stop the car waits to the departure node of the policy's time jump. A crossing of a signal
-// position while moving must be green at the continuous arrival time (greenAt), else infeasible.
+// signal stop the car waits for the next green window (the policy's time jump). A crossing of a signal
+// position while moving must be green at the continuous arrival time (greenAtTime), else infeasible.
+// Each step is forward_step.hpp's advanceCar.
 HorizonTrajectory simulateHorizon(const HorizonProblem& p, const Policy& pol, const model::VehicleParams& vp,
                                   const CarState& x);
 

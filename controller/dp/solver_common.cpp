@@ -29,21 +29,37 @@ void initTerminal(const HorizonProblem& p, Policy* out) {
             out->cost_to_go.begin() + static_cast<std::ptrdiff_t>(p.n_steps) * p.grid.nStates());
 }
 
-void finishPolicy(const HorizonProblem& p, const model::VehicleParams& vp, Policy* out) {
-  const GridSpec& g = p.grid;
-  const CarState& x = p.initial;
-  const bool in_grid = x.v_mps >= g.v0_mps && x.v_mps <= g.vMax() && x.soc >= g.soc0 && x.soc <= g.socMax();
-  if (!in_grid) {
-    out->status = SolveStatus::kInitialOutOfGrid;
-    out->feasible = false;
-    out->initial_cost = kInfeasibleCost;
-    return;
+ForwardSummary forwardSummary(const HorizonProblem& p, const model::VehicleParams& vp, const Policy& pol) {
+  ForwardSummary s{SolveStatus::kInitialOutOfGrid, ForwardViolation::kNone, -1, kNoControl, kInfeasibleCost};
+  if (!initialInGrid(p.grid, p.initial)) return s;
+  const HorizonTrajectory tr = simulateHorizon(p, pol, vp, p.initial);
+  s.status = tr.feasible ? SolveStatus::kOk : SolveStatus::kInfeasible;
+  s.violation = tr.cause;
+  s.violation_step = static_cast<std::int16_t>(tr.cause_step);
+  s.first_control = tr.points.front().cmd.control;
+  s.first_cost = tr.points.front().cmd.expected_cost;
+  return s;
+}
+
+void applyForwardSummary(const ForwardSummary& s, Policy* out) {
+  const GridSpec& g = out->grid;
+  out->status = s.status;
+  out->feasible = s.status == SolveStatus::kOk;
+  out->initial_cost = s.first_cost;
+  out->violation = violationText(s.violation, s.violation_step);
+  Command& c = out->first_command;
+  c = Command{};
+  c.control = s.first_control;
+  c.feasible = s.first_control >= 0;
+  if (c.feasible) {
+    c.t_eng_nm = g.tEng(s.first_control / g.n_tb);
+    c.t_bsg_nm = g.tBsg(s.first_control % g.n_tb);
   }
-  const HorizonTrajectory tr = simulateHorizon(p, *out, vp, x);
-  out->feasible = tr.feasible;
-  out->status = tr.feasible ? SolveStatus::kOk : SolveStatus::kInfeasible;
-  out->initial_cost = tr.points.front().cmd.expected_cost;
-  out->violation = tr.violation;
+  c.expected_cost = s.first_cost;
+}
+
+void finishPolicy(const HorizonProblem& p, const model::VehicleParams& vp, Policy* out) {
+  applyForwardSummary(forwardSummary(p, vp, *out), out);
 }
 
 }  // namespace eco::dp

@@ -1,6 +1,8 @@
 // The CUDA backend against cpu-serial (the reference) and cpu-parallel: the same argmin control on
 // >= 99.9 % of feasible cells and cost-to-go within 1e-5 relative where both are feasible, on random
-// horizon problems, on the bench sequence, in batches, and over a full-route receding-horizon run.
+// horizon problems, on the bench sequence, in batches, and over a full-route receding-horizon run. The
+// forward simulation on the device (status, first command, violation) must equal the host's finishPolicy
+// on the same tables exactly, and cpu-serial's on the bench sequence.
 // Skips (with the reason) where no CUDA device is usable.
 #include <gtest/gtest.h>
 
@@ -14,6 +16,7 @@
 #include "dp/dp_solver.hpp"
 #include "dp/problem_builder.hpp"
 #include "dp/route_dp.hpp"
+#include "dp/solver_common.hpp"
 #include "dp/transition.hpp"
 #include "mpc/dp_mpc.hpp"
 #include "params/vehicle_config.hpp"
@@ -42,7 +45,7 @@ struct Agreement {
     for (size_t s = 0; s < ref.cost_to_go.size(); ++s) {
       const float a = ref.cost_to_go[s], b = got.cost_to_go[s];
       if (a == b) ++bitwise_equal_cost;
-      if (a >= dp::kPenalty || b >= dp::kPenalty) continue;  // infeasible cell (transition.hpp)
+      if (a >= dp::kFeasibleLimit || b >= dp::kFeasibleLimit) continue;  // infeasible cell (transition.hpp)
       const double rel = std::fabs(static_cast<double>(a) - b) / std::max(1e-6, std::fabs(static_cast<double>(a)));
       max_rel_cost_diff = std::max(max_rel_cost_diff, rel);
     }
@@ -60,6 +63,27 @@ struct Agreement {
   }
 };
 
+// The fields finishPolicy sets, compared exactly: the device's forward simulation against the host's.
+void expectSameSummary(const dp::Policy& ref, const dp::Policy& got, const std::string& what) {
+  EXPECT_EQ(ref.status, got.status) << what;
+  EXPECT_EQ(ref.feasible, got.feasible) << what;
+  EXPECT_EQ(ref.violation, got.violation) << what;
+  EXPECT_EQ(ref.initial_cost, got.initial_cost) << what;
+  EXPECT_EQ(ref.first_command.feasible, got.first_command.feasible) << what;
+  EXPECT_EQ(ref.first_command.control, got.first_command.control) << what;
+  EXPECT_EQ(ref.first_command.t_eng_nm, got.first_command.t_eng_nm) << what;
+  EXPECT_EQ(ref.first_command.t_bsg_nm, got.first_command.t_bsg_nm) << what;
+  EXPECT_EQ(ref.first_command.expected_cost, got.first_command.expected_cost) << what;
+}
+
+// The host's finishPolicy on the tables the CUDA backend downloaded must give what its forward kernel gave.
+void expectDeviceForwardEqualsHost(const dp::HorizonProblem& p, const model::VehicleParams& vp, const dp::Policy& got,
+                                   const std::string& what) {
+  dp::Policy host = got;
+  dp::finishPolicy(p, vp, &host);
+  expectSameSummary(host, got, what + " (device forward simulation vs host on the same tables)");
+}
+
 class CudaEquivalence : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -74,8 +98,10 @@ class CudaEquivalence : public ::testing::Test {
     return dp::makeGrid(opt, vp_);
   }
 
-  // A random horizon: speed limits, grades, a signal with a random red window and a stop sign at random
-  // positions, a random initial state; terminal cost from the bench route's DP (shape of a real one).
+  // A random horizon: speed limits, grades, a signal with a random red interval (green windows [0, red_from)
+  // and [red_from + red_len, beyond t_f)) and a stop sign at random positions, a random initial state;
+  // terminal cost from the bench route's DP (shape of a real one) plus a random price of the arrival time
+  // (the look-ahead DP's terminal depends on t), infeasible nodes kept infeasible.
   dp::HorizonProblem randomProblem(const dp::GridSpec& g, const dp::RouteValue& terminal, std::mt19937* rng) const {
     std::uniform_real_distribution<float> u01(0.0f, 1.0f);
     dp::HorizonProblem p;
@@ -86,17 +112,30 @@ class CudaEquivalence : public ::testing::Test {
     p.grade_rad.resize(p.n_steps);
     for (auto& gr : p.grade_rad) gr = 0.06f * (u01(*rng) - 0.5f);
     p.end_feature.assign(p.n_steps, dp::kEndNone);
-    p.green.assign(static_cast<size_t>(p.n_steps) * g.n_t, 1);
+    p.green_windows.assign(static_cast<size_t>(p.n_steps) * dp::kGreenWindowFloats, 0.0f);
     const int k_signal = static_cast<int>(u01(*rng) * (p.n_steps - 1));
     p.end_feature[k_signal] = dp::kEndSignal;
-    const int red_from = static_cast<int>(u01(*rng) * g.n_t), red_len = 1 + static_cast<int>(u01(*rng) * g.n_t / 2);
-    for (int it = red_from; it < std::min(g.n_t, red_from + red_len); ++it) p.green[k_signal * g.n_t + it] = 0;
+    const float red_from = u01(*rng) * g.tf_s(), red_len = 2.0f + u01(*rng) * 0.5f * g.tf_s();
+    float* w = p.green_windows.data() + static_cast<size_t>(k_signal) * dp::kGreenWindowFloats;
+    w[0] = 0.0f;
+    w[1] = red_from;
+    w[2] = red_from + red_len;
+    w[3] = 2.0f * g.tf_s();
     if (u01(*rng) < 0.5f) {
       const int k_stop = static_cast<int>(u01(*rng) * (p.n_steps - 1));
       if (k_stop != k_signal) p.end_feature[k_stop] = dp::kEndStopSign;
     }
     const int station = static_cast<int>(u01(*rng) * (terminal.n_stations - 1));
-    p.terminal_cost.assign(terminal.at(station), terminal.at(station) + g.nVSoc());
+    const float* route_value = terminal.at(station);
+    const float t_pref = u01(*rng) * g.tf_s(), price = 0.05f * u01(*rng);
+    p.terminal_cost.resize(g.nStates());
+    for (int vs = 0; vs < g.nVSoc(); ++vs) {
+      for (int it = 0; it < g.n_t; ++it) {
+        const float c = route_value[vs];
+        p.terminal_cost[static_cast<size_t>(vs) * g.n_t + it] =
+            c >= dp::kFeasibleLimit ? c : c + price * std::fabs(g.t(it) - t_pref);
+      }
+    }
     p.initial.v_mps = u01(*rng) * p.v_max_mps[0];
     p.initial.soc = g.soc0 + u01(*rng) * (g.socMax() - g.soc0);
     p.initial.t_rel_s = 0.0f;
@@ -124,6 +163,9 @@ TEST_F(CudaEquivalence, RandomProblemsMatchCpuSerial) {
     agree.add(ref, got);
     n_costs += ref.cost_to_go.size();
     EXPECT_EQ(ref.status, got.status) << "problem " << i;
+    EXPECT_EQ(ref.violation, got.violation) << "problem " << i;
+    EXPECT_EQ(ref.first_command.control, got.first_command.control) << "problem " << i;
+    expectDeviceForwardEqualsHost(p, vp_, got, "problem " + std::to_string(i));
   }
   agree.expectAgreement("120 random problems vs cpu-serial", n_costs);
 }
@@ -139,12 +181,14 @@ TEST_F(CudaEquivalence, BenchSequenceOnPaperGridMatchesCpuSerial) {
   Agreement agree;
   size_t n_costs = 0;
   dp::Policy ref, got;
-  for (const auto& p : problems) {
+  for (size_t i = 0; i < problems.size(); ++i) {
+    const dp::HorizonProblem& p = problems[i];
     serial->solveInto(p, &ref);
     cuda->solveInto(p, &got);
     agree.add(ref, got);
     n_costs += ref.cost_to_go.size();
-    EXPECT_EQ(ref.status, got.status);
+    expectSameSummary(ref, got, "bench problem " + std::to_string(i) + " (cuda vs cpu-serial)");
+    expectDeviceForwardEqualsHost(p, vp_, got, "bench problem " + std::to_string(i));
   }
   agree.expectAgreement("bench sequence (paper grid) vs cpu-serial", n_costs);
 }
@@ -161,7 +205,7 @@ TEST_F(CudaEquivalence, BatchEqualsOneByOne) {
   problems.back().v_min_mps.resize(8);
   problems.back().grade_rad.resize(7);
   problems.back().end_feature.resize(7);
-  problems.back().green.resize(static_cast<size_t>(7) * g.n_t);
+  problems.back().green_windows.resize(static_cast<size_t>(7) * dp::kGreenWindowFloats);
   auto cuda = dp::makeSolver(dp::Backend::kCuda, g, vp_);
   std::vector<dp::Policy> batch;
   cuda->solveBatch(problems, &batch);
@@ -171,7 +215,7 @@ TEST_F(CudaEquivalence, BatchEqualsOneByOne) {
     cuda->solveInto(problems[i], &single);
     EXPECT_EQ(single.cost_to_go, batch[i].cost_to_go) << "problem " << i;
     EXPECT_EQ(single.control, batch[i].control) << "problem " << i;
-    EXPECT_EQ(single.status, batch[i].status) << "problem " << i;
+    expectSameSummary(single, batch[i], "batch problem " + std::to_string(i));
   }
 }
 
