@@ -67,6 +67,7 @@ struct ProblemHeader {
   float accel_max_mps2;
   float snap_fraction;
   dp::CarState initial;  // where the forward simulation starts
+  int host_layer;        // the position whose J the forward kernel copies for the host (-1: none)
 };
 
 // Byte offsets of the arrays inside one packed problem block (sized for the solver's grid.n_steps).
@@ -140,15 +141,19 @@ struct ForwardRecord {
 };
 
 // The output buffer of a batch of `capacity` problems, one allocation (and one pinned mirror on the host):
-//   [capacity ForwardRecords][per problem: J for positions 0..grid.n_steps, then mu for steps 0..n_steps-1]
-// so that a solve downloads one contiguous range of it.
+//   [host layers of n_states floats, problem capacity-1 first .. problem 0 last][capacity ForwardRecords]
+//   [per problem: J for positions 0..grid.n_steps, then mu for steps 0..grid.n_steps-1]
+// so that each of a solve's three downloads is one contiguous range, whatever the batch below capacity:
+// records + tables (full tables), the batch's host layers + records (tables off, one layer kept), records
+// alone (tables off).
 struct OutLayout {
-  size_t j_floats;   // (n_steps + 1) * n_states
-  size_t mu_shorts;  // n_steps * n_states
-  size_t stride;     // table bytes per problem
-  size_t records;    // byte offset of the ForwardRecords (0)
-  size_t tables;     // byte offset of the first problem's tables
-  size_t bytes;      // the whole buffer
+  size_t j_floats;     // (n_steps + 1) * n_states
+  size_t mu_shorts;    // n_steps * n_states
+  size_t stride;       // table bytes per problem
+  size_t layer_bytes;  // one host layer
+  size_t records;      // byte offset of the ForwardRecords (the host layers lie just before)
+  size_t tables;       // byte offset of the first problem's tables
+  size_t bytes;        // the whole buffer
 };
 
 OutLayout outLayout(const GridSpec& g, int capacity) {
@@ -157,8 +162,9 @@ OutLayout outLayout(const GridSpec& g, int capacity) {
   o.j_floats = static_cast<size_t>(g.n_steps + 1) * g.nStates();
   o.mu_shorts = static_cast<size_t>(g.n_steps) * g.nStates();
   o.stride = align16(o.j_floats * sizeof(float) + o.mu_shorts * sizeof(std::int16_t));
-  o.records = 0;
-  o.tables = align16(cap * sizeof(ForwardRecord));
+  o.layer_bytes = align16(static_cast<size_t>(g.nStates()) * sizeof(float));
+  o.records = cap * o.layer_bytes;
+  o.tables = o.records + align16(cap * sizeof(ForwardRecord));
   o.bytes = o.tables + cap * o.stride;
   return o;
 }
@@ -175,6 +181,10 @@ __host__ __device__ std::int16_t* muOf(unsigned char* out, const OutLayout& o, i
 
 __host__ __device__ ForwardRecord* recordOf(unsigned char* out, const OutLayout& o, int problem) {
   return reinterpret_cast<ForwardRecord*>(out + o.records) + problem;
+}
+
+__host__ __device__ float* hostLayerOf(unsigned char* out, const OutLayout& o, int problem) {
+  return reinterpret_cast<float*>(out + o.records - (static_cast<size_t>(problem) + 1) * o.layer_bytes);
 }
 
 // J_N of each problem at its own n_steps (solver_common's initTerminal).
@@ -343,7 +353,8 @@ __device__ unsigned long long globalTimerNs() {
 }
 
 // The forward simulation of finishPolicy (solver_common.cpp: forwardSummary) for one problem per block,
-// from its measured state over its own n_steps, on the J tables the recursion left in `out`.
+// from its measured state over its own n_steps, on the J tables the recursion left in `out`; first the
+// copy of the J layer the host asked for (tables off), which needs nothing of the simulation.
 // blockDim.x = kForwardThreads.
 __global__ void __launch_bounds__(kForwardThreads)
     forwardKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
@@ -358,6 +369,12 @@ __global__ void __launch_bounds__(kForwardThreads)
   const ProblemView pv = viewOf(packed, pl, problem);
   const int n = pv.header->n_steps;
   const int nc = g.nControls();
+  const int ns = g.nStates();
+  if (pv.header->host_layer >= 0) {
+    const float* j = jOf(out, ol, problem, pv.header->host_layer, ns);
+    float* layer = hostLayerOf(out, ol, problem);
+    for (int s = threadIdx.x; s < ns; s += blockDim.x) layer[s] = j[s];
+  }
   if (threadIdx.x == 0) {
     begin_ns = globalTimerNs();
     car = pv.header->initial;
@@ -369,7 +386,7 @@ __global__ void __launch_bounds__(kForwardThreads)
   for (int k = 0; k < n && !done; ++k) {
     const dp::StepLimits lim = stepLimitsOf(pv, k);
     const float* windows = signalWindowsOf(pv, k);
-    const float* j_next = jOf(out, ol, problem, k + 1, g.nStates());
+    const float* j_next = jOf(out, ol, problem, k + 1, ns);
     const dp::CarState x = car;  // read by all before blockArgmin's barrier; thread 0 writes it after
     float best = dp::kInfeasibleCost;
     int best_c = dp::kNoControl;
@@ -505,6 +522,13 @@ class CudaDpSolver final : public dp::DpSolver {
     solvePacked(problems.data(), static_cast<int>(problems.size()), out->data());
   }
 
+  void setKeepTables(bool keep) override { keep_tables_ = keep; }
+
+  void setHostLayer(int k) override {
+    checkHostLayer(k);
+    host_layer_ = k;
+  }
+
  private:
   void reserve(int batch) {
     if (batch <= capacity_) return;
@@ -520,9 +544,16 @@ class CudaDpSolver final : public dp::DpSolver {
     capacity_ = batch;
   }
 
+  // The J layer of problem p that the host receives: none with full tables (it gets them all), else the
+  // requested position, the problem's last one when its horizon is shorter.
+  int hostLayerFor(const dp::HorizonProblem& p) const {
+    return keep_tables_ || host_layer_ < 0 ? -1 : std::min(host_layer_, p.n_steps);
+  }
+
   void pack(const dp::HorizonProblem& p, unsigned char* block) const {
     std::memset(block, 0, packed_layout_.stride);
-    ProblemHeader h{p.n_steps, p.gamma, p.accel_min_mps2, p.accel_max_mps2, p.snap_fraction, p.initial};
+    ProblemHeader h{p.n_steps,         p.gamma,   p.accel_min_mps2, p.accel_max_mps2,
+                    p.snap_fraction, p.initial, hostLayerFor(p)};
     std::memcpy(block, &h, sizeof h);
     std::memcpy(block + packed_layout_.v_max, p.v_max_mps.data(), p.v_max_mps.size() * sizeof(float));
     std::memcpy(block + packed_layout_.v_min, p.v_min_mps.data(), p.v_min_mps.size() * sizeof(float));
@@ -594,24 +625,33 @@ class CudaDpSolver final : public dp::DpSolver {
     ECO_CUDA_CHECK(cudaEventRecord(start_, stream_));
     ECO_CUDA_CHECK(cudaGraphLaunch(exec, stream_));
     ECO_CUDA_CHECK(cudaEventRecord(stop_, stream_));
-    ECO_CUDA_CHECK(cudaMemcpyAsync(out_host_.get(), out_dev_.get(), out_layout_.tables + out_layout_.stride * batch,
-                                   cudaMemcpyDeviceToHost, stream_));
+    const OutLayout& ol = out_layout_;
+    const size_t records_end = ol.records + static_cast<size_t>(batch) * sizeof(ForwardRecord);
+    const size_t from = keep_tables_ || host_layer_ < 0 ? ol.records : ol.records - batch * ol.layer_bytes;
+    const size_t to = keep_tables_ ? ol.tables + ol.stride * batch : records_end;
+    ECO_CUDA_CHECK(cudaMemcpyAsync(out_host_.get() + from, out_dev_.get() + from, to - from, cudaMemcpyDeviceToHost,
+                                   stream_));
     const auto t1 = Clock::now();
     ECO_CUDA_CHECK(cudaStreamSynchronize(stream_));
     const auto t2 = Clock::now();
     float graph_ms = 0.0f;
     ECO_CUDA_CHECK(cudaEventElapsedTime(&graph_ms, start_, stop_));
     unsigned long long forward_begin = ~0ull, forward_end = 0;  // the forward kernel's span over the batch
-    const size_t ns = static_cast<size_t>(grid_.nStates());
+    const int ns = grid_.nStates();
     for (int i = 0; i < batch; ++i) {
       const dp::HorizonProblem& p = problems[i];
       dp::Policy& pol = out[i];
-      pol.resize(p.grid, p.n_steps);
-      parallelCopy(pol.cost_to_go.data(), jOf(out_host_.get(), out_layout_, i, 0, grid_.nStates()),
-                   (p.n_steps + 1) * ns * sizeof(float));
-      parallelCopy(pol.control.data(), muOf(out_host_.get(), out_layout_, i, 0, grid_.nStates()),
-                   p.n_steps * ns * sizeof(std::int16_t));
-      const ForwardRecord& r = *recordOf(out_host_.get(), out_layout_, i);
+      unsigned char* host = out_host_.get();
+      if (keep_tables_) {
+        pol.resize(p.grid, p.n_steps);
+        parallelCopy(pol.cost_to_go.data(), jOf(host, ol, i, 0, ns), (p.n_steps + 1) * ns * sizeof(float));
+        parallelCopy(pol.control.data(), muOf(host, ol, i, 0, ns), p.n_steps * ns * sizeof(std::int16_t));
+      } else {
+        const int layer = hostLayerFor(p);
+        pol.resizeOneLayer(p.grid, p.n_steps, layer);
+        if (layer >= 0) std::memcpy(pol.cost_to_go.data(), hostLayerOf(host, ol, i), ns * sizeof(float));
+      }
+      const ForwardRecord& r = *recordOf(host, ol, i);
       dp::applyForwardSummary(r.summary, &pol);
       forward_begin = std::min(forward_begin, r.begin_ns);
       forward_end = std::max(forward_end, r.end_ns);
@@ -619,27 +659,29 @@ class CudaDpSolver final : public dp::DpSolver {
     const double forward_ms = 1e-6 * static_cast<double>(forward_end - forward_begin);
     profile_.add(std::chrono::duration<double, std::milli>(t1 - t0).count(),
                  std::chrono::duration<double, std::milli>(t2 - t1).count(), graph_ms, forward_ms,
-                 std::chrono::duration<double, std::milli>(Clock::now() - t2).count());
+                 std::chrono::duration<double, std::milli>(Clock::now() - t2).count(), to - from);
   }
 
   // Where a solve's time goes (ECO_CUDA_PROFILE=1 prints the means when the solver is destroyed).
   struct Profile {
     long calls = 0;
-    double enqueue_ms = 0, wait_ms = 0, graph_ms = 0, forward_ms = 0, unpack_ms = 0;
-    void add(double enq, double wait, double graph, double forward, double unpack) {
+    double enqueue_ms = 0, wait_ms = 0, graph_ms = 0, forward_ms = 0, unpack_ms = 0, download_bytes = 0;
+    void add(double enq, double wait, double graph, double forward, double unpack, size_t bytes) {
       ++calls;
       enqueue_ms += enq;
       wait_ms += wait;
       graph_ms += graph;
       forward_ms += forward;
       unpack_ms += unpack;
+      download_bytes += static_cast<double>(bytes);
     }
     void print() const {
       const double n = static_cast<double>(calls);
       std::fprintf(stderr,
                    "cuda profile, mean of %ld calls [ms]: pack+upload+launch %.3f, wait for device and download %.3f "
-                   "(graph on device %.3f, of which forward simulation %.3f), copy into Policy %.3f\n",
-                   calls, enqueue_ms / n, wait_ms / n, graph_ms / n, forward_ms / n, unpack_ms / n);
+                   "(graph on device %.3f, of which forward simulation %.3f; %.0f bytes downloaded), copy into "
+                   "Policy %.3f\n",
+                   calls, enqueue_ms / n, wait_ms / n, graph_ms / n, forward_ms / n, download_bytes / n, unpack_ms / n);
     }
   };
   Profile profile_;
@@ -652,6 +694,8 @@ class CudaDpSolver final : public dp::DpSolver {
   OutLayout out_layout_;
   int groups_ = 1;
   size_t smem_bytes_ = 0;
+  bool keep_tables_ = true;  // setKeepTables
+  int host_layer_ = -1;      // setHostLayer
   cudaStream_t stream_ = nullptr;
   int capacity_ = 0;
   DeviceBuffer<model::VehicleParams> vp_dev_;

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The whole GPU check in one run, for any machine with a CUDA GPU and nvcc (no SUMO needed):
 # configure + build (CUDA on, SUMO off), the unit and gpu-labelled tests, compute-sanitizer memcheck and
-# racecheck on the bench, and the benchmark of every backend on the paper grid plus batched solves.
-# Results go to $OUT (default out/gpu): build.log, ctest.log, sanitizer logs, bench JSON, machine.txt.
+# racecheck, and the benchmark of every backend on the paper grid (the MPC's use, tables off, and with the
+# full tables) plus batched solves. Results go to $OUT (default out/gpu), at most 8 files: machine.txt,
+# build.log (configure + build), ctest.log, sanitizers.log, bench.txt (every bench, batch and replay run,
+# with the CUDA time breakdown), bench.json (their JSON, one object keyed by run), summary.txt.
 #
 #   bash tools/gpu_check.sh            # everything
 #   ECO_GPU_QUICK=1 bash tools/gpu_check.sh   # fewer bench problems (a smoke run)
@@ -47,56 +49,95 @@ if ! ls /usr/lib/x86_64-linux-gnu/libboost_program_options.* > /dev/null 2>&1 \
 fi
 
 set -e
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DECO_ENABLE_SUMO=OFF "${boost_args[@]}" > "$OUT/configure.log" 2>&1 \
-  || { tail -30 "$OUT/configure.log"; exit 1; }
-grep 'ecodrive:' "$OUT/configure.log"
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DECO_ENABLE_SUMO=OFF "${boost_args[@]}" > "$OUT/build.log" 2>&1 \
+  || { tail -30 "$OUT/build.log"; exit 1; }
+grep 'ecodrive:' "$OUT/build.log"
 targets=(ecodrive test_cuda_equivalence test_cuda_selection)
 [[ ${ECO_GPU_ALL_TESTS:-0} == 1 ]] && targets=(all)
-cmake --build "$build" -j"$(nproc)" --target "${targets[@]}" > "$OUT/build.log" 2>&1 \
+cmake --build "$build" -j"$(nproc)" --target "${targets[@]}" >> "$OUT/build.log" 2>&1 \
   || { grep -E 'error' -A3 "$OUT/build.log" | head -60; exit 1; }
 grep -E 'registers|spill' "$OUT/build.log" | sort | uniq -c | head -20 || true
 set +e
 
 status=0
+json_dir=$(mktemp -d)  # one JSON per run, merged into bench.json at the end
+trap 'rm -rf "$json_dir"' EXIT
+: > "$OUT/ctest.log"
 if [[ ${ECO_GPU_ALL_TESTS:-0} == 1 ]]; then  # the CPU suite too (CI runs it anyway)
-  ctest --test-dir "$build" --output-on-failure -j4 -LE gpu > "$OUT/ctest_cpu.log" 2>&1 || status=1
-  tail -5 "$OUT/ctest_cpu.log"
+  ctest --test-dir "$build" --output-on-failure -j4 -LE gpu >> "$OUT/ctest.log" 2>&1 || status=1
+  tail -5 "$OUT/ctest.log"
 fi
-ctest --test-dir "$build" --output-on-failure -V -L gpu > "$OUT/ctest_gpu.log" 2>&1 || status=1
-grep -E '^\S*[0-9]+: (full route|120 random|bench sequence)|tests passed|Failed|FAILED|Passed|Skipped' "$OUT/ctest_gpu.log" | head -30
+ctest --test-dir "$build" --output-on-failure -V -L gpu >> "$OUT/ctest.log" 2>&1 || status=1
+grep -E '^\S*[0-9]+: (full route|120 random|bench sequence)|tests passed|Failed|FAILED|Passed|Skipped' "$OUT/ctest.log" | head -30
 
 bench=$build/tools/ecodrive
-# Sanitizers on the bench: memcheck on the paper grid, racecheck (much slower: it tracks every shared-memory
-# access) on the coarse grid, which runs the same kernels with fewer blocks.
-compute-sanitizer --tool memcheck --error-exitcode 9 "$bench" bench --grid paper --backend cuda --problems 2 \
-  > "$OUT/memcheck.log" 2>&1 || status=1
-tail -2 "$OUT/memcheck.log"
-compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench --grid coarse --backend cuda \
-  --problems 2 > "$OUT/racecheck.log" 2>&1 || status=1
-tail -2 "$OUT/racecheck.log"
+# Sanitizers: memcheck on the paper-grid bench (tables off, the default) and on the tables-off test (the
+# host-layer copy), racecheck (much slower: it tracks every shared-memory access) on the coarse grid, which
+# runs the same kernels with fewer blocks, with the tables off and on.
+{
+  echo "== memcheck: bench --grid paper --problems 2"
+  compute-sanitizer --tool memcheck --error-exitcode 9 "$bench" bench --grid paper --backend cuda --problems 2 2>&1 \
+    || status=1
+  echo "== memcheck: test_cuda_equivalence --gtest_filter=*TablesOff*"
+  compute-sanitizer --tool memcheck --error-exitcode 9 "$build/tests/test_cuda_equivalence" \
+    --gtest_filter='*TablesOff*' 2>&1 || status=1
+  for tables in "" --full-tables; do
+    echo "== racecheck: bench --grid coarse --problems 2 $tables"
+    compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench --grid coarse \
+      --backend cuda --problems 2 $tables 2>&1 || status=1
+  done
+} > "$OUT/sanitizers.log"
+grep -E '^== |ERROR SUMMARY|RACECHECK SUMMARY|PASSED|FAILED' "$OUT/sanitizers.log"
 
 n=30
 [[ $quick == 1 ]] && n=10
 export ECO_CUDA_PROFILE=1  # the CUDA solver prints where a solve's time goes
-"$bench" bench --grid paper --backend cuda,cpu-parallel,cpu-serial --problems $n --json "$OUT/bench_paper.json" \
-  2>&1 | tee "$OUT/bench_paper.txt" || status=1
-"$bench" bench --grid paper --backend cuda --problems 200 --json "$OUT/bench_paper_cuda200.json" \
-  2>&1 | tee "$OUT/bench_paper_cuda200.txt" || status=1
-for k in 1 8 64; do
-  "$bench" bench --grid paper --backend cuda --problems 64 --batch $k --json "$OUT/bench_batch_$k.json" 2>&1 \
-    | tail -3 || status=1
-done > "$OUT/bench_batch.txt"
-cat "$OUT/bench_batch.txt"
-
-# A recorded co-simulation (`ecodrive run --controller dp-mpc --record-mpc FILE` on a machine with SUMO),
-# re-solved here: the same horizons on the GPU and on all CPU cores.
-for rec in ${ECO_MPC_RECORDS:-out/*.mpc}; do
-  [[ -f $rec ]] || continue
-  for b in cuda cpu-parallel; do
-    "$bench" mpc-replay --record "$rec" --backend $b --json "$OUT/replay_$(basename "$rec" .mpc)_$b.json" 2>&1 \
-      | tail -4 || status=1
+{
+  echo "== bench --grid paper (tables off: the MPC's use)"
+  "$bench" bench --grid paper --backend cuda,cpu-parallel,cpu-serial --problems $n --json "$json_dir/paper.json" 2>&1 \
+    || status=1
+  echo "== bench --grid paper --backend cuda --problems 200"
+  "$bench" bench --grid paper --backend cuda --problems 200 --json "$json_dir/paper_cuda200.json" 2>&1 || status=1
+  echo "== bench --grid paper --backend cuda --problems 200 --full-tables"
+  "$bench" bench --grid paper --backend cuda --problems 200 --full-tables \
+    --json "$json_dir/paper_cuda200_full_tables.json" 2>&1 || status=1
+  for k in 1 8 64; do
+    echo "== bench --grid paper --backend cuda --problems 64 --batch $k"
+    "$bench" bench --grid paper --backend cuda --problems 64 --batch $k --json "$json_dir/batch_$k.json" 2>&1 \
+      | tail -3 || status=1
   done
-done > "$OUT/replay.txt"
-cat "$OUT/replay.txt"
+  # A recorded co-simulation (`ecodrive run --controller dp-mpc --record-mpc FILE` on a machine with SUMO),
+  # re-solved here: the same horizons on the GPU and on all CPU cores.
+  for rec in ${ECO_MPC_RECORDS:-out/*.mpc}; do
+    [[ -f $rec ]] || continue
+    for b in cuda cpu-parallel; do
+      echo "== mpc-replay --record $rec --backend $b"
+      "$bench" mpc-replay --record "$rec" --backend $b --json "$json_dir/replay_$(basename "$rec" .mpc)_$b.json" 2>&1 \
+        | tail -4 || status=1
+    done
+  done
+} > "$OUT/bench.txt" 2>&1  # not through a pipe: the block must run in this shell to set status
+cat "$OUT/bench.txt"
+grep -q 'cuda profile' "$OUT/bench.txt" || status=1
+
+{
+  echo "{"
+  sep=""
+  for f in "$json_dir"/*.json; do
+    [[ -f $f ]] || continue
+    printf '%s"%s": ' "$sep" "$(basename "$f" .json)"
+    cat "$f"
+    sep=","
+  done
+  echo "}"
+} > "$OUT/bench.json"
+
+{
+  cat "$OUT/machine.txt"
+  grep -E 'tests passed|Failed|FAILED|Skipped' "$OUT/ctest.log" | head -20
+  grep -E '^== |ERROR SUMMARY|RACECHECK SUMMARY' "$OUT/sanitizers.log"
+  grep -E '^== |^cuda |cuda profile|tables returned' "$OUT/bench.txt"
+  echo "gpu_check: status $status"
+} > "$OUT/summary.txt"
 echo "gpu_check: status $status"
 exit $status

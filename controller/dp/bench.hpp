@@ -21,7 +21,8 @@ struct BenchStats {
   double ns_per_eval = 0.0;      // mean_ms / evals_per_solve
 };
 
-// Solves every problem once (after one untimed warm-up solve) and times each solve.
+// Solves every problem once (after one untimed warm-up solve) and times each solve, with the solver's own
+// table setting (DpSolver::setKeepTables: `ecodrive bench` times the MPC's use, tables off, by default).
 BenchStats benchSolver(DpSolver& solver, const std::vector<HorizonProblem>& problems);
 
 // Batched solves: the problems in consecutive batches of `batch` (the last one cycles back to the start

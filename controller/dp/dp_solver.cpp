@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "dp/cpu_backends.hpp"
 #if defined(ECO_HAS_CUDA)
@@ -14,6 +15,12 @@ namespace eco::dp {
 void DpSolver::solveBatch(const std::vector<HorizonProblem>& problems, std::vector<Policy>* out) {
   out->resize(problems.size());
   for (size_t i = 0; i < problems.size(); ++i) solveInto(problems[i], &(*out)[i]);
+}
+
+void DpSolver::checkHostLayer(int k) {
+  if (k < -1) {
+    throw std::invalid_argument("DpSolver::setHostLayer(" + std::to_string(k) + "): expected a position >= 0 or -1");
+  }
 }
 
 std::unique_ptr<DpSolver> makeSolver(Backend b, const GridSpec& grid, const model::VehicleParams& vp) {

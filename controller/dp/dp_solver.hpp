@@ -41,11 +41,23 @@ class DpSolver {
   // the CUDA backend overrides it with one batched launch. out is resized to problems.size().
   virtual void solveBatch(const std::vector<HorizonProblem>& problems, std::vector<Policy>* out);
 
+  // What the caller reads of later solves (Policy's "tables held"). true (the default): every layer of the
+  // cost-to-go and control tables. false: the status, first command and violation only, plus the
+  // cost-to-go of one position (setHostLayer): the cuda backend then downloads a few bytes instead of the
+  // whole tables (4.4 MB on the paper grid). The CPU backends fill the tables in place anyway and ignore it.
+  virtual void setKeepTables(bool /*keep*/) {}
+  // With the tables off: also keep J_k of position k (the problem's last position when its horizon is
+  // shorter; -1: none). Throws std::invalid_argument below -1.
+  virtual void setHostLayer(int k) { checkHostLayer(k); }
+
   Policy solve(const HorizonProblem& p) {
     Policy out;
     solveInto(p, &out);
     return out;
   }
+
+ protected:
+  static void checkHostLayer(int k);
 };
 
 // Builds a solver. kCuda throws std::runtime_error when not built with CUDA or when no usable device

@@ -2,13 +2,16 @@
 // >= 99.9 % of feasible cells and cost-to-go within 1e-5 relative where both are feasible, on random
 // horizon problems, on the bench sequence, in batches, and over a full-route receding-horizon run. The
 // forward simulation on the device (status, first command, violation) must equal the host's finishPolicy
-// on the same tables exactly, and cpu-serial's on the bench sequence.
+// on the same tables exactly, and cpu-serial's on the bench sequence; with the tables off (the MPC's use)
+// the summary and the one J layer kept must be those of the full tables.
 // Skips (with the reason) where no CUDA device is usable.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -217,6 +220,69 @@ TEST_F(CudaEquivalence, BatchEqualsOneByOne) {
     EXPECT_EQ(single.control, batch[i].control) << "problem " << i;
     expectSameSummary(single, batch[i], "batch problem " + std::to_string(i));
   }
+}
+
+// Tables off (the MPC's use): the same status, first command and violation as with full tables, the one J
+// layer asked for bit for bit (clipped to a shorter horizon's last position), and nothing else held; in a
+// batch too, and full tables again once switched back.
+TEST_F(CudaEquivalence, TablesOffKeepsSummaryAndOneLayer) {
+  const dp::GridSpec g = grid(dp::kPaperSizes);
+  const dp::DpSettings settings;
+  const dp::BenchScenario sc = dp::makeBenchScenario(g, vp_);
+  const dp::RouteValue terminal = dp::loadOrSolveRouteDp(sc.route, g, vp_, settings, sc.soc_start);
+  auto problems = dp::makeBenchProblems(sc, terminal, g, settings, 8);
+  problems.back().n_steps = 7;  // shorter than the layer asked for below
+  problems.back().v_max_mps.resize(8);
+  problems.back().v_min_mps.resize(8);
+  problems.back().grade_rad.resize(7);
+  problems.back().end_feature.resize(7);
+  problems.back().green_windows.resize(static_cast<size_t>(7) * dp::kGreenWindowFloats);
+  auto full = dp::makeSolver(dp::Backend::kCuda, g, vp_);
+  auto lean = dp::makeSolver(dp::Backend::kCuda, g, vp_);
+  lean->setKeepTables(false);
+  EXPECT_THROW(lean->setHostLayer(-2), std::invalid_argument);
+  const int layer = 12;
+  std::vector<dp::Policy> ref(problems.size());
+  for (size_t i = 0; i < problems.size(); ++i) full->solveInto(problems[i], &ref[i]);
+  dp::Policy got;
+  for (int asked : {-1, layer}) {
+    lean->setHostLayer(asked);
+    for (size_t i = 0; i < problems.size(); ++i) {
+      const std::string what = "problem " + std::to_string(i) + ", layer " + std::to_string(asked);
+      lean->solveInto(problems[i], &got);
+      expectSameSummary(ref[i], got, what);
+      EXPECT_FALSE(got.full_tables) << what;
+      EXPECT_THROW(got.controlsAt(0), std::out_of_range) << what;
+      const int kept = asked < 0 ? -1 : std::min(asked, problems[i].n_steps);
+      EXPECT_EQ(got.cost_layer, kept) << what;
+      if (kept < 0) {
+        EXPECT_THROW(got.costAt(0), std::out_of_range) << what;
+        continue;
+      }
+      const float* a = ref[i].costAt(kept);
+      EXPECT_TRUE(std::equal(a, a + g.nStates(), got.costAt(kept))) << what;
+      EXPECT_THROW(got.costAt(kept == 0 ? 1 : 0), std::out_of_range) << what;
+    }
+  }
+  std::vector<dp::Policy> batch;
+  lean->solveBatch(problems, &batch);
+  for (size_t i = 0; i < problems.size(); ++i) {
+    const std::string what = "batch problem " + std::to_string(i);
+    expectSameSummary(ref[i], batch[i], what);
+    const int kept = std::min(layer, problems[i].n_steps);
+    ASSERT_EQ(batch[i].cost_layer, kept) << what;
+    const float* a = ref[i].costAt(kept);
+    EXPECT_TRUE(std::equal(a, a + g.nStates(), batch[i].costAt(kept))) << what;
+  }
+  // A single solve once the buffers hold a batch (the downloaded ranges depend on the batch, not capacity).
+  lean->solveInto(problems[1], &got);
+  expectSameSummary(ref[1], got, "single solve after the batch");
+  EXPECT_TRUE(std::equal(ref[1].costAt(layer), ref[1].costAt(layer) + g.nStates(), got.costAt(layer)));
+  lean->setKeepTables(true);
+  lean->solveInto(problems.front(), &got);
+  EXPECT_TRUE(got.full_tables);
+  EXPECT_EQ(got.cost_to_go, ref.front().cost_to_go);
+  EXPECT_EQ(got.control, ref.front().control);
 }
 
 TEST_F(CudaEquivalence, FullRouteRecedingHorizonMatchesCpu) {

@@ -22,6 +22,7 @@ int runBench(const Args& args) {
   int n_problems = 50;
   int batch = 0;
   bool route_run = false;
+  bool full_tables = false;
   po::options_description desc("ecodrive bench: DP solve times on a realistic sequence of horizon problems");
   desc.add_options()("help,h", "this help")("grid", po::value(&grid_text)->default_value("paper"),
                                             "paper | coarse | NV,NSOC,NT,NTE,NTB")(
@@ -33,6 +34,9 @@ int runBench(const Args& args) {
       "cache-dir", po::value(&cache_dir), "route-DP cache directory (default $XDG_CACHE_HOME/ecodrive)")(
       "batch", po::value(&batch)->default_value(0),
       "also time batched solves of K independent problems per call (solves per second against K)")(
+      "full-tables", po::bool_switch(&full_tables),
+      "time solves that return the whole cost-to-go and control tables (default: the MPC's use, status and first "
+      "command only, DpSolver::setKeepTables(false); only cuda downloads less)")(
       "route-run", po::bool_switch(&route_run),
       "also drive the whole bench route receding-horizon on each backend (no SUMO) and compare the runs");
   po::variables_map vm;
@@ -53,7 +57,10 @@ int runBench(const Args& args) {
   const std::vector<dp::Backend> backends = dp::parseBackendList(backends_text);
 
   std::vector<std::unique_ptr<dp::DpSolver>> solvers;  // all built first: a missing backend fails before any work
-  for (dp::Backend b : backends) solvers.push_back(dp::makeSolver(b, grid, vp));
+  for (dp::Backend b : backends) {
+    solvers.push_back(dp::makeSolver(b, grid, vp));
+    solvers.back()->setKeepTables(full_tables);
+  }
 
   const dp::BenchScenario sc = dp::makeBenchScenario(grid, vp);
   const dp::RouteValue rv = dp::loadOrSolveRouteDp(sc.route, grid, vp, settings, sc.soc_start, cache_dir);
@@ -68,6 +75,8 @@ int runBench(const Args& args) {
       "feasible), %.3g time-cell updates, %.3g MB J read, %.3g MB J/mu written\n",
       w.transitions, 100.0 * w.feasible_transitions / w.transitions, w.soc_evals,
       100.0 * w.feasible_soc / std::max(w.soc_evals, 1.0), w.cell_updates, w.bytes_read / 1e6, w.bytes_written / 1e6);
+  std::printf("tables returned: %s\n", full_tables ? "all (--full-tables)"
+                                                   : "status and first command only (the MPC's use; --full-tables: all)");
   std::printf("%-13s %7s %8s %10s %10s %12s %10s %10s %11s\n", "backend", "solves", "feasible", "mean_ms", "median_ms",
               "var_ms2", "max_ms", "min_ms", "ns/eval");
   const double load_before = dp::loadAverage1();
@@ -154,7 +163,8 @@ int runBench(const Args& args) {
       }
       js << "\n  },";
     }
-    js << "\n  \"grid\": \"" << dp::describe(grid) << "\",\n  \"problems\": " << n_problems << ",\n  \"machine\": \""
+    js << "\n  \"grid\": \"" << dp::describe(grid) << "\",\n  \"problems\": " << n_problems
+       << ",\n  \"full_tables\": " << (full_tables ? "true" : "false") << ",\n  \"machine\": \""
        << machine << "\",\n  \"load_avg_1min\": [" << load_before << ", " << load_after << "]\n}\n";
     std::printf("wrote %s\n", json_path.c_str());
   }
