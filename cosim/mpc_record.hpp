@@ -8,7 +8,7 @@
 // Text, one item per line; floats with %.9g (exact for float) and times with %.17g (exact for double):
 //   ecodrive-mpc-record 2
 //   grid <paper|coarse|NV,...>  horizon_steps <N>  dd <m>  tf <s>  v_max <m/s>  yellow_decel <m/s2>  soc_start <x>
-//        gamma <g>  lookahead_steps <N>  lookahead_tf <s>
+//        gamma <g>  accel_max <m/s2>  lookahead_steps <N>  lookahead_tf <s>
 //   route <name> <length_m> <dd_m>
 //   speed <n>      then n lines: from_m v_max_mps v_min_mps
 //   grade <n>      then n lines: from_m grade_rad
@@ -32,6 +32,7 @@ struct Header {
   std::string grid = "paper";
   int horizon_steps = 20;
   float dd_m = 10.0f, tf_s = 80.0f, v_max_mps = 20.0f, yellow_decel_mps2 = 3.0f, soc_start = 0.5f, gamma = 0.8f;
+  float accel_max_mps2 = 1.5f;
   int lookahead_steps = 0;  // 0: no look-ahead DP
   float lookahead_tf_s = 0.0f;
   route::RouteSpec route;
@@ -50,9 +51,9 @@ inline void writeHeader(std::ostream& o, const Header& h) {
   o << "ecodrive-mpc-record 2\n";
   std::snprintf(b, sizeof b,
                 "grid %s horizon_steps %d dd %.9g tf %.9g v_max %.9g yellow_decel %.9g soc_start %.9g gamma %.9g "
-                "lookahead_steps %d lookahead_tf %.9g\n",
+                "accel_max %.9g lookahead_steps %d lookahead_tf %.9g\n",
                 h.grid.c_str(), h.horizon_steps, h.dd_m, h.tf_s, h.v_max_mps, h.yellow_decel_mps2, h.soc_start, h.gamma,
-                h.lookahead_steps, h.lookahead_tf_s);
+                h.accel_max_mps2, h.lookahead_steps, h.lookahead_tf_s);
   o << b;
   std::snprintf(b, sizeof b, "route %s %.9g %.9g\n", h.route.name.c_str(), h.route.length_m, h.route.dd_m);
   o << b << "speed " << h.route.speed.size() << "\n";
@@ -122,11 +123,11 @@ inline void read(const std::string& path, Header* h, std::vector<Solve>* solves)
   }
   {
     auto is = next();
-    std::string k[10];
+    std::string k[11];
     if (!(is >> k[0] >> h->grid >> k[1] >> h->horizon_steps >> k[2] >> h->dd_m >> k[3] >> h->tf_s >> k[4] >>
           h->v_max_mps >> k[5] >> h->yellow_decel_mps2 >> k[6] >> h->soc_start >> k[7] >> h->gamma >> k[8] >>
-          h->lookahead_steps >> k[9] >> h->lookahead_tf_s) ||
-        k[7] != "gamma" || k[8] != "lookahead_steps" || k[9] != "lookahead_tf") {
+          h->accel_max_mps2 >> k[9] >> h->lookahead_steps >> k[10] >> h->lookahead_tf_s) ||
+        k[7] != "gamma" || k[8] != "accel_max" || k[9] != "lookahead_steps" || k[10] != "lookahead_tf") {
       fail("bad grid line");
     }
   }

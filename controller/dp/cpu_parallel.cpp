@@ -40,8 +40,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void relaxTimeAxis(
 }
 
 // State-control evaluations per step below which threads cost more than they save (the coarse test grid
-// has ~1e5; the paper grid 2.5e7).
-constexpr double kMinParallelWork = 2.0e6;
+// has ~1e5, the look-ahead grid ~3e5, the paper grid 2.5e7).
+constexpr double kMinParallelWork = 2.0e5;
 
 class CpuParallelSolver final : public DpSolver {
  public:

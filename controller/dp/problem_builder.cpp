@@ -9,9 +9,28 @@
 
 namespace eco::dp {
 
+namespace {
+
+constexpr float kOpenEnd_s = 1.0e6f;  // "green from here on": beyond any time axis
+
+// Appends "green from the forecast's end on" to windows w (kMaxGreenWindows - 1 in use at most), merging
+// with a window that runs up to that end.
+void openBeyond(float forecast_end_s, float* w) {
+  int n = 0;
+  while (n < kMaxGreenWindows && w[2 * n] < w[2 * n + 1]) ++n;
+  if (n > 0 && w[2 * n - 1] >= forecast_end_s - 1e-3f) {
+    w[2 * n - 1] = kOpenEnd_s;
+    return;
+  }
+  w[2 * n] = forecast_end_s;
+  w[2 * n + 1] = kOpenEnd_s;
+}
+
+}  // namespace
+
 void buildHorizonProblem(const route::Route& route, int station, double t_now_s, const route::SpatForecast& spat,
                          const RouteValue& terminal, const GridSpec& grid, const DpSettings& settings,
-                         const CarState& x, HorizonProblem* out) {
+                         const CarState& x, HorizonProblem* out, bool open_beyond_forecast) {
   const int last = route.stations() - 1;
   if (station < 0 || station >= last) {
     throw std::invalid_argument("buildHorizonProblem: station " + std::to_string(station) + " outside 0 .. " +
@@ -51,8 +70,10 @@ void buildHorizonProblem(const route::Route& route, int station, double t_now_s,
         throw std::invalid_argument("buildHorizonProblem: signal " + std::to_string(route.signal_id[s]) +
                                     " at station " + std::to_string(s) + " is missing from the SPaT forecast");
       }
-      route::relativeGreenWindows(*f, spat.t_now_s + spat.horizon_s, t_now_s, kMaxGreenWindows,
-                                  p.green_windows.data() + static_cast<size_t>(k) * kGreenWindowFloats);
+      const double end_s = spat.t_now_s + spat.horizon_s;
+      float* w = p.green_windows.data() + static_cast<size_t>(k) * kGreenWindowFloats;
+      route::relativeGreenWindows(*f, end_s, t_now_s, kMaxGreenWindows - (open_beyond_forecast ? 1 : 0), w);
+      if (open_beyond_forecast) openBeyond(static_cast<float>(end_s - t_now_s), w);
     }
   }
   const float* tc = terminal.at(station + n);

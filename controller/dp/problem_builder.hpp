@@ -12,11 +12,13 @@ namespace eco::dp {
 // Horizon from station `station` at absolute time t_now_s in state x (x.t_rel_s ignored, set to 0):
 // n_steps = min(grid.n_steps, last station - station); limits, grades and features of the stations (the
 // minimum speed settings.v_min_moving_mps between stop lines); green windows of the forecast relative to
-// t_now_s; terminal cost = route value at station + n_steps (the same at every time node). Throws std::invalid_argument when a signal of the
+// t_now_s; terminal cost = route value at station + n_steps (the same at every time node). With
+// open_beyond_forecast every signal counts as green after the forecast's end (the look-ahead DP's reading:
+// what is not known yet is open, as in the route DP), else as red (the horizon's: the safe side). Throws std::invalid_argument when a signal of the
 // window is missing from the forecast or the station is the last one. Reuses out's storage.
 void buildHorizonProblem(const route::Route& route, int station, double t_now_s, const route::SpatForecast& spat,
                          const RouteValue& terminal, const GridSpec& grid, const DpSettings& settings,
-                         const CarState& x, HorizonProblem* out);
+                         const CarState& x, HorizonProblem* out, bool open_beyond_forecast = false);
 
 // Forecast of every signal of the route at time t_now_s for a car at station `station` with speed v_mps
 // (yellow rule with settings.yellow_decel_mps2), over grid.tf_s().

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -23,7 +25,9 @@ DpMpc::DpMpc(const route::Route& route, const dp::GridSpec& grid, const model::V
   if (lookahead) lookahead_ = std::make_unique<Lookahead>(route_, grid_, vp_, settings_, backend, *lookahead);
 }
 
-float DpMpc::forecastHorizon_s() const { return lookahead_ ? std::max(lookahead_->tf_s(), grid_.tf_s()) : grid_.tf_s(); }
+float DpMpc::forecastHorizon_s() const {
+  return lookahead_ ? std::max(lookahead_->forecast_s(), grid_.tf_s()) : grid_.tf_s();
+}
 
 MpcOutput DpMpc::step(const MpcInput& in) {
   MpcOutput out;
@@ -38,8 +42,9 @@ MpcOutput DpMpc::step(const MpcInput& in) {
   out.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out.status = policy_.status;
   out.violation = policy_.violation;
-  if (policy_.feasible) {
+  if (policy_.status != dp::SolveStatus::kInitialOutOfGrid) {
     out.cmd = dp::controlAt(problem_, policy_, vp_, 0, x);
+    out.plan_incomplete = !policy_.feasible && out.cmd.feasible;
     if (out.cmd.feasible) {
       const model::StepResult r =
           model::spatialStep(vp_, in.v_mps, out.cmd.t_eng_nm, out.cmd.t_bsg_nm, problem_.grade_rad[0], grid_.dd_m,

@@ -29,7 +29,11 @@ struct MpcInput {
 };
 
 struct MpcOutput {
-  dp::Command cmd;  // torques to apply over the next dd (cmd.feasible false: horizon infeasible)
+  dp::Command cmd;  // torques to apply over the next dd (cmd.feasible false: no feasible control at the state)
+  // The policy's forward simulation broke a constraint beyond the first step (status kInfeasible, violation
+  // says which) while the first step itself is feasible: cmd is that step, the receding horizon re-plans at
+  // the next station. A grid-rounding artefact mostly (the simulation runs at the continuous state).
+  bool plan_incomplete = false;
   dp::SolveStatus status = dp::SolveStatus::kInfeasible;
   double solve_ms = 0.0;      // wall time of the horizon solve (the look-ahead's included)
   double lookahead_ms = 0.0;  // of which the look-ahead DP

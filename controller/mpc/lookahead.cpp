@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -16,7 +18,8 @@ namespace {
 dp::GridSpec lookaheadGrid(const dp::GridSpec& h, const LookaheadOptions& o) {
   const float ratio = o.tf_s / h.dt_grid_s;
   const int n_t = static_cast<int>(std::lround(ratio));
-  if (o.n_steps < h.n_steps || std::fabs(ratio - static_cast<float>(n_t)) > 1e-3f || n_t < h.n_t) {
+  if (o.n_steps < h.n_steps || std::fabs(ratio - static_cast<float>(n_t)) > 1e-3f ||
+      o.tf_s - Lookahead::kOpenTail_s < h.tf_s()) {
     throw std::invalid_argument("look-ahead DP: " + std::to_string(o.n_steps) + " steps / " + std::to_string(o.tf_s) +
                                 " s must cover the horizon (" + std::to_string(h.n_steps) + " steps, " +
                                 std::to_string(h.tf_s()) + " s) on its time step " + std::to_string(h.dt_grid_s) + " s");
@@ -63,20 +66,32 @@ void Lookahead::setTerminal(int station, double t_s, const route::SpatForecast& 
                             dp::HorizonProblem* horizon) {
   const dp::GridSpec& h = horizon->grid;
   const auto t0 = std::chrono::steady_clock::now();
-  dp::buildHorizonProblem(route_, station, t_s, spat, terminal_, grid_, settings_, x, &problem_);
+  dp::buildHorizonProblem(route_, station, t_s, spat, terminal_, grid_, settings_, x, &problem_, true);
   solver_->solveInto(problem_, &policy_);
   last_solve_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   // Both windows end at the route's last station when it is near: then the look-ahead's last position is
   // the horizon's, and its cost-to-go there is the route DP again.
-  const float* j = policy_.costAt(std::min(horizon->n_steps, problem_.n_steps));
+  const int n = std::min(horizon->n_steps, problem_.n_steps);
+  const float* j = policy_.costAt(n);
+  // c_T(v, xi, t) = V_route(v, xi) + [J_look(v, xi*, t) - V_look(v, xi*)] at the measured SoC xi*: the
+  // bracket is what the signals beyond the horizon add to the cost-to-go when arriving at time t, the route
+  // DP on the horizon's fine SoC axis keeps pricing the SoC (the look-ahead's coarse SoC axis could not:
+  // its neutrality band would be half its SoC step wide).
+  dp::GridSpec g1 = grid_;
+  g1.n_t = 1;  // the route value's (v, xi) rows
+  const dp::AxisPos ps = onAxis(dp::axisPos(x.soc, grid_.soc0, grid_.dsoc, grid_.n_soc, dp::kSnapFraction), grid_.n_soc);
+  const float* v_look = terminal_.at(station + n);
   for (int iv = 0; iv < h.n_v; ++iv) {
     const dp::AxisPos pv = onAxis(dp::axisPos(h.v(iv), grid_.v0_mps, grid_.dv_mps, grid_.n_v, dp::kSnapFraction), grid_.n_v);
-    for (int isoc = 0; isoc < h.n_soc; ++isoc) {
-      const dp::AxisPos ps =
-          onAxis(dp::axisPos(h.soc(isoc), grid_.soc0, grid_.dsoc, grid_.n_soc, dp::kSnapFraction), grid_.n_soc);
-      const dp::CellRows rows = dp::cellRows(grid_, pv.i, pv.f, ps.i, ps.f);
-      float* out = horizon->terminal_cost.data() + h.stateIndex(iv, isoc, 0);
-      for (int it = 0; it < h.n_t; ++it) out[it] = dp::bilerp(j, rows, it);
+    const float base = dp::bilerp(v_look, dp::cellRows(g1, pv.i, pv.f, ps.i, ps.f), 0);
+    const dp::CellRows rows = dp::cellRows(grid_, pv.i, pv.f, ps.i, ps.f);
+    for (int it = 0; it < h.n_t; ++it) {
+      const float look = dp::bilerp(j, rows, it);
+      const bool feasible = look < dp::kFeasibleLimit && base < dp::kFeasibleLimit;
+      for (int isoc = 0; isoc < h.n_soc; ++isoc) {
+        float& c = horizon->terminal_cost[h.stateIndex(iv, isoc, it)];
+        c = feasible && c < dp::kFeasibleLimit ? c + (look - base) : dp::kInfeasibleCost;
+      }
     }
   }
 }

@@ -5,8 +5,11 @@
 // the same horizon problem (dp/horizon_problem.hpp, the same solvers and model) on a coarse grid over a
 // longer window (default 800 m and 180 s), solved from the same station, time and state at every MPC step
 // with the same SPaT forecast; its cost-to-go at the inner horizon's last position, interpolated onto the
-// inner (v, xi) nodes, becomes the inner terminal cost c_T(v, xi, t). Its own terminal is the route DP on
-// its grid. Both share the time axis node for node (the same time step), so no interpolation in t.
+// inner speed nodes at the measured SoC, adds its time-dependent part to the inner terminal cost (the route
+// DP's value on the inner grid, which keeps pricing the SoC): lookahead.cpp. Its own terminal is the route
+// DP on its grid. Both share the time axis node for node (the same time step), so no interpolation in t.
+// Beyond the forecast the look-ahead counts every signal as green (open, as the route DP does): what is not
+// known yet must not make the terminal cost infeasible.
 #include <memory>
 #include <string>
 
@@ -20,9 +23,9 @@ namespace eco::mpc {
 
 struct LookaheadOptions {
   int n_steps = 80;         // spatial steps of the look-ahead window (at the horizon's dd)
-  float tf_s = 180.0f;      // its time axis (a multiple of the horizon grid's time step)
+  float tf_s = 240.0f;      // its time axis (a multiple of the horizon grid's time step)
   float dv_mps = 1.0f;      // speed step of its grid (over the horizon grid's speed range)
-  int n_soc = 6, n_te = 12, n_tb = 5;
+  int n_soc = 3, n_te = 12, n_tb = 3;
   float soc_target = 0.5f;  // the route DP's SoC neutrality target
   std::string cache_dir;    // route-DP cache ("" = default)
 };
@@ -34,12 +37,16 @@ class Lookahead {
   Lookahead(const route::Route& route, const dp::GridSpec& horizon_grid, const model::VehicleParams& vp,
             const dp::DpSettings& settings, dp::Backend backend, const LookaheadOptions& opt);
 
-  // Solves the look-ahead problem from (station, t_s, x) with forecast spat (covering tf_s()) and sets
-  // horizon->terminal_cost from its cost-to-go at horizon->n_steps. horizon was built for the same station.
+  // Solves the look-ahead problem from (station, t_s, x) with forecast spat (covering forecast_s()) and adds
+  // its time-dependent part to horizon->terminal_cost (built by buildHorizonProblem for the same station).
   void setTerminal(int station, double t_s, const route::SpatForecast& spat, const dp::CarState& x,
                    dp::HorizonProblem* horizon);
 
   float tf_s() const { return grid_.tf_s(); }
+  // The SPaT span it reads: its time axis but the last kOpenTail_s, where every signal counts as open (a
+  // wait for a green the forecast does not show yet, e.g. of an actuated signal, stays feasible at its cost).
+  float forecast_s() const { return grid_.tf_s() - kOpenTail_s; }
+  static constexpr float kOpenTail_s = 60.0f;
   const dp::GridSpec& grid() const { return grid_; }
   double lastSolveMs() const { return last_solve_ms_; }
 

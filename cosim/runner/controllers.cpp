@@ -53,6 +53,13 @@ class DpMpcController final : public EgoController {
       if (o.gamma > 1.0) throw std::invalid_argument("--gamma " + std::to_string(o.gamma) + ": expected 0..1");
       settings_.gamma = static_cast<float>(o.gamma);
     }
+    if (o.accel_max_mps2 >= 0.0) {
+      if (!(o.accel_max_mps2 > 0.0 && o.accel_max_mps2 <= kProfileAccelMax_mps2)) {
+        throw std::invalid_argument("--accel-max " + std::to_string(o.accel_max_mps2) + ": expected (0, " +
+                                    std::to_string(kProfileAccelMax_mps2) + "] m/s^2");
+      }
+      settings_.accel_max_mps2 = static_cast<float>(o.accel_max_mps2);
+    }
     dp::RouteValue terminal = dp::loadOrSolveRouteDp(route_, grid_, vp_, settings_, o.soc_start, o.cache_dir);
     mpc::LookaheadOptions la;
     la.n_steps = o.lookahead_steps;
@@ -74,6 +81,7 @@ class DpMpcController final : public EgoController {
       h.yellow_decel_mps2 = settings_.yellow_decel_mps2;
       h.soc_start = o.soc_start;
       h.gamma = settings_.gamma;
+      h.accel_max_mps2 = settings_.accel_max_mps2;
       h.lookahead_steps = o.lookahead_steps;
       h.lookahead_tf_s = static_cast<float>(o.lookahead_tf_s);
       h.route = g.toRouteSpec("ego_route", o.dd_m);
@@ -167,8 +175,9 @@ class DpMpcController final : public EgoController {
           r.solve_ms = mo.solve_ms;
           mpcrec::writeSolve(record_, r);
         }
-        infeasible_ = !(mo.status == dp::SolveStatus::kOk && mo.cmd.feasible);
-        if (infeasible_ && std::getenv("ECO_DEBUG_MPC")) {
+        infeasible_ = !mo.cmd.feasible;
+        out.plan_incomplete = mo.plan_incomplete;
+        if ((infeasible_ || mo.plan_incomplete) && std::getenv("ECO_DEBUG_MPC")) {
           std::fprintf(stderr, "dp-mpc t=%.1f station %d v=%.2f: infeasible (%s)\n", in.t_s, st, v,
                        mo.violation.empty() ? dp::toString(mo.status) : mo.violation.c_str());
         }

@@ -43,6 +43,7 @@ struct ControlOutput {
   bool solved = false;                // a horizon was solved this step
   double solve_ms = 0.0;
   bool infeasible = false;     // that horizon had no feasible solution (fallback this step)
+  bool plan_incomplete = false;  // its plan broke a constraint beyond the first step (first step applied)
   std::string filter;          // "" or what capped the command: "leader", "signal"
   double v_target_mps = -1.0;  // the DP's speed at the next station (trace)
 };
@@ -64,10 +65,11 @@ struct DpMpcOptions {
   double dd_m = 10.0;
   double tf_s = 80.0;
   int lookahead_steps = 80;       // look-ahead DP (mpc/lookahead.hpp) over this many steps; 0: off
-  double lookahead_tf_s = 180.0;  // its time axis
+  double lookahead_tf_s = 240.0;  // its time axis
   double resolve_interval_s = 1.0;  // re-solve while standing (waiting at a signal or behind a car)
   double filter_decel_mps2 = 3.0;   // the safety filter's braking (the yellow rule's a_comf too)
   double gamma = -1.0;              // stage-cost weight of fuel vs time (< 0: DpSettings' default)
+  double accel_max_mps2 = -1.0;     // a_max of the DP (< 0: DpSettings' default)
   std::string cache_dir;            // route-DP cache ("" = default)
   float soc_start = 0.5f;           // the SoC neutrality target of the route DP
   // Write every horizon solve (the MPC input: station, time, speed, SoC, SPaT; and the command it gave)

@@ -230,6 +230,7 @@ std::string summaryJson(const RunSummary& s) {
   o << "},\n"
     << "  \"filter_steps\": " << s.filter_steps << ",\n"
     << "  \"infeasible_horizons\": " << s.infeasible_horizons << ",\n"
+    << "  \"incomplete_plans\": " << s.incomplete_plans << ",\n"
     << "  \"solves\": " << s.solves << ",\n"
     << "  \"solver_ms_mean\": " << num(s.solver_ms_mean) << ",\n"
     << "  \"solver_ms_var\": " << num(s.solver_ms_var) << ",\n"
@@ -366,6 +367,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
       o.soc_start = soc0;
       o.record_path = c.record_mpc;
       o.gamma = c.gamma;
+      o.accel_max_mps2 = c.accel_max_mps2;
       ctl = makeDpMpcController(geom, vcfg, o);
       sum.backend = c.backend;
     }
@@ -394,7 +396,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
     const bool lookahead = commands && c.lookahead_steps > 0;
     const double signal_range = std::max(c.horizon_steps, lookahead ? c.lookahead_steps : 0) * c.dd_m + kSignalRangeExtra_m;
     SpatOptions spat;
-    spat.horizon_s = lookahead ? std::max(c.tf_s, c.lookahead_tf_s) : c.tf_s;
+    spat.horizon_s = lookahead ? std::max(c.tf_s, c.lookahead_tf_s - mpc::Lookahead::kOpenTail_s) : c.tf_s;
     spat.comfortable_decel_mps2 = 3.0;
     EgoState s = sim->egoState();
     double dist = geom.distanceOf(s.route_index, s.lane_id, s.lane_pos_m);
@@ -421,6 +423,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
         solve_sq += co.solve_ms * co.solve_ms;
         sum.solver_ms_max = std::max(sum.solver_ms_max, co.solve_ms);
         if (co.infeasible) ++sum.infeasible_horizons;
+        if (co.plan_incomplete) ++sum.incomplete_plans;
       }
       if (!co.filter.empty()) ++sum.filter_steps;
       if (commands) sim->setEgoSpeed(co.speed_cmd_mps);

@@ -52,8 +52,9 @@ struct ScenarioConfig {
   double dd_m = 10.0;
   double tf_s = 80.0;
   int lookahead_steps = 80;      // look-ahead DP window (mpc/lookahead.hpp); 0: off (the paper's terminal cost)
-  double lookahead_tf_s = 180.0;  // its time axis, and then the SPaT window
+  double lookahead_tf_s = 240.0;  // its time axis (the SPaT window: all but its last minute)
   double gamma = -1.0;      // DP stage-cost weight (fuel vs time); < 0: the DP's default
+  double accel_max_mps2 = -1.0;  // DP acceleration limit a_max; < 0: the DP's default
   std::string vehicle_ini;  // "" = config/vehicle.ini
   std::string cache_dir;    // route-DP cache
   std::string record_mpc;   // write every horizon solve here (cosim/mpc_record.hpp)
@@ -80,6 +81,7 @@ struct RunSummary {
   std::map<std::string, int> override_causes;
   int filter_steps = 0;  // steps where the controller's own safety filter capped its command
   int infeasible_horizons = 0;
+  int incomplete_plans = 0;  // horizons whose plan broke a constraint beyond the first step (first step applied)
   int solves = 0;
   double solver_ms_mean = 0.0, solver_ms_var = 0.0, solver_ms_max = 0.0;
   double engine_correction_max_nm = 0.0;

@@ -41,7 +41,10 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "lookahead-steps", po::value(&c.lookahead_steps)->default_value(80),
       "look-ahead DP over this many spatial steps beyond the car, whose cost-to-go is the horizon's terminal cost "
       "(0: off, the route DP's as in the paper)")(
-      "lookahead-tf", po::value(&c.lookahead_tf_s)->default_value(180.0), "the look-ahead DP's time axis [s]")(
+      "lookahead-tf", po::value(&c.lookahead_tf_s)->default_value(240.0),
+      "the look-ahead DP's time axis [s]; the SPaT forecast covers all but its last 60 s")(
+      "accel-max", po::value(&c.accel_max_mps2)->default_value(-1.0),
+      "DP acceleration limit a_max [m/s^2] (default: the DP's)")(
       "gamma", po::value(&c.gamma)->default_value(-1.0),
       "DP stage cost (gamma fuel + (1 - gamma)) dt: lower favours travel time (default: the DP's, 0.8)")(
       "config", po::value(&c.vehicle_ini), "vehicle parameter file (default config/vehicle.ini)")(
@@ -67,8 +70,9 @@ void finishScenarioConfig(cosim::ScenarioConfig& c, const std::string& ego_route
   if (c.horizon_steps < 1) throw std::invalid_argument("--horizon-steps: expected >= 1");
   if (!(c.dd_m > 0.0)) throw std::invalid_argument("--dd: expected > 0 m");
   if (!(c.tf_s > 0.0)) throw std::invalid_argument("--tf: expected > 0 s");
-  if (c.lookahead_steps != 0 && (c.lookahead_steps < c.horizon_steps || c.lookahead_tf_s < c.tf_s)) {
-    throw std::invalid_argument("--lookahead-steps / --lookahead-tf: expected 0 (off) or at least --horizon-steps / --tf");
+  if (c.lookahead_steps != 0 && (c.lookahead_steps < c.horizon_steps || c.lookahead_tf_s < c.tf_s + 60.0)) {
+    throw std::invalid_argument(
+        "--lookahead-steps / --lookahead-tf: expected 0 (off) or at least --horizon-steps / --tf + 60 s");
   }
   if (c.backend != "auto") dp::parseBackend(c.backend);  // throws with the name
   dp::parseGridSizes(c.grid);
@@ -120,6 +124,7 @@ std::string comparisonTable(const std::vector<cosim::RunSummary>& runs) {
   row("teleports", [&](const auto& r) { return f("%13.0f", r.teleports); });
   row("overrides (SUMO won)", [&](const auto& r) { return f("%13.0f", r.overrides); });
   row("infeasible horizons", [&](const auto& r) { return f("%13.0f", r.infeasible_horizons); });
+  row("incomplete plans", [&](const auto& r) { return f("%13.0f", r.incomplete_plans); });
   row("solver ms mean", [&](const auto& r) { return f("%13.2f", r.solver_ms_mean); });
   row("solver ms variance", [&](const auto& r) { return f("%13.2f", r.solver_ms_var); });
   row("solver ms max", [&](const auto& r) { return f("%13.2f", r.solver_ms_max); });

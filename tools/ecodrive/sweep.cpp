@@ -397,7 +397,7 @@ const std::vector<std::string>& summaryKeys() {
   static const std::vector<std::string> keys = {
       "complete",       "fuel_g",        "fuel_corrected_g", "travel_time_s",
       "stops",          "soc_start",     "soc_end",          "red_light_violations",
-      "collisions",     "teleports",     "overrides",        "infeasible_horizons",
+      "collisions",     "teleports",     "overrides",        "infeasible_horizons", "incomplete_plans",
       "solver_ms_mean", "solver_ms_var", "solver_ms_max"};
   return keys;
 }
