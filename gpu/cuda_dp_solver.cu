@@ -1,29 +1,33 @@
 // cuda: the DP backward recursion on an NVIDIA GPU (paper section IV, "Parallel DP Architecture").
 //
-// Per step k, for every problem of the batch:
-//   kernel 1 (transitionKernel), one thread per (v, T_eng, T_bsg): dp::evalTransition, the paper's first
-//     kernel (dv, dt, battery power, stage cost, the step's constraints), into a table in global memory;
-//   kernel 2 (relaxKernel), one block per (v, xi): the block first turns its speed's row of the table into
-//     per-control records in shared memory (SoC transition at its xi, the four J_{k+1} rows and the
-//     weights, pruned controls flagged), then its threads, laid out as n_t time nodes x G control groups,
-//     try the controls of their group in ascending index for their time node: the interpolation weights
-//     and the time shift of a control are shared by the whole time axis, and neighbouring threads read
-//     neighbouring J_{k+1} entries (coalesced). The G partial minima per time node are merged in shared
-//     memory (lower cost, then lower control index), so there are no atomics and the argmin is that of
-//     cpu-serial: the lowest index among the minimal costs.
-// After the recursion, forwardKernel (one block per problem) simulates the policy forward from the
-// measured state, as finishPolicy does on the host: per step its threads evaluate the controls at the
-// continuous state (dp::forwardCandidate), a block argmin picks the lowest F (ties: the lowest index),
-// and one thread drives the car to the next position (dp::advanceCar). It writes the ForwardSummary
-// (status, first command, violation) that the host turns into the Policy's fields.
+// For every problem of the batch:
+//   terminalKernel: J_N = the problem's terminal cost at its own n_steps.
+//   transitionKernel, once for all steps, one thread per (k, v, T_eng, T_bsg): dp::evalTransition, the
+//     paper's first kernel (dv, dt, battery power, stage cost, the step's constraints), into one table per
+//     step in global memory. Nothing of it depends on J, so it is not launched step by step.
+//   relaxKernel, per step k, one block per (v, xi): the block first turns its speed's row of step k's table
+//     into per-control records in shared memory (SoC transition at its xi, the four J_{k+1} rows and the
+//     weights) and lists the feasible controls in ascending order, then its threads, laid out as n_t time
+//     nodes x G control groups, try the listed controls of their group in ascending index for their time
+//     node: the interpolation weights and the time shift of a control are shared by the whole time axis,
+//     and neighbouring threads read neighbouring J_{k+1} entries (coalesced). The G partial minima per
+//     time node are merged in shared memory (lower cost, then lower control index), so there are no
+//     atomics and the argmin is that of cpu-serial: the lowest index among the minimal costs.
+//   forwardKernel, one block per problem: the policy simulated forward from the measured state, as
+//     finishPolicy does on the host: per step its threads evaluate the controls at the continuous state
+//     (dp::forwardCandidate), a block argmin picks the lowest F (ties: the lowest index), and one thread
+//     drives the car to the next position (dp::advanceCar). It writes the ForwardSummary (status, first
+//     command, violation) that the host turns into the Policy's fields, and copies the J layer the host
+//     asked for (tables off).
 // Every value comes from the same ECO_HD functions of dp/transition.hpp and dp/forward_step.hpp that the
 // CPU backends call, in the same order, compiled without FMA contraction (-fmad=false; the host uses
 // -ffp-contract=off).
 //
-// Data movement per solve: one host->device copy of the packed problems (pinned staging buffer), the
-// steps and the forward simulation as one CUDA graph (no host round trip between steps), one
-// device->host copy of the summaries and the cost-to-go and policy tables. Device buffers are allocated
-// once per solver and grown only when a batch is larger.
+// Data movement per solve: one host->device copy of the packed problems (pinned staging buffer), all
+// kernels as one CUDA graph per batch size (no host round trip between steps), one device->host copy of
+// the summaries and, as the caller asked (DpSolver::setKeepTables / setHostLayer), the whole cost-to-go
+// and policy tables or one J layer. Device buffers are allocated once per solver and grown only when a
+// batch is larger.
 #include <cuda_runtime.h>
 
 #include <algorithm>
@@ -36,7 +40,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "cuda_check.hpp"
@@ -58,6 +61,7 @@ constexpr int kTransitionThreads = 256;
 constexpr int kTargetRelaxThreads = 256;
 constexpr int kForwardThreads = 1024;  // one block per problem, a thread per control (690 on the paper grid)
 constexpr int kWarp = 32;
+constexpr int kMaxBatch = 65535;  // the problem is a grid dimension y or z of the launches
 
 // Per-problem header at the start of its packed block.
 struct ProblemHeader {
@@ -187,6 +191,20 @@ __host__ __device__ float* hostLayerOf(unsigned char* out, const OutLayout& o, i
   return reinterpret_cast<float*>(out + o.records - (static_cast<size_t>(problem) + 1) * o.layer_bytes);
 }
 
+// The transition tables: per problem, per step k = 0 .. grid.n_steps-1, n_v rows of n_controls.
+__host__ __device__ size_t stepTableSize(const GridSpec& g) { return static_cast<size_t>(g.n_v) * g.nControls(); }
+
+__device__ size_t stepTableOffset(const GridSpec& g, int problem, int k) {
+  return (static_cast<size_t>(problem) * g.n_steps + k) * stepTableSize(g);
+}
+
+// The lower of two candidates (F, control): lower F, then lower index. A control is only ever recorded with
+// F < kInfeasibleCost, so equal F means both hold a control or neither does: this is the order in which the
+// host's ascending strict-< loop keeps its first minimum.
+__device__ bool lowerCandidate(float f, int c, float best_f, int best_c) {
+  return f < best_f || (f == best_f && c < best_c);
+}
+
 // J_N of each problem at its own n_steps (solver_common's initTerminal).
 __global__ void terminalKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
                                const unsigned char* __restrict__ packed, unsigned char* __restrict__ out) {
@@ -198,10 +216,12 @@ __global__ void terminalKernel(const model::VehicleParams* __restrict__ vp, Grid
   jOf(out, ol, problem, n, g.nStates())[s] = pv.terminal[s];
 }
 
-// Kernel 1: the transition table of step k over (v, T_eng, T_bsg).
-__global__ void transitionKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, int k,
-                                 const unsigned char* __restrict__ packed, Transition* __restrict__ table) {
-  const int problem = blockIdx.y;
+// Kernel 1 of every step in one launch (blockIdx.y = step k): the transition table over (v, T_eng, T_bsg)
+// does not depend on J, so the recursion need not wait for it step by step (20 launches fewer).
+__global__ void transitionKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl,
+                                 const unsigned char* __restrict__ packed, Transition* __restrict__ tables) {
+  const int k = blockIdx.y;
+  const int problem = blockIdx.z;
   const int nc = g.nControls();
   const int e = blockIdx.x * blockDim.x + threadIdx.x;
   if (e >= g.n_v * nc) return;
@@ -209,7 +229,7 @@ __global__ void transitionKernel(const model::VehicleParams* __restrict__ vp, Gr
   if (k >= pv.header->n_steps) return;
   const dp::StepLimits lim = stepLimitsOf(pv, k);
   const int iv = e / nc, c = e % nc;
-  table[static_cast<size_t>(problem) * g.n_v * nc + e] =
+  tables[stepTableOffset(g, problem, k) + e] =
       dp::evalTransition(*vp, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
 }
 
@@ -228,7 +248,7 @@ struct ControlRecord {
 // Kernel 2: J_k and mu_k of one (v, xi) pair of one problem. blockDim.x = n_t * groups.
 __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
                             int k, int groups, const unsigned char* __restrict__ packed,
-                            const Transition* __restrict__ table, unsigned char* __restrict__ out) {
+                            const Transition* __restrict__ tables, unsigned char* __restrict__ out) {
   extern __shared__ unsigned char smem[];
   const int problem = blockIdx.y;
   const ProblemView pv = viewOf(packed, pl, problem);
@@ -245,9 +265,10 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   ControlRecord* rec = reinterpret_cast<ControlRecord*>(smem);
   float* best_all = reinterpret_cast<float*>(rec + nc);
   int* best_c_all = reinterpret_cast<int*>(best_all + groups * g.n_t);
+  std::int16_t* candidates = reinterpret_cast<std::int16_t*>(best_c_all + groups * g.n_t);  // nc + 1 entries
 
   // Phase A: per-control records of this speed row at this SoC.
-  const Transition* row = table + (static_cast<size_t>(problem) * g.n_v + iv) * nc;
+  const Transition* row = tables + stepTableOffset(g, problem, k) + static_cast<size_t>(iv) * nc;
   for (int c = threadIdx.x; c < nc; c += blockDim.x) {
     const Transition tr = row[c];
     ControlRecord r;
@@ -269,16 +290,34 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   }
   __syncthreads();
 
-  // Phase B: thread (group, it) tries controls group, group + groups, ... in ascending order.
+  // The feasible controls in ascending order (one warp: ballot and prefix count per 32 controls), so that
+  // phase B spends no instructions on the ~80 % of controls that are pruned. candidates[nc] = their count.
+  if (threadIdx.x < kWarp) {
+    const int lane = threadIdx.x;
+    int count = 0;
+    for (int c0 = 0; c0 < nc; c0 += kWarp) {
+      const int c = c0 + lane;
+      const bool feasible = c < nc && rec[c].feasible;
+      const unsigned mask = __ballot_sync(0xffffffffu, feasible);
+      if (feasible) candidates[count + __popc(mask & ((1u << lane) - 1u))] = static_cast<std::int16_t>(c);
+      count += __popc(mask);
+    }
+    if (lane == 0) candidates[nc] = static_cast<std::int16_t>(count);
+  }
+  __syncthreads();
+
+  // Phase B: thread (group, it) tries the feasible controls group, group + groups, ... of the list, in
+  // ascending control order.
   const int it = threadIdx.x % g.n_t;
   const int group = threadIdx.x / g.n_t;
+  const int n_candidates = candidates[nc];
   const float* j_next = jOf(out, ol, problem, k + 1, ns);
   float best = dp::kInfeasibleCost;
   int best_c = dp::kNoControl;
   if (group < groups) {
-    for (int c = group; c < nc; c += groups) {
+    for (int i = group; i < n_candidates; i += groups) {
+      const int c = candidates[i];
       const ControlRecord& r = rec[c];
-      if (!r.feasible) continue;
       Transition tr;
       tr.stage_cost = r.stage_cost;
       tr.it_shift = r.it_shift;
@@ -301,7 +340,7 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
     for (int q = 1; q < groups; ++q) {
       const float f = best_all[q * g.n_t + it];
       const int c = best_c_all[q * g.n_t + it];
-      if (f < best || (f == best && c != dp::kNoControl && c < best_c)) {
+      if (lowerCandidate(f, c, best, best_c)) {
         best = f;
         best_c = c;
       }
@@ -310,13 +349,6 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
     jOf(out, ol, problem, k, ns)[s] = best;
     muOf(out, ol, problem, k, ns)[s] = static_cast<std::int16_t>(best_c);
   }
-}
-
-// The lower of two candidates (F, control): lower F, then lower index. A control is only ever recorded with
-// F < kInfeasibleCost, so equal F means both hold a control or neither does: this is the order in which the
-// host's ascending strict-< loop keeps its first minimum.
-__device__ bool lowerCandidate(float f, int c, float best_f, int best_c) {
-  return f < best_f || (f == best_f && c < best_c);
 }
 
 // Block argmin of the threads' (f, c); the result is valid in thread 0. Every thread of the block calls it
@@ -480,7 +512,8 @@ class CudaDpSolver final : public dp::DpSolver {
     groups_ = std::max(1, kTargetRelaxThreads / grid.n_t);
     groups_ = std::min(groups_, std::max(1, 1024 / grid.n_t));
     smem_bytes_ = static_cast<size_t>(grid.nControls()) * sizeof(ControlRecord) +
-                  static_cast<size_t>(groups_) * grid.n_t * (sizeof(float) + sizeof(int));
+                  static_cast<size_t>(groups_) * grid.n_t * (sizeof(float) + sizeof(int)) +
+                  (static_cast<size_t>(grid.nControls()) + 1) * sizeof(std::int16_t);
     int device = 0;
     ECO_CUDA_CHECK(cudaGetDevice(&device));
     int smem_optin = 0;
@@ -518,6 +551,10 @@ class CudaDpSolver final : public dp::DpSolver {
   void solveBatch(const std::vector<dp::HorizonProblem>& problems, std::vector<dp::Policy>* out) override {
     out->resize(problems.size());
     if (problems.empty()) return;
+    if (problems.size() > static_cast<size_t>(kMaxBatch)) {
+      throw std::invalid_argument("backend cuda: a batch of " + std::to_string(problems.size()) +
+                                  " problems; at most " + std::to_string(kMaxBatch) + " per call");
+    }
     for (const auto& p : problems) dp::checkProblem(grid_, p);
     solvePacked(problems.data(), static_cast<int>(problems.size()), out->data());
   }
@@ -532,11 +569,10 @@ class CudaDpSolver final : public dp::DpSolver {
  private:
   void reserve(int batch) {
     if (batch <= capacity_) return;
-    const size_t nc = static_cast<size_t>(grid_.nControls());
     out_layout_ = outLayout(grid_, batch);
     packed_dev_ = deviceAlloc<unsigned char>(packed_layout_.stride * batch);
     out_dev_ = deviceAlloc<unsigned char>(out_layout_.bytes);
-    table_dev_ = deviceAlloc<Transition>(sizeof(Transition) * grid_.n_v * nc * batch);
+    table_dev_ = deviceAlloc<Transition>(sizeof(Transition) * stepTableSize(grid_) * grid_.n_steps * batch);
     packed_host_ = pinnedAlloc(packed_layout_.stride * batch);
     out_host_ = pinnedAlloc(out_layout_.bytes);
     for (auto& [key, exec] : graphs_) cudaGraphExecDestroy(exec);
@@ -563,21 +599,24 @@ class CudaDpSolver final : public dp::DpSolver {
     std::memcpy(block + packed_layout_.windows, p.green_windows.data(), p.green_windows.size() * sizeof(float));
   }
 
-  // The backward recursion of `batch` problems whose longest horizon has max_steps steps and their forward
-  // simulations, as launches on stream_ (captured into a graph by graphFor).
-  void enqueueSteps(int batch, int max_steps) {
+  // The backward recursion of `batch` problems and their forward simulations, as launches on stream_
+  // (captured into a graph by graphFor). Always grid.n_steps steps: the kernels of a step beyond a problem's
+  // own n_steps return at once, and one graph per batch size serves every mix of horizons, so that a
+  // shorter horizon near the route's end never costs a graph capture and instantiation in the middle of a
+  // run (a spike of about a millisecond).
+  void enqueueSteps(int batch) {
     const GridSpec g = grid_;
     const dim3 term_grid((g.nStates() + 255) / 256, batch);
     terminalKernel<<<term_grid, 256, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_, packed_dev_.get(),
                                                    out_dev_.get());
     ECO_CUDA_CHECK_LAUNCH();
-    const dim3 tr_grid((g.n_v * g.nControls() + kTransitionThreads - 1) / kTransitionThreads, batch);
+    const dim3 tr_grid((g.n_v * g.nControls() + kTransitionThreads - 1) / kTransitionThreads, g.n_steps, batch);
+    transitionKernel<<<tr_grid, kTransitionThreads, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, packed_dev_.get(),
+                                                                  table_dev_.get());
+    ECO_CUDA_CHECK_LAUNCH();
     const dim3 relax_grid(g.nVSoc(), batch);
     const int relax_threads = g.n_t * groups_;
-    for (int k = max_steps - 1; k >= 0; --k) {
-      transitionKernel<<<tr_grid, kTransitionThreads, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, k,
-                                                                    packed_dev_.get(), table_dev_.get());
-      ECO_CUDA_CHECK_LAUNCH();
+    for (int k = g.n_steps - 1; k >= 0; --k) {
       relaxKernel<<<relax_grid, relax_threads, smem_bytes_, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_,
                                                                        k, groups_, packed_dev_.get(),
                                                                        table_dev_.get(), out_dev_.get());
@@ -588,14 +627,13 @@ class CudaDpSolver final : public dp::DpSolver {
     ECO_CUDA_CHECK_LAUNCH();
   }
 
-  cudaGraphExec_t graphFor(int batch, int max_steps) {
-    const auto key = std::make_pair(batch, max_steps);
-    const auto it = graphs_.find(key);
+  cudaGraphExec_t graphFor(int batch) {
+    const auto it = graphs_.find(batch);
     if (it != graphs_.end()) return it->second;
     cudaGraph_t graph = nullptr;
     ECO_CUDA_CHECK(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
     try {
-      enqueueSteps(batch, max_steps);
+      enqueueSteps(batch);
     } catch (...) {
       cudaStreamEndCapture(stream_, &graph);
       if (graph) cudaGraphDestroy(graph);
@@ -606,7 +644,7 @@ class CudaDpSolver final : public dp::DpSolver {
     const cudaError_t e = cudaGraphInstantiate(&exec, graph, 0);
     cudaGraphDestroy(graph);
     ECO_CUDA_CHECK(e);
-    graphs_.emplace(key, exec);
+    graphs_.emplace(batch, exec);
     return exec;
   }
 
@@ -614,12 +652,10 @@ class CudaDpSolver final : public dp::DpSolver {
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
     reserve(batch);
-    int max_steps = 0;
     for (int i = 0; i < batch; ++i) {
       pack(problems[i], packed_host_.get() + static_cast<size_t>(i) * packed_layout_.stride);
-      max_steps = std::max(max_steps, problems[i].n_steps);
     }
-    const cudaGraphExec_t exec = graphFor(batch, max_steps);
+    const cudaGraphExec_t exec = graphFor(batch);
     ECO_CUDA_CHECK(cudaMemcpyAsync(packed_dev_.get(), packed_host_.get(), packed_layout_.stride * batch,
                                    cudaMemcpyHostToDevice, stream_));
     ECO_CUDA_CHECK(cudaEventRecord(start_, stream_));
@@ -704,7 +740,7 @@ class CudaDpSolver final : public dp::DpSolver {
   DeviceBuffer<Transition> table_dev_;
   PinnedBuffer packed_host_;
   PinnedBuffer out_host_;
-  std::map<std::pair<int, int>, cudaGraphExec_t> graphs_;
+  std::map<int, cudaGraphExec_t> graphs_;  // by batch size
 };
 
 }  // namespace

@@ -75,8 +75,8 @@ int runBench(const Args& args) {
       "feasible), %.3g time-cell updates, %.3g MB J read, %.3g MB J/mu written\n",
       w.transitions, 100.0 * w.feasible_transitions / w.transitions, w.soc_evals,
       100.0 * w.feasible_soc / std::max(w.soc_evals, 1.0), w.cell_updates, w.bytes_read / 1e6, w.bytes_written / 1e6);
-  std::printf("tables returned: %s\n", full_tables ? "all (--full-tables)"
-                                                   : "status and first command only (the MPC's use; --full-tables: all)");
+  std::printf("tables returned: %s\n",
+              full_tables ? "all (--full-tables)" : "status and first command only (the MPC's use; --full-tables: all)");
   std::printf("%-13s %7s %8s %10s %10s %12s %10s %10s %11s\n", "backend", "solves", "feasible", "mean_ms", "median_ms",
               "var_ms2", "max_ms", "min_ms", "ns/eval");
   const double load_before = dp::loadAverage1();
