@@ -5,6 +5,7 @@
 #include <random>
 
 #include "cosim/spat_forecast.hpp"
+#include "dp/transition.hpp"
 
 namespace eco::cosim {
 namespace {
@@ -192,9 +193,9 @@ TEST(SpatForecast, ToRouteForecastKeepsMatchedSignalsOnceAndSamplesLikeTheDp) {
   const auto f = toRouteForecast({w, unmatched, dup}, 100.0, 80.0);
   ASSERT_EQ(f.signals.size(), 1u);
   ASSERT_NE(f.find(3), nullptr);
-  std::vector<std::uint8_t> ind(80);
-  eco::route::sampleGreenIndicator(*f.find(3), 180.0, 100.0, 1.0, 80, ind.data());
-  for (int z = 0; z < 80; ++z) EXPECT_EQ(ind[z] != 0, isGreenAt(w, 100.0 + z)) << z;
+  float rel[2 * eco::dp::kMaxGreenWindows];
+  eco::route::relativeGreenWindows(*f.find(3), 180.0, 100.0, eco::dp::kMaxGreenWindows, rel);
+  for (int z = 0; z < 80; ++z) EXPECT_EQ(eco::dp::greenAtTime(rel, static_cast<float>(z)), isGreenAt(w, 100.0 + z)) << z;
 }
 
 }  // namespace

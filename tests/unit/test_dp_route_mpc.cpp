@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -15,7 +16,7 @@
 namespace eco::dp {
 namespace {
 
-TEST(Spat, YellowRuleAndIndicatorSampling) {
+TEST(Spat, YellowRuleAndRelativeWindows) {
   // Green 0..30 s, yellow 30..33 s, red 33..60 s, cycle 60 s.
   const route::FixedTimeSignal sig{5, 0.0, 30.0, 3.0, 27.0};
   // 20 m from the line at 14 m/s with 3 m/s^2: braking distance 32.7 m > 20 m -> yellow counts as green.
@@ -28,15 +29,30 @@ TEST(Spat, YellowRuleAndIndicatorSampling) {
   // 100 m away: the car can stop, the yellow is red.
   const route::SignalForecast far = sig.forecast(25.0, 80.0, 100.0, 14.0, 3.0);
   EXPECT_DOUBLE_EQ(far.green[0].end_s, 30.0);
-  // Indicator at 2 s steps from t = 26 s: green at 26, 28 (and 30, 32 with the yellow), red from 34 s, green at 60 s.
-  std::uint8_t ind[40];
-  route::sampleGreenIndicator(near, 25.0 + 80.0, 26.0, 2.0, 40, ind);
-  EXPECT_EQ(ind[0], 1);
-  EXPECT_EQ(ind[3], 1);   // 32 s, yellow counted as green
-  EXPECT_EQ(ind[4], 0);   // 34 s
-  EXPECT_EQ(ind[16], 0);  // 58 s
-  EXPECT_EQ(ind[17], 1);  // 60 s
-  EXPECT_EQ(ind[39], 0);  // 104 s: beyond the window end (90 s)
+  // Relative to t = 26 s with the forecast ending at 105 s: [0, 7) (the yellow counted), [34, 64) (the 60 s
+  // green, clipped to the window end 90 s), unused pairs (0, 0); a slot too few drops the later window.
+  float w[2 * kMaxGreenWindows];
+  EXPECT_EQ(route::relativeGreenWindows(near, 25.0 + 80.0, 26.0, kMaxGreenWindows, w), 0);
+  EXPECT_FLOAT_EQ(w[0], 0.0f);
+  EXPECT_FLOAT_EQ(w[1], 7.0f);
+  EXPECT_FLOAT_EQ(w[2], 34.0f);
+  EXPECT_FLOAT_EQ(w[3], 64.0f);
+  EXPECT_EQ(w[4], w[5]);
+  EXPECT_TRUE(greenAtTime(w, 6.9f));
+  EXPECT_FALSE(greenAtTime(w, 7.0f));
+  EXPECT_FLOAT_EQ(departureTime(w, 8.0f), 34.0f);
+  EXPECT_FLOAT_EQ(departureTime(w, 40.0f), 40.0f) << "green: leave at once";
+  EXPECT_LT(departureTime(w, 64.0f), 0.0f) << "no green left in the forecast";
+  EXPECT_EQ(route::relativeGreenWindows(near, 25.0 + 80.0, 26.0, 1, w), 1);
+}
+
+TEST(Transition, LerpFeasibleRoundsTheBoundaryToTheNearerNode) {
+  EXPECT_FLOAT_EQ(lerpFeasible(10.0f, 20.0f, 0.25f), 12.5f);
+  EXPECT_FLOAT_EQ(lerpFeasible(10.0f, kInfeasibleCost, 0.4f), 10.0f);
+  EXPECT_EQ(lerpFeasible(10.0f, kInfeasibleCost, 0.6f), kInfeasibleCost);
+  EXPECT_FLOAT_EQ(lerpFeasible(kInfeasibleCost, 20.0f, 0.6f), 20.0f);
+  EXPECT_EQ(lerpFeasible(kInfeasibleCost, kInfeasibleCost, 0.5f), kInfeasibleCost);
+  EXPECT_FLOAT_EQ(lerpFeasible(kPenalty, 0.0f, 0.5f), 0.5f * kPenalty) << "a penalised node is feasible";
 }
 
 TEST(RouteDp, CachedByRouteAndParameters) {
@@ -65,7 +81,7 @@ TEST(RouteDp, ValueIsFiniteFromRestAndNeutralAtTheEnd) {
   // From rest at the start, at the SoC target's node: a finite, plausible cost (fuel g + time s).
   const int is = static_cast<int>(std::lround((sc.soc_start - g.soc0) / g.dsoc));
   const float v0 = rv.at(0)[0 * g.n_soc + is];
-  EXPECT_LT(v0, kPenalty);
+  EXPECT_LT(v0, kFeasibleLimit);
   EXPECT_GT(v0, 10.0f);
   // At the end: zero at or above the target, penalised below it.
   const float* end = rv.at(rv.n_stations - 1);
@@ -105,6 +121,50 @@ TEST(RecedingHorizon, FullRouteRunIsFeasibleAndRespectsSignals) {
   EXPECT_EQ(a.fuel_g, b.fuel_g);
   std::printf("route run: fuel %.1f g, %.1f s, %d stops, SoC %.3f -> %.3f\n", a.fuel_g, a.travel_time_s, a.stops,
               sc.soc_start, a.soc_end);
+}
+
+// The look-ahead DP sees a red beyond the horizon: the terminal cost it sets depends on the arrival time, and
+// the full-route run with it still keeps every signal and limit.
+TEST(Lookahead, TerminalCostPricesTheSignalsBeyondTheHorizon) {
+  const GridSpec g = coarseGrid();
+  const model::VehicleParams& vp = vehicle();
+  const BenchScenario sc = makeBenchScenario(g, vp);
+  const DpSettings st;
+  const std::string cache = std::string(ECO_BINARY_DIR) + "/test-cache";
+  const RouteValue rv = loadOrSolveRouteDp(sc.route, g, vp, st, sc.soc_start, cache);
+  mpc::LookaheadOptions lo;
+  lo.n_steps = 40;
+  lo.tf_s = g.tf_s() + mpc::Lookahead::kOpenTail_s;
+  lo.soc_target = sc.soc_start;
+  lo.cache_dir = cache;
+  mpc::Lookahead look(sc.route, g, vp, st, Backend::kCpuParallel, lo);
+  // Station 0 at t = 0: signal 1 (250 m, 25 stations) lies beyond the 20-station horizon and inside the look-ahead.
+  const CarState x{8.0f, sc.soc_start, 0.0f};
+  const route::SpatForecast f = forecastFixedTime(sc.route, sc.signals, 0, 0.0, x.v_mps, look.forecast_s(), st);
+  HorizonProblem p;
+  buildHorizonProblem(sc.route, 0, 0.0, f, rv, g, st, x, &p);
+  const std::vector<float> route_only = p.terminal_cost;
+  look.setTerminal(0, 0.0, f, x, &p);
+  const int iv = static_cast<int>(std::lround(10.0f / g.dv_mps));
+  const int is = static_cast<int>(std::lround((sc.soc_start - g.soc0) / g.dsoc));
+  float lo_c = kInfeasibleCost, hi_c = 0.0f;
+  for (int it = 0; it < g.n_t; ++it) {
+    EXPECT_EQ(route_only[g.stateIndex(iv, is, it)], route_only[g.stateIndex(iv, is, 0)]) << "route DP: constant in t";
+    const float c = p.terminal_cost[g.stateIndex(iv, is, it)];
+    if (c < kFeasibleLimit) {
+      lo_c = std::min(lo_c, c);
+      hi_c = std::max(hi_c, c);
+    }
+  }
+  EXPECT_GT(hi_c - lo_c, 1.0f) << "arrival time at the horizon's end must matter with a signal ahead";
+
+  const mpc::RunResult a =
+      mpc::runRecedingHorizon(sc.route, sc.signals, g, vp, st, rv, sc.soc_start, Backend::kCpuParallel, &lo);
+  ASSERT_EQ(static_cast<int>(a.points.size()), sc.route.stations());
+  EXPECT_EQ(a.red_violations, 0);
+  for (const mpc::RunPoint& q : a.points) EXPECT_LE(q.v_mps, sc.route.v_max_mps[q.station] + 1e-4f);
+  std::printf("route run with look-ahead: fuel %.1f g, %.1f s, %d stops, %d infeasible\n", a.fuel_g, a.travel_time_s,
+              a.stops, a.infeasible_steps);
 }
 
 TEST(RecedingHorizon, StepApiFromOutside) {

@@ -65,7 +65,7 @@ TEST(DpSolver, TinyProblemEqualsExhaustiveEnumeration) {
   // Enumerate every control sequence from every grid state of position 0, using the same transition
   // functions with nearest-neighbour next states, summing costs right to left as the recursion does.
   std::function<float(int, int, int, int)> best_from = [&](int k, int iv, int is, int it) -> float {
-    if (k == p.n_steps) return p.terminal_cost[iv * g.n_soc + is];
+    if (k == p.n_steps) return p.terminal_cost[g.stateIndex(iv, is, it)];
     const StepLimits lim = stepLimits(p, k);
     float best = kInfeasibleCost;
     for (int c = 0; c < g.nControls(); ++c) {
@@ -93,7 +93,7 @@ TEST(DpSolver, TinyProblemEqualsExhaustiveEnumeration) {
         EXPECT_NEAR(got, expect, 1e-5f * std::max(1.0f, std::fabs(expect)))
             << "iv " << iv << " is " << is << " it " << it;
         ++checked;
-        feasible += expect < kPenalty;
+        feasible += expect < kFeasibleLimit;
       }
     }
   }
@@ -210,7 +210,7 @@ TEST(DpSolver, SerialAndParallelAgree) {
     for (int k = 0; k < p.n_steps; ++k) {
       for (int s = 0; s < g.nStates(); ++s) {
         const float ja = a.costAt(k)[s], jb = b.costAt(k)[s];
-        if (ja >= kPenalty) continue;
+        if (ja >= kFeasibleLimit) continue;
         cells += 1;
         same += a.controlsAt(k)[s] == b.controlsAt(k)[s];
         max_rel = std::max(max_rel, std::fabs(ja - jb) / std::max(1.0f, std::fabs(ja)));
