@@ -22,6 +22,7 @@ DpMpc::DpMpc(const route::Route& route, const dp::GridSpec& grid, const model::V
       settings_(settings),
       terminal_(std::move(terminal)),
       solver_(dp::makeSolver(backend, grid, vp)) {
+  solver_->setKeepTables(false);  // the MPC needs the first command only (Policy::first_command)
   if (lookahead) lookahead_ = std::make_unique<Lookahead>(route_, grid_, vp_, settings_, backend, *lookahead);
 }
 
@@ -43,7 +44,7 @@ MpcOutput DpMpc::step(const MpcInput& in) {
   out.status = policy_.status;
   out.violation = policy_.violation;
   if (policy_.status != dp::SolveStatus::kInitialOutOfGrid) {
-    out.cmd = dp::controlAt(problem_, policy_, vp_, 0, x);
+    out.cmd = policy_.first_command;
     out.plan_incomplete = !policy_.feasible && out.cmd.feasible;
     if (out.cmd.feasible) {
       const model::StepResult r =
