@@ -49,8 +49,13 @@ void makeDirs(const std::string& dir) {
 
 }  // namespace
 
+float socPrice(const model::VehicleParams& vp, const DpSettings& settings, float soc, float correction_efficiency) {
+  const float pack_energy_j = vp.bat_capacity_as * model::lookup(vp.bat_ocv_v, soc);
+  return settings.gamma * pack_energy_j / (vp.fuel_lhv_j_per_g * correction_efficiency);
+}
+
 std::uint64_t routeDpKey(const route::Route& route, const GridSpec& grid, const model::VehicleParams& vp,
-                         const DpSettings& settings, float soc_target) {
+                         const DpSettings& settings, float soc_target, float soc_price) {
   Fnv f;
   f.add(&route.dd_m, sizeof(route.dd_m));
   f.addVec(route.v_max_mps);
@@ -63,11 +68,12 @@ std::uint64_t routeDpKey(const route::Route& route, const GridSpec& grid, const 
   f.add(&vp, sizeof(vp));
   f.add(&settings, sizeof(settings));
   f.add(&soc_target, sizeof(soc_target));
+  if (soc_price > 0.0f) f.add(&soc_price, sizeof(soc_price));  // keys of threshold-end values stay as they were
   return f.h;
 }
 
 RouteValue solveRouteDp(const route::Route& route, const GridSpec& grid, const model::VehicleParams& vp,
-                        const DpSettings& settings, float soc_target) {
+                        const DpSettings& settings, float soc_target, float soc_price) {
   route.validate();
   if (std::fabs(route.dd_m - grid.dd_m) > 1e-6f) {
     throw std::invalid_argument("route DP: route '" + route.name + "' dd_m " + std::to_string(route.dd_m) +
@@ -79,7 +85,7 @@ RouteValue solveRouteDp(const route::Route& route, const GridSpec& grid, const m
   rv.n_v = grid.n_v;
   rv.n_soc = grid.n_soc;
   rv.soc_target = soc_target;
-  rv.key = routeDpKey(route, grid, vp, settings, soc_target);
+  rv.key = routeDpKey(route, grid, vp, settings, soc_target, soc_price);
   const int nvs = grid.nVSoc();
   rv.value.assign(static_cast<size_t>(rv.n_stations) * nvs, kInfeasibleCost);
   // (v, xi) tables as time-less J rows: the horizon functions with a one-node time axis.
@@ -91,7 +97,8 @@ RouteValue solveRouteDp(const route::Route& route, const GridSpec& grid, const m
     for (int iv = 0; iv < grid.n_v; ++iv) {
       for (int isoc = 0; isoc < grid.n_soc; ++isoc) {
         const bool neutral = grid.soc(isoc) >= soc_target - 0.5f * grid.dsoc;  // SoC neutrality
-        v_end[iv * grid.n_soc + isoc] = neutral ? 0.0f : kPenalty;
+        v_end[iv * grid.n_soc + isoc] =
+            soc_price > 0.0f ? soc_price * (soc_target - grid.soc(isoc)) : (neutral ? 0.0f : kPenalty);
       }
     }
   }
@@ -151,9 +158,10 @@ std::string defaultCacheDir() {
 }
 
 RouteValue loadOrSolveRouteDp(const route::Route& route, const GridSpec& grid, const model::VehicleParams& vp,
-                              const DpSettings& settings, float soc_target, const std::string& cache_dir) {
+                              const DpSettings& settings, float soc_target, const std::string& cache_dir,
+                              float soc_price) {
   const std::string dir = cache_dir.empty() ? defaultCacheDir() : cache_dir;
-  const std::uint64_t key = routeDpKey(route, grid, vp, settings, soc_target);
+  const std::uint64_t key = routeDpKey(route, grid, vp, settings, soc_target, soc_price);
   char name[64];
   std::snprintf(name, sizeof(name), "/route_dp_%016llx.bin", static_cast<unsigned long long>(key));
   const std::string path = dir + name;
@@ -177,7 +185,7 @@ RouteValue loadOrSolveRouteDp(const route::Route& route, const GridSpec& grid, c
       if (in.read(reinterpret_cast<char*>(rv.value.data()), rv.value.size() * sizeof(float))) return rv;
     }
   }
-  RouteValue rv = solveRouteDp(route, grid, vp, settings, soc_target);
+  RouteValue rv = solveRouteDp(route, grid, vp, settings, soc_target, soc_price);
   makeDirs(dir);
   std::ofstream out(path, std::ios::binary);
   const std::int32_t dims[3] = {rv.n_stations, rv.n_v, rv.n_soc};

@@ -59,7 +59,8 @@ Lookahead::Lookahead(const route::Route& route, const dp::GridSpec& horizon_grid
       grid_(lookaheadGrid(horizon_grid, opt)),
       vp_(vp),
       settings_(settings),
-      terminal_(dp::loadOrSolveRouteDp(route, grid_, vp, settings, opt.soc_target, opt.cache_dir)),
+      terminal_(dp::loadOrSolveRouteDp(route, grid_, vp, settings, opt.soc_target, opt.cache_dir,
+                                       dp::socPrice(vp, settings, opt.soc_target, opt.soc_correction_efficiency))),
       solver_(dp::makeSolver(backend, grid_, vp)) {
   solver_->setKeepTables(false);
 }

@@ -27,6 +27,9 @@ struct LookaheadOptions {
   float dv_mps = 1.0f;      // speed step of its grid (over the horizon grid's speed range)
   int n_soc = 3, n_te = 12, n_tb = 3;
   float soc_target = 0.5f;  // the route DP's SoC neutrality target
+  // The plant's [accounting] soc_correction_efficiency: with it the look-ahead's route DP prices SoC linearly at
+  // the SoC-corrected fuel's rate (dp::socPrice), which a 3-node SoC axis represents exactly.
+  float soc_correction_efficiency = 0.30f;
   std::string cache_dir;    // route-DP cache ("" = default)
 };
 

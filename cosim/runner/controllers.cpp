@@ -65,6 +65,7 @@ class DpMpcController final : public EgoController {
     la.n_steps = o.lookahead_steps;
     la.tf_s = static_cast<float>(o.lookahead_tf_s);
     la.soc_target = o.soc_start;
+    la.soc_correction_efficiency = cfg.plant.soc_correction_efficiency;
     la.cache_dir = o.cache_dir;
     lookahead_steps_ = o.lookahead_steps;
     mpc_ = std::make_unique<mpc::DpMpc>(route_, grid_, vp_, settings_, std::move(terminal), dp::parseBackend(o.backend),

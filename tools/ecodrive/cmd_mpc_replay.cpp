@@ -67,6 +67,7 @@ int runMpcReplay(const Args& args) {
   la.n_steps = h.lookahead_steps;
   la.tf_s = h.lookahead_tf_s;
   la.soc_target = h.soc_start;
+  la.soc_correction_efficiency = params::loadConfig(ini).plant.soc_correction_efficiency;
   la.cache_dir = cache_dir;
   mpc::DpMpc mpc(route, grid, vp, settings, std::move(terminal), dp::parseBackend(backend),
                  h.lookahead_steps > 0 ? &la : nullptr);
