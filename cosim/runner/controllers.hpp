@@ -64,7 +64,7 @@ struct DpMpcOptions {
   int horizon_steps = 20;        // N_H
   double dd_m = 10.0;
   double tf_s = 80.0;
-  int lookahead_steps = 80;       // look-ahead DP (mpc/lookahead.hpp) over this many steps; 0: off
+  int lookahead_steps = 0;        // look-ahead DP (mpc/lookahead.hpp) over this many steps; 0: off
   double lookahead_tf_s = 240.0;  // its time axis
   double resolve_interval_s = 1.0;  // re-solve while standing (waiting at a signal or behind a car)
   double filter_decel_mps2 = 3.0;   // the safety filter's braking (the yellow rule's a_comf too)

@@ -51,7 +51,7 @@ struct ScenarioConfig {
   int horizon_steps = 20;
   double dd_m = 10.0;
   double tf_s = 80.0;
-  int lookahead_steps = 80;      // look-ahead DP window (mpc/lookahead.hpp); 0: off (the paper's terminal cost)
+  int lookahead_steps = 0;        // look-ahead DP window (mpc/lookahead.hpp); 0: off (the paper's terminal cost)
   double lookahead_tf_s = 240.0;  // its time axis (the SPaT window: all but its last minute)
   double gamma = -1.0;      // DP stage-cost weight (fuel vs time); < 0: the DP's default
   double accel_max_mps2 = -1.0;  // DP acceleration limit a_max; < 0: the DP's default

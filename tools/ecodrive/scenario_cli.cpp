@@ -38,9 +38,9 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "horizon-steps", po::value(&c.horizon_steps)->default_value(20), "N_H: spatial steps per horizon")(
       "dd", po::value(&c.dd_m)->default_value(10.0), "spatial step [m]")(
       "tf", po::value(&c.tf_s)->default_value(80.0), "t_f: the time the horizon may take, and the SPaT window [s]")(
-      "lookahead-steps", po::value(&c.lookahead_steps)->default_value(80),
-      "look-ahead DP over this many spatial steps beyond the car, whose cost-to-go is the horizon's terminal cost "
-      "(0: off, the route DP's as in the paper)")(
+      "lookahead-steps", po::value(&c.lookahead_steps)->default_value(0),
+      "experimental: a look-ahead DP over this many spatial steps (e.g. 80) adds a time-dependent part to the "
+      "horizon's terminal cost (0, the default: the route DP's alone, as in the paper; docs/TUNING.md)")(
       "lookahead-tf", po::value(&c.lookahead_tf_s)->default_value(240.0),
       "the look-ahead DP's time axis [s]; the SPaT forecast covers all but its last 60 s")(
       "accel-max", po::value(&c.accel_max_mps2)->default_value(-1.0),
