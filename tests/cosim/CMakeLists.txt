@@ -54,3 +54,13 @@ add_test(NAME cosim_sumo_killed_midrun
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sumo_killed_midrun.sh $<TARGET_FILE:ecodrive>
                    ${CMAKE_BINARY_DIR}/sumo_networks/urban ${CMAKE_BINARY_DIR}/tests/cosim/killed_out)
 set_tests_properties(cosim_sumo_killed_midrun PROPERTIES LABELS cosim TIMEOUT 120 ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+
+# The DP options of `ecodrive run` are checked before SUMO starts: a clear error naming the option, non-zero exit.
+function(eco_run_option_error name expected)
+  add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_option_error.sh $<TARGET_FILE:ecodrive>
+                                "${expected}" --corridor smoke --controller dp-mpc --quiet ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS cosim TIMEOUT 60 ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+endfunction()
+eco_run_option_error(cosim_run_lookahead_shorter_than_horizon "--lookahead-steps / --lookahead-tf: expected 0"
+                     --lookahead-steps 5)
+eco_run_option_error(cosim_run_accel_max_out_of_range "--accel-max 9.000000: expected" --accel-max 9)
