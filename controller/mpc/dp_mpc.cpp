@@ -2,10 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -37,10 +33,7 @@ MpcOutput DpMpc::step(const MpcInput& in) {
   dp::CarState x{in.v_mps, in.soc, 0.0f};
   const auto t0 = std::chrono::steady_clock::now();
   dp::buildHorizonProblem(route_, in.station, in.t_s, in.spat, terminal_, grid_, settings_, x, &problem_);
-  if (lookahead_) {
-    lookahead_->setTerminal(in.station, in.t_s, in.spat, x, &problem_);
-    out.lookahead_ms = lookahead_->lastSolveMs();
-  }
+  if (lookahead_) lookahead_->setTerminal(in.station, in.t_s, in.spat, x, &problem_);
   solver_->solveInto(problem_, &policy_);
   out.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out.status = policy_.status;

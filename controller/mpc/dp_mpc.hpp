@@ -36,7 +36,6 @@ struct MpcOutput {
   bool plan_incomplete = false;
   dp::SolveStatus status = dp::SolveStatus::kInfeasible;
   double solve_ms = 0.0;      // wall time of the horizon solve (the look-ahead's included)
-  double lookahead_ms = 0.0;  // of which the look-ahead DP
   float v_target_mps = 0.0f;  // speed at the next station the command leads to (model prediction)
   std::string violation;      // status kInfeasible: the constraint the policy broke first
 };

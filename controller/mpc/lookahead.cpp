@@ -1,10 +1,7 @@
 #include "mpc/lookahead.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -68,11 +65,9 @@ Lookahead::Lookahead(const route::Route& route, const dp::GridSpec& horizon_grid
 void Lookahead::setTerminal(int station, double t_s, const route::SpatForecast& spat, const dp::CarState& x,
                             dp::HorizonProblem* horizon) {
   const dp::GridSpec& h = horizon->grid;
-  const auto t0 = std::chrono::steady_clock::now();
   dp::buildHorizonProblem(route_, station, t_s, spat, terminal_, grid_, settings_, x, &problem_, true);
   solver_->setHostLayer(std::min(horizon->n_steps, problem_.n_steps));  // the only layer read below
   solver_->solveInto(problem_, &policy_);
-  last_solve_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   // Both windows end at the route's last station when it is near: then the look-ahead's last position is
   // the horizon's, and its cost-to-go there is the route DP again.
   const int n = std::min(horizon->n_steps, problem_.n_steps);

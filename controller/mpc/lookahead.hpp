@@ -51,7 +51,6 @@ class Lookahead {
   float forecast_s() const { return grid_.tf_s() - kOpenTail_s; }
   static constexpr float kOpenTail_s = 60.0f;
   const dp::GridSpec& grid() const { return grid_; }
-  double lastSolveMs() const { return last_solve_ms_; }
 
  private:
   const route::Route& route_;
@@ -62,7 +61,6 @@ class Lookahead {
   std::unique_ptr<dp::DpSolver> solver_;
   dp::HorizonProblem problem_;
   dp::Policy policy_;
-  double last_solve_ms_ = 0.0;
 };
 
 }  // namespace eco::mpc

@@ -67,7 +67,6 @@ class DpMpcController final : public EgoController {
     la.soc_target = o.soc_start;
     la.soc_correction_efficiency = cfg.plant.soc_correction_efficiency;
     la.cache_dir = o.cache_dir;
-    lookahead_steps_ = o.lookahead_steps;
     mpc_ = std::make_unique<mpc::DpMpc>(route_, grid_, vp_, settings_, std::move(terminal), dp::parseBackend(o.backend),
                                         o.lookahead_steps > 0 ? &la : nullptr);
     if (!o.record_path.empty()) {
@@ -300,7 +299,7 @@ class DpMpcController final : public EgoController {
   // one SUMO did not report (it should not happen) goes in as red, the conservative reading.
   eco::route::SpatForecast forecastFor(const ControlInput& in, int st) {
     eco::route::SpatForecast f = toRouteForecast(in.signals, in.t_s, mpc_->forecastHorizon_s());
-    const int end = std::min(st + std::max(grid_.n_steps, lookahead_steps_), route_.stations() - 1);
+    const int end = std::min(st + std::max(grid_.n_steps, opt_.lookahead_steps), route_.stations() - 1);
     for (int k = st + 1; k <= end; ++k) {
       if (route_.feature[k] != eco::route::Feature::kSignal) continue;
       if (!f.find(route_.signal_id[k])) {
@@ -325,7 +324,6 @@ class DpMpcController final : public EgoController {
   std::unique_ptr<mpc::DpMpc> mpc_;
   std::vector<double> signal_pos_m_;
   std::vector<double> line_m_;  // per station: the real stop line of its feature, -1 if none
-  int lookahead_steps_ = 0;
   int station_ = -1;
   double solve_t_s_ = -1e9;
   eco::route::SpatForecast last_spat_;  // the forecast of the last solve
