@@ -93,6 +93,16 @@ void expectDeviceForwardEqualsHost(const dp::HorizonProblem& p, const model::Veh
   expectSameSummary(host, got, what + " (device forward simulation vs host on the same tables)", exact_cost);
 }
 
+// Cuts a problem to its first n steps, as a horizon near the route's end (the terminal cost is kept as it is).
+void shortenHorizon(dp::HorizonProblem* p, int n) {
+  p->n_steps = n;
+  p->v_max_mps.resize(n + 1);
+  p->v_min_mps.resize(n + 1);
+  p->grade_rad.resize(n);
+  p->end_feature.resize(n);
+  p->green_windows.resize(static_cast<size_t>(n) * dp::kGreenWindowFloats);
+}
+
 class CudaEquivalence : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -207,12 +217,7 @@ TEST_F(CudaEquivalence, BatchEqualsOneByOne) {
   const dp::RouteValue terminal = dp::loadOrSolveRouteDp(sc.route, g, vp_, settings, sc.soc_start);
   auto problems = dp::makeBenchProblems(sc, terminal, g, settings, 12);
   // A shorter horizon in the batch (as at a route's end): each problem keeps its own step count.
-  problems.back().n_steps = 7;
-  problems.back().v_max_mps.resize(8);
-  problems.back().v_min_mps.resize(8);
-  problems.back().grade_rad.resize(7);
-  problems.back().end_feature.resize(7);
-  problems.back().green_windows.resize(static_cast<size_t>(7) * dp::kGreenWindowFloats);
+  shortenHorizon(&problems.back(), 7);
   auto cuda = dp::makeSolver(dp::Backend::kCuda, g, vp_);
   std::vector<dp::Policy> batch;
   cuda->solveBatch(problems, &batch);
@@ -235,12 +240,7 @@ TEST_F(CudaEquivalence, TablesOffKeepsSummaryAndOneLayer) {
   const dp::BenchScenario sc = dp::makeBenchScenario(g, vp_);
   const dp::RouteValue terminal = dp::loadOrSolveRouteDp(sc.route, g, vp_, settings, sc.soc_start);
   auto problems = dp::makeBenchProblems(sc, terminal, g, settings, 8);
-  problems.back().n_steps = 7;  // shorter than the layer asked for below
-  problems.back().v_max_mps.resize(8);
-  problems.back().v_min_mps.resize(8);
-  problems.back().grade_rad.resize(7);
-  problems.back().end_feature.resize(7);
-  problems.back().green_windows.resize(static_cast<size_t>(7) * dp::kGreenWindowFloats);
+  shortenHorizon(&problems.back(), 7);  // shorter than the layer asked for below
   auto full = dp::makeSolver(dp::Backend::kCuda, g, vp_);
   auto lean = dp::makeSolver(dp::Backend::kCuda, g, vp_);
   lean->setKeepTables(false);
