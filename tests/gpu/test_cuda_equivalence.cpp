@@ -232,8 +232,8 @@ TEST_F(CudaEquivalence, BatchEqualsOneByOne) {
 }
 
 // Tables off (the MPC's use): the same status, first command and violation as with full tables, the one J
-// layer asked for bit for bit (clipped to a shorter horizon's last position), and nothing else held; in a
-// batch too, and full tables again once switched back.
+// layer asked for bit for bit (clipped to a shorter horizon's last position; layer 0, which only the tables
+// or this layer need, too), and nothing else held; in a batch too, and full tables again once switched back.
 TEST_F(CudaEquivalence, TablesOffKeepsSummaryAndOneLayer) {
   const dp::GridSpec g = grid(dp::kPaperSizes);
   const dp::DpSettings settings;
@@ -249,7 +249,7 @@ TEST_F(CudaEquivalence, TablesOffKeepsSummaryAndOneLayer) {
   std::vector<dp::Policy> ref(problems.size());
   for (size_t i = 0; i < problems.size(); ++i) full->solveInto(problems[i], &ref[i]);
   dp::Policy got;
-  for (int asked : {-1, layer}) {
+  for (int asked : {-1, 0, layer}) {
     lean->setHostLayer(asked);
     for (size_t i = 0; i < problems.size(); ++i) {
       const std::string what = "problem " + std::to_string(i) + ", layer " + std::to_string(asked);
