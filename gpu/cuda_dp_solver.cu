@@ -62,7 +62,10 @@ using dp::GridSpec;
 using dp::Transition;
 
 constexpr int kTransitionThreads = 256;
-constexpr int kTargetRelaxThreads = 256;
+// Relax threads per block, as whole groups of n_t: on the paper grid 4 x 40 = 5 full warps, which at 48
+// registers and 28 KB of shared memory leave room for 8 blocks per SM, so that all 910 blocks of a step are
+// resident at once (at 6 x 40: 5 blocks per SM by registers, 660 at a time).
+constexpr int kTargetRelaxThreads = 160;
 constexpr int kForwardThreads = 1024;  // at most, one block per problem: a thread per control (690 on the paper grid)
 constexpr int kWarp = 32;
 constexpr int kMaxBatch = 65535;  // the problem is a grid dimension y or z of the launches
@@ -479,7 +482,7 @@ __device__ unsigned long long globalTimerNs() {
 // instead of one thread driving it after. blockDim.x: a multiple of the warp, at most kForwardThreads.
 __global__ void __launch_bounds__(kForwardThreads)
     forwardKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
-                  const unsigned char* __restrict__ packed, unsigned char* __restrict__ out, int speculate) {
+                  const unsigned char* __restrict__ packed, unsigned char* __restrict__ out) {
   __shared__ float warp_f[kForwardThreads / kWarp];
   __shared__ int warp_c[kForwardThreads / kWarp];
   __shared__ dp::CarState car;
@@ -520,7 +523,7 @@ __global__ void __launch_bounds__(kForwardThreads)
       }
     }
     dp::CarStep st{};
-    if (speculate && best_c != dp::kNoControl) {
+    if (best_c != dp::kNoControl) {
       st = dp::advanceCar(*vp, g, lim, windows, x, 0.0f, g.tEng(best_c / g.n_tb),
                           g.tBsg(best_c % g.n_tb));  // fuel is not reported
     }
@@ -534,9 +537,6 @@ __global__ void __launch_bounds__(kForwardThreads)
       }
       dp::ForwardViolation v = dp::ForwardViolation::kNoFeasibleControl;
       if (best_c != dp::kNoControl) {
-        if (!speculate) {
-          st = dp::advanceCar(*vp, g, lim, windows, x, 0.0f, g.tEng(best_c / g.n_tb), g.tBsg(best_c % g.n_tb));
-        }
         v = st.violation;
         car = st.next;
       }
@@ -579,11 +579,6 @@ DeviceBuffer<T> deviceAlloc(size_t bytes) {
   return DeviceBuffer<T>(static_cast<T*>(p));
 }
 
-int envInt(const char* name, int fallback) {  // EXPERIMENT knobs
-  const char* v = std::getenv(name);
-  return v ? std::atoi(v) : fallback;
-}
-
 PinnedBuffer pinnedAlloc(size_t bytes) {
   void* p = nullptr;
   ECO_CUDA_CHECK(cudaMallocHost(&p, bytes));
@@ -612,7 +607,7 @@ class CudaDpSolver final : public dp::DpSolver {
       throw std::invalid_argument("backend cuda: grid " + dp::describe(grid) +
                                   " has more than 1024 time nodes or 32767 speed nodes, SoC nodes or controls");
     }
-    groups_ = std::max(1, envInt("ECO_CUDA_GROUPS", kTargetRelaxThreads / grid.n_t));  // EXPERIMENT
+    groups_ = std::max(1, kTargetRelaxThreads / grid.n_t);
     groups_ = std::min(groups_, std::max(1, 1024 / grid.n_t));
     smem_bytes_ = static_cast<size_t>(grid.nControls()) * sizeof(ControlRecord) +
                   static_cast<size_t>(groups_) * grid.n_t * (sizeof(float) + sizeof(int)) +
@@ -630,8 +625,7 @@ class CudaDpSolver final : public dp::DpSolver {
                                         static_cast<int>(smem_bytes_)));
     int major = 0;
     ECO_CUDA_CHECK(cudaDeviceGetAttribute(&major, cudaDevAttrComputeCapabilityMajor, device));
-    pdl_ = major >= 9 && envInt("ECO_CUDA_PDL", 1) != 0;  // EXPERIMENT knob
-    speculate_ = envInt("ECO_CUDA_SPECULATE", 1);           // EXPERIMENT knob
+    pdl_ = major >= 9;
     forward_threads_ = std::min(kForwardThreads, (grid.nControls() + kWarp - 1) / kWarp * kWarp);
     ECO_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
     ECO_CUDA_CHECK(cudaEventCreate(&start_));
@@ -747,7 +741,7 @@ class CudaDpSolver final : public dp::DpSolver {
              out_dev_.get());
     }
     launch(forwardKernel, dim3(batch), forward_threads_, 0, true, vp_dev_.get(), g, packed_layout_, out_layout_,
-           static_cast<const unsigned char*>(packed_dev_.get()), out_dev_.get(), speculate_);
+           static_cast<const unsigned char*>(packed_dev_.get()), out_dev_.get());
   }
 
   cudaGraphExec_t graphFor(int batch, bool with_step0) {
@@ -855,7 +849,6 @@ class CudaDpSolver final : public dp::DpSolver {
   int groups_ = 1;
   int forward_threads_ = kWarp;
   bool pdl_ = false;  // programmatic dependent launch (sm_90 and later)
-  int speculate_ = 1;  // EXPERIMENT
   size_t smem_bytes_ = 0;
   bool keep_tables_ = true;  // setKeepTables
   int host_layer_ = -1;      // setHostLayer
