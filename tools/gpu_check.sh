@@ -94,35 +94,8 @@ done
 status=0
 json_dir=$(mktemp -d)  # one JSON per run, merged into bench.json at the end
 trap 'rm -rf "$json_dir"' EXIT
-: > "$OUT/ctest.log"
-if [[ ${ECO_GPU_ALL_TESTS:-0} == 1 ]]; then  # the CPU suite too (CI runs it anyway)
-  ctest --test-dir "$build" --output-on-failure -j4 -LE gpu >> "$OUT/ctest.log" 2>&1 || status=1
-  tail -5 "$OUT/ctest.log"
-fi
-ctest --test-dir "$build" --output-on-failure -V -L gpu >> "$OUT/ctest.log" 2>&1 || status=1
-grep -E '^\S*[0-9]+: (full route|120 random|bench sequence)|tests passed|Failed|FAILED|Passed|Skipped' "$OUT/ctest.log" | head -30
 
 bench=$build/tools/ecodrive
-# Sanitizers: memcheck on the paper-grid bench (tables off, the default) and on the tables-off test (the
-# host-layer copy), racecheck (much slower: it tracks every shared-memory access) on the coarse grid, which
-# runs the same kernels with fewer blocks, with the tables off and on, and on one paper-grid problem.
-{
-  echo "== memcheck: bench --grid paper --problems 2"
-  compute-sanitizer --tool memcheck --error-exitcode 9 "$bench" bench --grid paper --backend cuda --problems 2 2>&1 \
-    || status=1
-  echo "== memcheck: test_cuda_equivalence --gtest_filter=*TablesOff*"
-  compute-sanitizer --tool memcheck --error-exitcode 9 "$build/tests/test_cuda_equivalence" \
-    --gtest_filter='*TablesOff*' 2>&1 || status=1
-  for tables in "" --full-tables; do
-    echo "== racecheck: bench --grid coarse --problems 2 $tables"
-    compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench --grid coarse \
-      --backend cuda --problems 2 $tables 2>&1 || status=1
-  done
-  echo "== racecheck: bench --grid paper --problems 1"
-  timeout 120 compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench \
-    --grid paper --backend cuda --problems 1 2>&1 || status=1
-} > "$OUT/sanitizers.log"
-grep -E '^== |ERROR SUMMARY|RACECHECK SUMMARY|PASSED|FAILED' "$OUT/sanitizers.log"
 
 n=30
 [[ $quick == 1 ]] && n=10
@@ -162,6 +135,36 @@ export ECO_CUDA_PROFILE=1  # the CUDA solver prints where a solve's time goes
 } > "$OUT/bench.txt" 2>&1  # not through a pipe: the block must run in this shell to set status
 cat "$OUT/bench.txt"
 grep -q 'cuda profile' "$OUT/bench.txt" || status=1
+
+: > "$OUT/ctest.log"
+if [[ ${ECO_GPU_ALL_TESTS:-0} == 1 ]]; then  # the CPU suite too (CI runs it anyway)
+  ctest --test-dir "$build" --output-on-failure -j4 -LE gpu >> "$OUT/ctest.log" 2>&1 || status=1
+  tail -5 "$OUT/ctest.log"
+fi
+ctest --test-dir "$build" --output-on-failure -V -L gpu >> "$OUT/ctest.log" 2>&1 || status=1
+grep -E '^\S*[0-9]+: (full route|120 random|bench sequence)|tests passed|Failed|FAILED|Passed|Skipped' "$OUT/ctest.log" | head -30
+
+# Sanitizers (after the timings: they are the slow part): memcheck on the paper-grid bench (tables off, the
+# default) and on the tables-off test (the host-layer copy), racecheck (much slower: it tracks every
+# shared-memory access) on the coarse grid, which runs the same kernels with fewer blocks, with the tables off
+# and on, and on one paper-grid problem.
+{
+  echo "== memcheck: bench --grid paper --problems 2"
+  compute-sanitizer --tool memcheck --error-exitcode 9 "$bench" bench --grid paper --backend cuda --problems 2 2>&1 \
+    || status=1
+  echo "== memcheck: test_cuda_equivalence --gtest_filter=*TablesOff*"
+  compute-sanitizer --tool memcheck --error-exitcode 9 "$build/tests/test_cuda_equivalence" \
+    --gtest_filter='*TablesOff*' 2>&1 || status=1
+  for tables in "" --full-tables; do
+    echo "== racecheck: bench --grid coarse --problems 2 $tables"
+    compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench --grid coarse \
+      --backend cuda --problems 2 $tables 2>&1 || status=1
+  done
+  echo "== racecheck: bench --grid paper --problems 1"
+  timeout 90 compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench \
+    --grid paper --backend cuda --problems 1 2>&1 || status=1
+} > "$OUT/sanitizers.log"
+grep -E '^== |ERROR SUMMARY|RACECHECK SUMMARY|PASSED|FAILED' "$OUT/sanitizers.log"
 
 {
   echo "{"
