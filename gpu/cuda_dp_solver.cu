@@ -62,9 +62,9 @@ using dp::GridSpec;
 using dp::Transition;
 
 constexpr int kTransitionThreads = 256;
-// Relax threads per block, as whole groups of n_t: on the paper grid 4 x 40 = 5 full warps, which at 48
-// registers and 28 KB of shared memory leave room for 8 blocks per SM, so that all 910 blocks of a step are
-// resident at once (at 6 x 40: 5 blocks per SM by registers, 660 at a time).
+// Relax threads per block, as whole groups of n_t: on the paper grid 4 x 40 = 5 full warps, chosen so that
+// at 48 registers and 28 KB of shared memory 8 blocks fit an SM and all 910 blocks of a step can be resident
+// at once (6 x 40 = 8 warps: 5 blocks per SM by registers, 660 at a time).
 constexpr int kTargetRelaxThreads = 160;
 constexpr int kForwardThreads = 1024;  // at most, one block per problem: a thread per control (690 on the paper grid)
 constexpr int kWarp = 32;
@@ -736,12 +736,11 @@ class CudaDpSolver final : public dp::DpSolver {
     // the previous step ends (phase A reads only those tables) and waits for its J_{k+1} inside.
     for (int k = g.n_steps - 1; k >= (with_step0 ? 0 : 1); --k) {
       launch(relaxKernel, relax_grid, relax_threads, smem_bytes_, k < g.n_steps - 1, vp_dev_.get(), g,
-             packed_layout_, out_layout_, k, groups_, packed_dev_.get(),
-             static_cast<const RowEntry*>(entries_dev_.get()), static_cast<const int*>(row_counts_dev_.get()),
+             packed_layout_, out_layout_, k, groups_, packed_dev_.get(), entries_dev_.get(), row_counts_dev_.get(),
              out_dev_.get());
     }
     launch(forwardKernel, dim3(batch), forward_threads_, 0, true, vp_dev_.get(), g, packed_layout_, out_layout_,
-           static_cast<const unsigned char*>(packed_dev_.get()), out_dev_.get());
+           packed_dev_.get(), out_dev_.get());
   }
 
   cudaGraphExec_t graphFor(int batch, bool with_step0) {
