@@ -1,37 +1,33 @@
 // cuda: the DP backward recursion on an NVIDIA GPU (paper section IV, "Parallel DP Architecture").
 //
 // For every problem of the batch:
-//   transitionKernel, once for all steps, one block per (k, v): dp::evalTransition, the paper's first kernel
-//     (dv, dt, battery power, stage cost, the step's constraints), over the speed row's controls; the
-//     transitions that pass its checks (14 % on the paper grid) are kept, compacted in ascending control
-//     order, as one row per (k, v) in global memory. Nothing of it depends on J, so it is not launched step
-//     by step. Its blocks of row k = grid.n_steps write J_N (the problem's terminal cost at its own n_steps).
-//   relaxKernel, per step k, one block per (v, xi): phase A turns the block's row of step k into records in
-//     shared memory (SoC transition at its xi, the next state's position) and lists the feasible ones in
-//     ascending order; phase B, its threads laid out as n_t time nodes x G control groups, tries the listed
-//     controls of their group in ascending index for their time node: the interpolation weights and the
-//     time shift of a control are shared by the whole time axis, and neighbouring threads read
-//     neighbouring J_{k+1} entries (coalesced). The G partial minima per time node are merged in shared
-//     memory (lower cost, then lower control index), so there are no atomics and the argmin is that of
-//     cpu-serial: the lowest index among the minimal costs. Each relax kernel is launched as a programmatic
-//     dependent launch (sm_90): its blocks may run phase A, which reads no J, while the previous step
-//     ends, and wait for J_{k+1} before phase B. Step 0 runs only when the caller reads J_0 or mu_0 (full
-//     tables, or host layer 0): the forward simulation reads J_1 .. J_N alone.
+//   terminalKernel: J_N = the problem's terminal cost at its own n_steps.
+//   transitionKernel, once for all steps, one thread per (k, v, T_eng, T_bsg): dp::evalTransition, the
+//     paper's first kernel (dv, dt, battery power, stage cost, the step's constraints), into one table per
+//     step in global memory. Nothing of it depends on J, so it is not launched step by step.
+//   relaxKernel, per step k, one block per (v, xi): the block first turns its speed's row of step k's table
+//     into per-control records in shared memory (SoC transition at its xi, the four J_{k+1} rows and the
+//     weights) and lists the feasible controls in ascending order, then its threads, laid out as n_t time
+//     nodes x G control groups, try the listed controls of their group in ascending index for their time
+//     node: the interpolation weights and the time shift of a control are shared by the whole time axis,
+//     and neighbouring threads read neighbouring J_{k+1} entries (coalesced). The G partial minima per
+//     time node are merged in shared memory (lower cost, then lower control index), so there are no
+//     atomics and the argmin is that of cpu-serial: the lowest index among the minimal costs.
 //   forwardKernel, one block per problem: the policy simulated forward from the measured state, as
 //     finishPolicy does on the host: per step its threads evaluate the controls at the continuous state
-//     (dp::forwardCandidate), a block argmin picks the lowest F (ties: the lowest index), and the car is
-//     driven to the next position (dp::advanceCar). It writes the ForwardSummary (status, first command,
-//     violation) that the host turns into the Policy's fields, and copies the J layer the host asked for
-//     (tables off).
+//     (dp::forwardCandidate), a block argmin picks the lowest F (ties: the lowest index), and one thread
+//     drives the car to the next position (dp::advanceCar). It writes the ForwardSummary (status, first
+//     command, violation) that the host turns into the Policy's fields, and copies the J layer the host
+//     asked for (tables off).
 // Every value comes from the same ECO_HD functions of dp/transition.hpp and dp/forward_step.hpp that the
 // CPU backends call, in the same order, compiled without FMA contraction (-fmad=false; the host uses
 // -ffp-contract=off).
 //
 // Data movement per solve: one host->device copy of the packed problems (pinned staging buffer), all
-// kernels as one CUDA graph per batch size and need of step 0 (no host round trip between steps), one
-// device->host copy of the summaries and, as the caller asked (DpSolver::setKeepTables / setHostLayer), the
-// whole cost-to-go and policy tables or one J layer. Device buffers are allocated once per solver and grown
-// only when a batch is larger.
+// kernels as one CUDA graph per batch size (no host round trip between steps), one device->host copy of
+// the summaries and, as the caller asked (DpSolver::setKeepTables / setHostLayer), the whole cost-to-go
+// and policy tables or one J layer. Device buffers are allocated once per solver and grown only when a
+// batch is larger.
 #include <cuda_runtime.h>
 
 #include <algorithm>
@@ -44,7 +40,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "cuda_check.hpp"
@@ -58,15 +53,13 @@ namespace eco::gpu {
 namespace {
 
 using dp::AxisPos;
+using dp::CellRows;
 using dp::GridSpec;
 using dp::Transition;
 
 constexpr int kTransitionThreads = 256;
-// Relax threads per block, as whole groups of n_t: on the paper grid 4 x 40 = 5 full warps, chosen so that
-// at 48 registers and 28 KB of shared memory 8 blocks fit an SM and all 910 blocks of a step can be resident
-// at once (6 x 40 = 8 warps: 5 blocks per SM by registers, 660 at a time).
-constexpr int kTargetRelaxThreads = 160;
-constexpr int kForwardThreads = 1024;  // at most, one block per problem: a thread per control (690 on the paper grid)
+constexpr int kTargetRelaxThreads = 256;
+constexpr int kForwardThreads = 1024;  // one block per problem, a thread per control (690 on the paper grid)
 constexpr int kWarp = 32;
 constexpr int kMaxBatch = 65535;  // the problem is a grid dimension y or z of the launches
 
@@ -198,137 +191,65 @@ __host__ __device__ float* hostLayerOf(unsigned char* out, const OutLayout& o, i
   return reinterpret_cast<float*>(out + o.records - (static_cast<size_t>(problem) + 1) * o.layer_bytes);
 }
 
-// The transition tables: per problem, per step k = 0 .. grid.n_steps-1 and speed node iv, the row's feasible
-// transitions (row_counts of them, at most n_controls) in ascending control order.
-__host__ __device__ size_t rowIndex(const GridSpec& g, int problem, int k, int iv) {
-  return (static_cast<size_t>(problem) * g.n_steps + k) * g.n_v + iv;
-}
+// The transition tables: per problem, per step k = 0 .. grid.n_steps-1, n_v rows of n_controls.
+__host__ __device__ size_t stepTableSize(const GridSpec& g) { return static_cast<size_t>(g.n_v) * g.nControls(); }
 
-// A (v, u) transition that passed evalTransition's checks, with what relaxKernel reads of it (32 bytes, two
-// 16-byte loads).
-struct alignas(16) RowEntry {
-  float stage_cost;
-  float dt_s;
-  float bat_power_w;
-  float fv_next;
-  float ft_shift;
-  std::int16_t iv_next;
-  std::int16_t it_shift;
-  std::int16_t control;
-  std::uint8_t stops;
-};
-static_assert(sizeof(RowEntry) == 32, "RowEntry is read as two 16-byte words");
+__device__ size_t stepTableOffset(const GridSpec& g, int problem, int k) {
+  return (static_cast<size_t>(problem) * g.n_steps + k) * stepTableSize(g);
+}
 
 // The lower of two candidates (F, control): lower F, then lower index. A control is only ever recorded with
 // F < kInfeasibleCost, so equal F means both hold a control or neither does: this is the order in which the
-// host's ascending strict-< loop keeps its first minimum, and a total order, so any reduction tree over it
-// finds that same minimum.
+// host's ascending strict-< loop keeps its first minimum.
 __device__ bool lowerCandidate(float f, int c, float best_f, int best_c) {
   return f < best_f || (f == best_f && c < best_c);
 }
 
-// Programmatic dependent launch (sm_90 and later; a launch with the attribute set, see CudaDpSolver::launch):
-// allowNextGrid lets the stream's next kernel start while this one runs, and waitForPreviousGrid waits until
-// the previous kernel has completed and its writes are visible. Without the attribute, or below sm_90, the
-// kernels simply run one after the other and both calls do nothing.
-__device__ void allowNextGrid() {
-#if defined(__CUDA_ARCH__) && __CUDA_ARCH__ >= 900
-  cudaTriggerProgrammaticLaunchCompletion();
-#endif
-}
-
-__device__ void waitForPreviousGrid() {
-#if defined(__CUDA_ARCH__) && __CUDA_ARCH__ >= 900
-  cudaGridDependencySynchronize();
-#endif
-}
-
-// Kernel 1 of every step in one launch, one block per (v, step k): the transitions of the speed row over
-// (T_eng, T_bsg) that pass evalTransition's checks, compacted in ascending control order (14 % of them on the
-// paper grid), so that the relax kernels neither load nor evaluate a pruned control. Nothing of it depends on
-// J, so the recursion need not wait for it step by step. The blocks of row k = grid.n_steps write J_N
-// instead, one speed's slice each (solver_common's initTerminal, at the problem's own n_steps).
-// blockDim.x = kTransitionThreads.
-__global__ void __launch_bounds__(kTransitionThreads)
-    transitionKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
-                     const unsigned char* __restrict__ packed, RowEntry* __restrict__ entries,
-                     int* __restrict__ row_counts, unsigned char* __restrict__ out) {
-  __shared__ int warp_count[kTransitionThreads / kWarp];
-  const int iv = blockIdx.x;
-  const int k = blockIdx.y;
-  const int problem = blockIdx.z;
+// J_N of each problem at its own n_steps (solver_common's initTerminal).
+__global__ void terminalKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
+                               const unsigned char* __restrict__ packed, unsigned char* __restrict__ out) {
+  const int problem = blockIdx.y;
+  const int s = blockIdx.x * blockDim.x + threadIdx.x;
+  if (s >= g.nStates()) return;
   const ProblemView pv = viewOf(packed, pl, problem);
   const int n = pv.header->n_steps;
-  if (k == g.n_steps) {
-    const int per_v = g.n_soc * g.n_t;
-    const size_t at = static_cast<size_t>(iv) * per_v;
-    float* j = jOf(out, ol, problem, n, g.nStates()) + at;
-    for (int s = threadIdx.x; s < per_v; s += blockDim.x) j[s] = pv.terminal[at + s];
-    return;
-  }
-  if (k >= n) return;
-  const dp::StepLimits lim = stepLimitsOf(pv, k);
-  const int nc = g.nControls();
-  const size_t row_at = rowIndex(g, problem, k, iv);
-  RowEntry* row = entries + row_at * nc;
-  const int warp = threadIdx.x / kWarp, lane = threadIdx.x % kWarp;
-  int count = 0;
-  for (int c0 = 0; c0 < nc; c0 += kTransitionThreads) {
-    const int c = c0 + threadIdx.x;
-    Transition tr;
-    tr.feasible = 0;
-    if (c < nc) tr = dp::evalTransition(*vp, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
-    const unsigned kept = __ballot_sync(0xffffffffu, tr.feasible != 0);
-    if (lane == 0) warp_count[warp] = __popc(kept);
-    __syncthreads();
-    int at = count;
-    for (int w = 0; w < kTransitionThreads / kWarp; ++w) {
-      if (w < warp) at += warp_count[w];
-      count += warp_count[w];
-    }
-    if (tr.feasible) {
-      RowEntry e;
-      e.stage_cost = tr.stage_cost;
-      e.dt_s = tr.dt_s;
-      e.bat_power_w = tr.bat_power_w;
-      e.fv_next = tr.fv_next;
-      e.ft_shift = tr.ft_shift;
-      e.iv_next = static_cast<std::int16_t>(tr.iv_next);
-      e.it_shift = static_cast<std::int16_t>(tr.it_shift);
-      e.control = static_cast<std::int16_t>(c);
-      e.stops = static_cast<std::uint8_t>(tr.stops);
-      row[at + __popc(kept & ((1u << lane) - 1u))] = e;
-    }
-    __syncthreads();  // warp_count is rewritten by the next chunk
-  }
-  if (threadIdx.x == 0) row_counts[row_at] = count;
+  jOf(out, ol, problem, n, g.nStates())[s] = pv.terminal[s];
 }
 
-// What a (v, xi) block keeps of each transition of its row in shared memory: 36 bytes, so that a block of the
-// paper grid needs under 28 KB and eight fit on an SM.
+// Kernel 1 of every step in one launch (blockIdx.y = step k): the transition table over (v, T_eng, T_bsg)
+// does not depend on J, so the recursion need not wait for it step by step (20 launches fewer).
+__global__ void transitionKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl,
+                                 const unsigned char* __restrict__ packed, Transition* __restrict__ tables) {
+  const int k = blockIdx.y;
+  const int problem = blockIdx.z;
+  const int nc = g.nControls();
+  const int e = blockIdx.x * blockDim.x + threadIdx.x;
+  if (e >= g.n_v * nc) return;
+  const ProblemView pv = viewOf(packed, pl, problem);
+  if (k >= pv.header->n_steps) return;
+  const dp::StepLimits lim = stepLimitsOf(pv, k);
+  const int iv = e / nc, c = e % nc;
+  tables[stepTableOffset(g, problem, k) + e] =
+      dp::evalTransition(*vp, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
+}
+
+// What a (v, xi) block keeps of each control in shared memory.
 struct ControlRecord {
-  float fv_next;  // the next state's (v, xi) position
-  float fs_next;
+  CellRows rows;      // J_{k+1} rows and (v, xi) weights of the next state
   float stage_cost;
   float ft_shift;
   float soc_next;
   float i_aux_a;  // auxiliary-load current after a stop at a signal (auxCurrent at soc_next)
-  std::int16_t iv_next;
-  std::int16_t is_next;
   std::int16_t it_shift;
-  std::int16_t control;
   std::uint8_t feasible;
   std::uint8_t stops;
 };
-static_assert(sizeof(ControlRecord) == 36, "ControlRecord's size sets the relax kernel's occupancy");
 
 // Kernel 2: J_k and mu_k of one (v, xi) pair of one problem. blockDim.x = n_t * groups.
 __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
                             int k, int groups, const unsigned char* __restrict__ packed,
-                            const RowEntry* __restrict__ entries, const int* __restrict__ row_counts,
-                            unsigned char* __restrict__ out) {
+                            const Transition* __restrict__ tables, unsigned char* __restrict__ out) {
   extern __shared__ unsigned char smem[];
-  allowNextGrid();  // the next step's blocks may run their phase A in the slots this step's blocks free
   const int problem = blockIdx.y;
   const ProblemView pv = viewOf(packed, pl, problem);
   if (k >= pv.header->n_steps) return;
@@ -346,54 +267,46 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   int* best_c_all = reinterpret_cast<int*>(best_all + groups * g.n_t);
   std::int16_t* candidates = reinterpret_cast<std::int16_t*>(best_c_all + groups * g.n_t);  // nc + 1 entries
 
-  // Phase A: the records of this speed row's transitions at this SoC (nothing of J_{k+1} yet).
-  const size_t row_at = rowIndex(g, problem, k, iv);
-  const RowEntry* row = entries + row_at * nc;
-  const int n_row = row_counts[row_at];
-  for (int i = threadIdx.x; i < n_row; i += blockDim.x) {
-    const RowEntry e = row[i];
+  // Phase A: per-control records of this speed row at this SoC.
+  const Transition* row = tables + stepTableOffset(g, problem, k) + static_cast<size_t>(iv) * nc;
+  for (int c = threadIdx.x; c < nc; c += blockDim.x) {
+    const Transition tr = row[c];
     ControlRecord r;
     r.feasible = 0;
-    r.stops = e.stops;
-    r.stage_cost = e.stage_cost;
-    r.ft_shift = e.ft_shift;
-    r.it_shift = e.it_shift;
-    r.control = e.control;
+    r.stops = static_cast<std::uint8_t>(tr.stops);
+    r.stage_cost = tr.stage_cost;
+    r.ft_shift = tr.ft_shift;
+    r.it_shift = static_cast<std::int16_t>(tr.it_shift);
     r.soc_next = 0.0f;
     r.i_aux_a = 0.0f;
-    r.iv_next = e.iv_next;
-    r.fv_next = e.fv_next;
-    r.is_next = 0;
-    r.fs_next = 0.0f;
+    r.rows = dp::CellRows{0, 0, 0, 0, 0.0f, 0.0f};
     AxisPos ps;
-    if (dp::socTransition(*vp, g, soc, e.bat_power_w, e.dt_s, lim.snap, &r.soc_next, &ps) &&
-        !(signal && e.stops && !dp::auxCurrent(*vp, r.soc_next, &r.i_aux_a))) {
-      r.is_next = static_cast<std::int16_t>(ps.i);
-      r.fs_next = ps.f;
+    if (tr.feasible && dp::socTransition(*vp, g, soc, tr.bat_power_w, tr.dt_s, lim.snap, &r.soc_next, &ps) &&
+        !(signal && tr.stops && !dp::auxCurrent(*vp, r.soc_next, &r.i_aux_a))) {
+      r.rows = dp::cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
       r.feasible = 1;
     }
-    rec[i] = r;
+    rec[c] = r;
   }
   __syncthreads();
 
-  // The feasible records in ascending order (one warp: ballot and prefix count per 32 records), so that
-  // phase B spends no instructions on the ~20 % that the SoC transition prunes. candidates[nc] = their count.
+  // The feasible controls in ascending order (one warp: ballot and prefix count per 32 controls), so that
+  // phase B spends no instructions on the ~80 % of controls that are pruned. candidates[nc] = their count.
   if (threadIdx.x < kWarp) {
     const int lane = threadIdx.x;
     int count = 0;
-    for (int i0 = 0; i0 < n_row; i0 += kWarp) {
-      const int i = i0 + lane;
-      const bool feasible = i < n_row && rec[i].feasible;
+    for (int c0 = 0; c0 < nc; c0 += kWarp) {
+      const int c = c0 + lane;
+      const bool feasible = c < nc && rec[c].feasible;
       const unsigned mask = __ballot_sync(0xffffffffu, feasible);
-      if (feasible) candidates[count + __popc(mask & ((1u << lane) - 1u))] = static_cast<std::int16_t>(i);
+      if (feasible) candidates[count + __popc(mask & ((1u << lane) - 1u))] = static_cast<std::int16_t>(c);
       count += __popc(mask);
     }
     if (lane == 0) candidates[nc] = static_cast<std::int16_t>(count);
   }
   __syncthreads();
-  waitForPreviousGrid();  // J_{k+1}, written by the previous relax kernel (or the transition kernel's J_N)
 
-  // Phase B: thread (group, it) tries the feasible records group, group + groups, ... of the list, in
+  // Phase B: thread (group, it) tries the feasible controls group, group + groups, ... of the list, in
   // ascending control order.
   const int it = threadIdx.x % g.n_t;
   const int group = threadIdx.x / g.n_t;
@@ -403,19 +316,18 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   int best_c = dp::kNoControl;
   if (group < groups) {
     for (int i = group; i < n_candidates; i += groups) {
-      const ControlRecord r = rec[candidates[i]];
+      const int c = candidates[i];
+      const ControlRecord& r = rec[c];
       Transition tr;
       tr.stage_cost = r.stage_cost;
       tr.it_shift = r.it_shift;
       tr.ft_shift = r.ft_shift;
-      const float f =
-          (signal && r.stops)
-              ? dp::signalStopCandidate(j_next, *vp, g, lim, windows, tr, r.soc_next, r.i_aux_a, it)
-              : dp::moveCandidate(j_next, g, tr, dp::cellRows(g, r.iv_next, r.fv_next, r.is_next, r.fs_next), it,
-                                  windows);
+      const float f = (signal && r.stops)
+                          ? dp::signalStopCandidate(j_next, *vp, g, lim, windows, tr, r.soc_next, r.i_aux_a, it)
+                          : dp::moveCandidate(j_next, g, tr, r.rows, it, windows);
       if (f < best) {
         best = f;
-        best_c = r.control;
+        best_c = c;
       }
     }
     best_all[group * g.n_t + it] = best;
@@ -439,33 +351,31 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   }
 }
 
-// The lowest (f, c) of the warp's lanes, in every lane (butterfly).
-__device__ void warpArgmin(float* f, int* c) {
+// Block argmin of the threads' (f, c); the result is valid in thread 0. Every thread of the block calls it
+// (full-warp shuffles); warp_f / warp_c hold one entry per warp.
+__device__ void blockArgmin(float* f, int* c, float* warp_f, int* warp_c) {
   for (int off = kWarp / 2; off > 0; off /= 2) {
-    const float of = __shfl_xor_sync(0xffffffffu, *f, off);
-    const int oc = __shfl_xor_sync(0xffffffffu, *c, off);
+    const float of = __shfl_down_sync(0xffffffffu, *f, off);
+    const int oc = __shfl_down_sync(0xffffffffu, *c, off);
     if (lowerCandidate(of, oc, *f, *c)) {
       *f = of;
       *c = oc;
     }
   }
-}
-
-// Block argmin of the threads' (f, c), in every thread: per warp, then over the warps' minima in every warp
-// (one barrier). Every thread of the block calls it; blockDim.x is a multiple of the warp. warp_f / warp_c
-// hold one entry per warp; the caller's next barrier must come before they are written again.
-__device__ void blockArgmin(float* f, int* c, float* warp_f, int* warp_c) {
-  warpArgmin(f, c);
   const int warp = threadIdx.x / kWarp, lane = threadIdx.x % kWarp;
   if (lane == 0) {
     warp_f[warp] = *f;
     warp_c[warp] = *c;
   }
   __syncthreads();
-  const bool held = lane < static_cast<int>(blockDim.x) / kWarp;
-  *f = held ? warp_f[lane] : dp::kInfeasibleCost;
-  *c = held ? warp_c[lane] : dp::kNoControl;
-  warpArgmin(f, c);
+  if (threadIdx.x == 0) {
+    for (int w = 1; w < static_cast<int>(blockDim.x) / kWarp; ++w) {
+      if (lowerCandidate(warp_f[w], warp_c[w], *f, *c)) {
+        *f = warp_f[w];
+        *c = warp_c[w];
+      }
+    }
+  }
 }
 
 __device__ unsigned long long globalTimerNs() {
@@ -476,10 +386,8 @@ __device__ unsigned long long globalTimerNs() {
 
 // The forward simulation of finishPolicy (solver_common.cpp: forwardSummary) for one problem per block,
 // from its measured state over its own n_steps, on the J tables the recursion left in `out`; first the
-// copy of the J layer the host asked for (tables off), which needs nothing of the simulation. Per step each
-// thread tries its controls (dp::forwardCandidate, ascending, strict <) and drives the car under its best one
-// (dp::advanceCar) before the block argmin, so that the winner's next state is ready when the argmin is,
-// instead of one thread driving it after. blockDim.x: a multiple of the warp, at most kForwardThreads.
+// copy of the J layer the host asked for (tables off), which needs nothing of the simulation.
+// blockDim.x = kForwardThreads.
 __global__ void __launch_bounds__(kForwardThreads)
     forwardKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
                   const unsigned char* __restrict__ packed, unsigned char* __restrict__ out) {
@@ -489,7 +397,6 @@ __global__ void __launch_bounds__(kForwardThreads)
   __shared__ dp::ForwardSummary summary;
   __shared__ int done;
   __shared__ unsigned long long begin_ns;
-  waitForPreviousGrid();  // the last relax kernel: every J layer
   const int problem = blockIdx.x;
   const ProblemView pv = viewOf(packed, pl, problem);
   const int n = pv.header->n_steps;
@@ -512,7 +419,7 @@ __global__ void __launch_bounds__(kForwardThreads)
     const dp::StepLimits lim = stepLimitsOf(pv, k);
     const float* windows = signalWindowsOf(pv, k);
     const float* j_next = jOf(out, ol, problem, k + 1, ns);
-    const dp::CarState x = car;  // read by all before blockArgmin's barrier; the winner writes it after
+    const dp::CarState x = car;  // read by all before blockArgmin's barrier; thread 0 writes it after
     float best = dp::kInfeasibleCost;
     int best_c = dp::kNoControl;
     for (int c = threadIdx.x; c < nc; c += blockDim.x) {
@@ -522,21 +429,16 @@ __global__ void __launch_bounds__(kForwardThreads)
         best_c = c;
       }
     }
-    dp::CarStep st{};
-    if (best_c != dp::kNoControl) {
-      st = dp::advanceCar(*vp, g, lim, windows, x, 0.0f, g.tEng(best_c / g.n_tb),
-                          g.tBsg(best_c % g.n_tb));  // fuel is not reported
-    }
-    const int mine = best_c;
     blockArgmin(&best, &best_c, warp_f, warp_c);
-    // The thread that tried the winner (thread 0 when there is none) records the step.
-    if (best_c == dp::kNoControl ? threadIdx.x == 0 : mine == best_c) {
+    if (threadIdx.x == 0) {
       if (k == 0) {
         summary.first_control = best_c;
         summary.first_cost = best;
       }
       dp::ForwardViolation v = dp::ForwardViolation::kNoFeasibleControl;
       if (best_c != dp::kNoControl) {
+        const dp::CarStep st = dp::advanceCar(*vp, g, lim, windows, x, 0.0f, g.tEng(best_c / g.n_tb),
+                                              g.tBsg(best_c % g.n_tb));  // fuel is not reported
         v = st.violation;
         car = st.next;
       }
@@ -603,9 +505,9 @@ class CudaDpSolver final : public dp::DpSolver {
       : grid_(grid), vp_(vp), packed_layout_(packedLayout(grid)), out_layout_(outLayout(grid, 0)) {
     std::string why;
     if (!cudaDeviceAvailable(&why)) throw std::runtime_error("backend cuda: " + why);
-    if (grid.n_t > 1024 || grid.n_v > 32767 || grid.n_soc > 32767 || grid.nControls() > 32767) {
+    if (grid.n_t > 1024 || grid.nControls() > 32767) {
       throw std::invalid_argument("backend cuda: grid " + dp::describe(grid) +
-                                  " has more than 1024 time nodes or 32767 speed nodes, SoC nodes or controls");
+                                  " has more than 1024 time nodes or 32767 controls");
     }
     groups_ = std::max(1, kTargetRelaxThreads / grid.n_t);
     groups_ = std::min(groups_, std::max(1, 1024 / grid.n_t));
@@ -623,10 +525,6 @@ class CudaDpSolver final : public dp::DpSolver {
     }
     ECO_CUDA_CHECK(cudaFuncSetAttribute(relaxKernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
                                         static_cast<int>(smem_bytes_)));
-    int major = 0;
-    ECO_CUDA_CHECK(cudaDeviceGetAttribute(&major, cudaDevAttrComputeCapabilityMajor, device));
-    pdl_ = major >= 9;
-    forward_threads_ = std::min(kForwardThreads, (grid.nControls() + kWarp - 1) / kWarp * kWarp);
     ECO_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
     ECO_CUDA_CHECK(cudaEventCreate(&start_));
     ECO_CUDA_CHECK(cudaEventCreate(&stop_));
@@ -674,9 +572,7 @@ class CudaDpSolver final : public dp::DpSolver {
     out_layout_ = outLayout(grid_, batch);
     packed_dev_ = deviceAlloc<unsigned char>(packed_layout_.stride * batch);
     out_dev_ = deviceAlloc<unsigned char>(out_layout_.bytes);
-    const size_t rows = static_cast<size_t>(grid_.n_steps) * grid_.n_v * batch;
-    entries_dev_ = deviceAlloc<RowEntry>(sizeof(RowEntry) * grid_.nControls() * rows);
-    row_counts_dev_ = deviceAlloc<int>(sizeof(int) * rows);
+    table_dev_ = deviceAlloc<Transition>(sizeof(Transition) * stepTableSize(grid_) * grid_.n_steps * batch);
     packed_host_ = pinnedAlloc(packed_layout_.stride * batch);
     out_host_ = pinnedAlloc(out_layout_.bytes);
     for (auto& [key, exec] : graphs_) cudaGraphExecDestroy(exec);
@@ -703,54 +599,41 @@ class CudaDpSolver final : public dp::DpSolver {
     std::memcpy(block + packed_layout_.windows, p.green_windows.data(), p.green_windows.size() * sizeof(float));
   }
 
-  // Launches kernel on stream_. programmatic: it may start while the stream's previous kernel still runs
-  // (programmatic dependent launch, sm_90 and later) and waits for it inside (waitForPreviousGrid).
-  template <typename... Params, typename... Args>
-  void launch(void (*kernel)(Params...), dim3 grid, int threads, size_t smem, bool programmatic, Args... args) {
-    cudaLaunchAttribute attr{};
-    attr.id = cudaLaunchAttributeProgrammaticStreamSerialization;
-    attr.val.programmaticStreamSerializationAllowed = 1;
-    cudaLaunchConfig_t cfg{};
-    cfg.gridDim = grid;
-    cfg.blockDim = dim3(threads);
-    cfg.dynamicSmemBytes = smem;
-    cfg.stream = stream_;
-    cfg.attrs = &attr;
-    cfg.numAttrs = programmatic && pdl_ ? 1 : 0;
-    ECO_CUDA_CHECK(cudaLaunchKernelEx(&cfg, kernel, args...));
-  }
-
   // The backward recursion of `batch` problems and their forward simulations, as launches on stream_
   // (captured into a graph by graphFor). Always grid.n_steps steps: the kernels of a step beyond a problem's
   // own n_steps return at once, and one graph per batch size serves every mix of horizons, so that a
   // shorter horizon near the route's end never costs a graph capture and instantiation in the middle of a
-  // run (a spike of about a millisecond). Step 0 only when the caller reads its J or mu (with_step0): the
-  // forward simulation needs J_1 .. J_N alone.
-  void enqueueSteps(int batch, bool with_step0) {
+  // run (a spike of about a millisecond).
+  void enqueueSteps(int batch) {
     const GridSpec g = grid_;
-    launch(transitionKernel, dim3(g.n_v, g.n_steps + 1, batch), kTransitionThreads, 0, false, vp_dev_.get(), g,
-           packed_layout_, out_layout_, packed_dev_.get(), entries_dev_.get(), row_counts_dev_.get(), out_dev_.get());
+    const dim3 term_grid((g.nStates() + 255) / 256, batch);
+    terminalKernel<<<term_grid, 256, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_, packed_dev_.get(),
+                                                   out_dev_.get());
+    ECO_CUDA_CHECK_LAUNCH();
+    const dim3 tr_grid((g.n_v * g.nControls() + kTransitionThreads - 1) / kTransitionThreads, g.n_steps, batch);
+    transitionKernel<<<tr_grid, kTransitionThreads, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, packed_dev_.get(),
+                                                                  table_dev_.get());
+    ECO_CUDA_CHECK_LAUNCH();
     const dim3 relax_grid(g.nVSoc(), batch);
     const int relax_threads = g.n_t * groups_;
-    // The first relax kernel starts once the transition tables are complete; each later one may start while
-    // the previous step ends (phase A reads only those tables) and waits for its J_{k+1} inside.
-    for (int k = g.n_steps - 1; k >= (with_step0 ? 0 : 1); --k) {
-      launch(relaxKernel, relax_grid, relax_threads, smem_bytes_, k < g.n_steps - 1, vp_dev_.get(), g,
-             packed_layout_, out_layout_, k, groups_, packed_dev_.get(), entries_dev_.get(), row_counts_dev_.get(),
-             out_dev_.get());
+    for (int k = g.n_steps - 1; k >= 0; --k) {
+      relaxKernel<<<relax_grid, relax_threads, smem_bytes_, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_,
+                                                                       k, groups_, packed_dev_.get(),
+                                                                       table_dev_.get(), out_dev_.get());
+      ECO_CUDA_CHECK_LAUNCH();
     }
-    launch(forwardKernel, dim3(batch), forward_threads_, 0, true, vp_dev_.get(), g, packed_layout_, out_layout_,
-           packed_dev_.get(), out_dev_.get());
+    forwardKernel<<<batch, kForwardThreads, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_,
+                                                          packed_dev_.get(), out_dev_.get());
+    ECO_CUDA_CHECK_LAUNCH();
   }
 
-  cudaGraphExec_t graphFor(int batch, bool with_step0) {
-    const auto key = std::make_pair(batch, with_step0);
-    const auto it = graphs_.find(key);
+  cudaGraphExec_t graphFor(int batch) {
+    const auto it = graphs_.find(batch);
     if (it != graphs_.end()) return it->second;
     cudaGraph_t graph = nullptr;
     ECO_CUDA_CHECK(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
     try {
-      enqueueSteps(batch, with_step0);
+      enqueueSteps(batch);
     } catch (...) {
       cudaStreamEndCapture(stream_, &graph);
       if (graph) cudaGraphDestroy(graph);
@@ -761,7 +644,7 @@ class CudaDpSolver final : public dp::DpSolver {
     const cudaError_t e = cudaGraphInstantiate(&exec, graph, 0);
     cudaGraphDestroy(graph);
     ECO_CUDA_CHECK(e);
-    graphs_.emplace(key, exec);
+    graphs_.emplace(batch, exec);
     return exec;
   }
 
@@ -772,7 +655,7 @@ class CudaDpSolver final : public dp::DpSolver {
     for (int i = 0; i < batch; ++i) {
       pack(problems[i], packed_host_.get() + static_cast<size_t>(i) * packed_layout_.stride);
     }
-    const cudaGraphExec_t exec = graphFor(batch, keep_tables_ || host_layer_ == 0);
+    const cudaGraphExec_t exec = graphFor(batch);
     ECO_CUDA_CHECK(cudaMemcpyAsync(packed_dev_.get(), packed_host_.get(), packed_layout_.stride * batch,
                                    cudaMemcpyHostToDevice, stream_));
     ECO_CUDA_CHECK(cudaEventRecord(start_, stream_));
@@ -846,8 +729,6 @@ class CudaDpSolver final : public dp::DpSolver {
   PackedLayout packed_layout_;
   OutLayout out_layout_;
   int groups_ = 1;
-  int forward_threads_ = kWarp;
-  bool pdl_ = false;  // programmatic dependent launch (sm_90 and later)
   size_t smem_bytes_ = 0;
   bool keep_tables_ = true;  // setKeepTables
   int host_layer_ = -1;      // setHostLayer
@@ -856,11 +737,10 @@ class CudaDpSolver final : public dp::DpSolver {
   DeviceBuffer<model::VehicleParams> vp_dev_;
   DeviceBuffer<unsigned char> packed_dev_;
   DeviceBuffer<unsigned char> out_dev_;
-  DeviceBuffer<RowEntry> entries_dev_;  // the transition kernel's rows
-  DeviceBuffer<int> row_counts_dev_;
+  DeviceBuffer<Transition> table_dev_;
   PinnedBuffer packed_host_;
   PinnedBuffer out_host_;
-  std::map<std::pair<int, bool>, cudaGraphExec_t> graphs_;  // by batch size and whether step 0 is solved
+  std::map<int, cudaGraphExec_t> graphs_;  // by batch size
 };
 
 }  // namespace
