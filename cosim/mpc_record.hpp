@@ -6,9 +6,9 @@
 // SUMO (cosim/ is not built without SUMO, this header needs nothing of it).
 //
 // Text, one item per line; floats with %.9g (exact for float) and times with %.17g (exact for double):
-//   ecodrive-mpc-record 2
+//   ecodrive-mpc-record 3
 //   grid <paper|coarse|NV,...>  horizon_steps <N>  dd <m>  tf <s>  v_max <m/s>  yellow_decel <m/s2>  soc_start <x>
-//        gamma <g>  accel_max <m/s2>  lookahead_steps <N>  lookahead_tf <s>
+//        gamma <g>  accel_max <m/s2>  lookahead_steps <N>  lookahead_tf <s>  v_min_moving <m/s>
 //   route <name> <length_m> <dd_m>
 //   speed <n>      then n lines: from_m v_max_mps v_min_mps
 //   grade <n>      then n lines: from_m grade_rad
@@ -35,6 +35,7 @@ struct Header {
   float accel_max_mps2 = 1.5f;
   int lookahead_steps = 0;  // 0: no look-ahead DP
   float lookahead_tf_s = 0.0f;
+  float v_min_moving_mps = 4.0f;
   route::RouteSpec route;
 };
 
@@ -48,12 +49,12 @@ struct Solve {
 
 inline void writeHeader(std::ostream& o, const Header& h) {
   char b[320];
-  o << "ecodrive-mpc-record 2\n";
+  o << "ecodrive-mpc-record 3\n";
   std::snprintf(b, sizeof b,
                 "grid %s horizon_steps %d dd %.9g tf %.9g v_max %.9g yellow_decel %.9g soc_start %.9g gamma %.9g "
-                "accel_max %.9g lookahead_steps %d lookahead_tf %.9g\n",
+                "accel_max %.9g lookahead_steps %d lookahead_tf %.9g v_min_moving %.9g\n",
                 h.grid.c_str(), h.horizon_steps, h.dd_m, h.tf_s, h.v_max_mps, h.yellow_decel_mps2, h.soc_start, h.gamma,
-                h.accel_max_mps2, h.lookahead_steps, h.lookahead_tf_s);
+                h.accel_max_mps2, h.lookahead_steps, h.lookahead_tf_s, h.v_min_moving_mps);
   o << b;
   std::snprintf(b, sizeof b, "route %s %.9g %.9g\n", h.route.name.c_str(), h.route.length_m, h.route.dd_m);
   o << b << "speed " << h.route.speed.size() << "\n";
@@ -118,16 +119,17 @@ inline void read(const std::string& path, Header* h, std::vector<Solve>* solves)
   {
     auto is = next();
     int version = 0;
-    if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version != 2)
-      fail("not an ecodrive MPC record of this version (2): record it again with this build");
+    if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version != 3)
+      fail("not an ecodrive MPC record of this version (3): record it again with this build");
   }
   {
     auto is = next();
-    std::string k[11];
+    std::string k[12];
     if (!(is >> k[0] >> h->grid >> k[1] >> h->horizon_steps >> k[2] >> h->dd_m >> k[3] >> h->tf_s >> k[4] >>
           h->v_max_mps >> k[5] >> h->yellow_decel_mps2 >> k[6] >> h->soc_start >> k[7] >> h->gamma >> k[8] >>
-          h->accel_max_mps2 >> k[9] >> h->lookahead_steps >> k[10] >> h->lookahead_tf_s) ||
-        k[7] != "gamma" || k[8] != "accel_max" || k[9] != "lookahead_steps" || k[10] != "lookahead_tf") {
+          h->accel_max_mps2 >> k[9] >> h->lookahead_steps >> k[10] >> h->lookahead_tf_s >> k[11] >> h->v_min_moving_mps) ||
+        k[7] != "gamma" || k[8] != "accel_max" || k[9] != "lookahead_steps" || k[10] != "lookahead_tf" ||
+        k[11] != "v_min_moving") {
       fail("bad grid line");
     }
   }

@@ -65,31 +65,51 @@ SignalWindows forecastSignal(const SignalProgram& program, int link_index, doubl
   const char c0 = w.state_now;
   const bool green0 = isGreenState(c0) || (isYellowState(c0) && cannot_stop);
   w.yellow_as_green = isYellowState(c0) && cannot_stop;
+  const SignalPhase& ph0 = program.phases[j0];
   const double to_switch = std::max(0.0, program.time_to_next_switch_s);
   double rem_min = to_switch, rem_max = to_switch;
   if (!w.exact) {
-    const SignalPhase& ph = program.phases[j0];
     if (program.elapsed_known) {
-      rem_min = std::max(rem_min, ph.min_duration_s - program.elapsed_in_phase_s);
-      rem_max = std::max(rem_min, ph.max_duration_s - program.elapsed_in_phase_s);
+      rem_min = std::max(rem_min, ph0.min_duration_s - program.elapsed_in_phase_s);
+      rem_max = std::max(rem_min, ph0.max_duration_s - program.elapsed_in_phase_s);
     } else {
-      rem_max = std::max(rem_min, ph.max_duration_s);
+      rem_max = std::max(rem_min, ph0.max_duration_s);
     }
   }
-  push(green0, rem_min, rem_max);
+  // Permissive yellow (SpatOptions::yellow_entry_decel_mps2). In a running yellow the time already elapsed
+  // counts against the entry time (unknown elapsed time: none of it is left).
+  const double y = options.yellow_entry_decel_mps2 > 0.0 ? speed_mps / (2.0 * options.yellow_entry_decel_mps2) : 0.0;
+  if (isYellowState(c0) && !cannot_stop && y > 0.0) {
+    const double elapsed = w.exact ? ph0.duration_s - to_switch
+                                   : (program.elapsed_known ? program.elapsed_in_phase_s : y);
+    const double entry = std::min(std::max(y - elapsed, 0.0), rem_min);
+    push(true, entry, entry);
+    push(false, rem_min - entry, rem_max - entry);
+  } else {
+    push(green0, rem_min, rem_max);
+  }
 
   // The following phases until the earliest start passes the horizon. The cap on phases only guards
   // against programs of zero-length phases.
   double earliest = rem_min;
+  char c_prev = c0;
   for (int i = 1; i < 100000 && earliest <= options.horizon_s; ++i) {
     const SignalPhase& ph = program.phases[(j0 + i) % n];
     const char c = ph.state[link_index];
     // The yellow right after the running green is judged like the running one (the car may be past the
-    // point of stopping when it shows); any later yellow is red.
+    // point of stopping when it shows); any other yellow that ends a green is green for its permissive
+    // entry time, and red after it.
     const bool g = isGreenState(c) || (isYellowState(c) && i == 1 && isGreenState(c0) && cannot_stop);
     const double mn = w.exact ? ph.duration_s : ph.min_duration_s;
     const double mx = w.exact ? ph.duration_s : ph.max_duration_s;
-    push(g, mn, mx);
+    if (!g && isYellowState(c) && isGreenState(c_prev) && y > 0.0) {
+      const double entry = std::min(y, mn);
+      push(true, entry, entry);
+      push(false, mn - entry, mx - entry);
+    } else {
+      push(g, mn, mx);
+    }
+    c_prev = c;
     earliest += mn;
   }
 

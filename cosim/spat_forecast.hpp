@@ -34,6 +34,11 @@ namespace eco::cosim {
 struct SpatOptions {
   double horizon_s = 80.0;              // t_f (paper: 80 s for a 200 m horizon)
   double comfortable_decel_mps2 = 3.0;  // a_comf of the yellow rule (DpSettings::yellow_decel_mps2)
+  // Permissive yellow: a car may enter in a yellow that ends a green as long as, at the yellow's onset, it
+  // could not have stopped at this deceleration (SUMO's driver brakes for a yellow it can stop at with its
+  // vType's decel): the first v / (2 b) s of the yellow count as green, v the car's present speed (the
+  // forecast is made again at every solve, so a car that slows down sees its entry time shrink). 0: none.
+  double yellow_entry_decel_mps2 = 0.0;
 };
 
 // One signal's forecast with what the bridge knows about it.
@@ -49,7 +54,7 @@ struct SignalWindows {
 };
 
 // The forecast of one signal from its live program. speed_mps and distance_m are the ego's now (for the
-// yellow rule). Throws std::invalid_argument when link_index is outside the program's state strings or
+// yellow rules). Throws std::invalid_argument when link_index is outside the program's state strings or
 // the program has no phases (naming the signal).
 SignalWindows forecastSignal(const SignalProgram& program, int link_index, double t_now_s, double distance_m,
                              double speed_mps, const SpatOptions& options);

@@ -40,7 +40,10 @@ struct DpSettings {
   float accel_min_mps2 = -2.5f;    // a_min (comfort), eq. 8d
   float accel_max_mps2 = 1.5f;     // a_max (comfort)
   float yellow_decel_mps2 = 3.0f;  // deceleration of the yellow rule (critical braking distance)
-  float v_min_moving_mps = 1.0f;   // lowest speed at a station without a stop line (no crawling to wait)
+  // Lowest speed at a station without a stop line: waiting belongs at the line. Below ~4 m/s the DP's
+  // cheapest way to lose time is a crawl or a pulse-and-glide between 1.5 and 5.5 m/s in first gear, which
+  // the plant pays with converter slip and an engine restart per pulse (docs/TUNING.md, session 3).
+  float v_min_moving_mps = 4.0f;
 };
 
 // The measured state of the car (off-grid in general).

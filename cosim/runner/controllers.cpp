@@ -84,6 +84,7 @@ class DpMpcController final : public EgoController {
       h.accel_max_mps2 = settings_.accel_max_mps2;
       h.lookahead_steps = o.lookahead_steps;
       h.lookahead_tf_s = static_cast<float>(o.lookahead_tf_s);
+      h.v_min_moving_mps = settings_.v_min_moving_mps;
       h.route = g.toRouteSpec("ego_route", o.dd_m);
       mpcrec::writeHeader(record_, h);
     }

@@ -42,6 +42,9 @@ constexpr double kOverrideTolerance_mps = 0.05;  // SUMO's speed differs from th
 constexpr double kInsertTimeout_s = 300.0;       // the ego must find room on its first lane by then
 constexpr double kSignalRangeExtra_m = 50.0;     // signals reported beyond the DP horizon
 constexpr double kWarnEvery_s = 60.0;            // progress line period
+// SUMO's driver brakes for a yellow it can stop at with its vType's decel (SUMO's default passenger decel,
+// which the built corridors' ego keeps): what it could not stop for, the DP may plan to enter as well.
+constexpr double kYellowEntryDecel_mps2 = 4.5;
 
 std::string jsonString(const std::string& v) {
   std::string out = "\"";
@@ -398,6 +401,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
     SpatOptions spat;
     spat.horizon_s = lookahead ? std::max(c.tf_s, c.lookahead_tf_s - mpc::Lookahead::kOpenTail_s) : c.tf_s;
     spat.comfortable_decel_mps2 = 3.0;
+    spat.yellow_entry_decel_mps2 = kYellowEntryDecel_mps2;
     EgoState s = sim->egoState();
     double dist = geom.distanceOf(s.route_index, s.lane_id, s.lane_pos_m);
     const double dist0 = dist;

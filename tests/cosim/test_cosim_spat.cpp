@@ -78,6 +78,26 @@ TEST(SpatForecast, TheYellowAfterTheRunningGreenCountsWhenTheCarCannotStop) {
   EXPECT_DOUBLE_EQ(w.green[1].end_s, 62.0);
 }
 
+TEST(SpatForecast, PermissiveYellowEntryExtendsEachGreenIntoItsYellow) {
+  SpatOptions o = opts();
+  o.yellow_entry_decel_mps2 = 4.0;
+  // Green with 10 s left, far from the line at 16 m/s: each green ends 16 / (2 * 4) = 2 s into its 4 s
+  // yellow.
+  const auto w = forecastSignal(fixedProgram(0, 10.0), 0, 100.0, 200.0, 16.0, o);
+  ASSERT_EQ(w.green.size(), 2u);
+  EXPECT_DOUBLE_EQ(w.green[0].end_s, 112.0);
+  EXPECT_DOUBLE_EQ(w.green[1].start_s, 140.0);
+  EXPECT_DOUBLE_EQ(w.green[1].end_s, 172.0);
+  // A running yellow 1 s old leaves 1 s of entry; one 3 s old leaves none.
+  const auto young = forecastSignal(fixedProgram(1, 3.0), 0, 50.0, 80.0, 16.0, o);
+  ASSERT_FALSE(young.green.empty());
+  EXPECT_DOUBLE_EQ(young.green[0].start_s, 50.0);
+  EXPECT_DOUBLE_EQ(young.green[0].end_s, 51.0);
+  const auto old = forecastSignal(fixedProgram(1, 1.0), 0, 50.0, 80.0, 16.0, o);
+  ASSERT_FALSE(old.green.empty());
+  EXPECT_DOUBLE_EQ(old.green[0].start_s, 77.0);  // 1 s yellow + 26 s red
+}
+
 TEST(SpatForecast, UsesTheEgosLinkOfAMultiLinkProgram) {
   SignalProgram p = fixedProgram(0, 10.0);
   p.phases = {phase("rGG", 30), phase("ryy", 4), phase("rrr", 2), phase("Grr", 20), phase("yrr", 2), phase("rrr", 2)};

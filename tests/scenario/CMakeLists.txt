@@ -53,9 +53,3 @@ foreach(controller baseline dp-mpc)
   eco_scenario_run(urban light ${controller})
 endforeach()
 eco_scenario_saving(urban light)
-# Known shortfall, not hidden: in strict mode on urban at light density dp-mpc burns more than baseline
-# (measured 13 Dec 2026, look-ahead DP on: coarse grid 469.3 g against 457.1 g SoC-corrected, -2.7 %; paper grid
-# 497.4 g, -8.8 %: the plan ignores the car ahead, docs/TUNING.md; issue 6's fuel targets are not met yet).
-# ctest lists this check as "Not Run (Disabled)" until the controller beats the baseline there; every safety
-# check of the same runs (complete, no red-light violation, no collision) stays on.
-set_tests_properties(scenario.urban.light.saving PROPERTIES DISABLED TRUE)

@@ -60,6 +60,7 @@ int runMpcReplay(const Args& args) {
   settings.yellow_decel_mps2 = h.yellow_decel_mps2;
   settings.gamma = h.gamma;
   settings.accel_max_mps2 = h.accel_max_mps2;
+  settings.v_min_moving_mps = h.v_min_moving_mps;
   const auto t0 = std::chrono::steady_clock::now();
   dp::RouteValue terminal = dp::loadOrSolveRouteDp(route, grid, vp, settings, h.soc_start, cache_dir);
   const double route_dp_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
