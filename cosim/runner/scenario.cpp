@@ -17,6 +17,7 @@
 #include "cosim/libsumo_sim.hpp"
 #include "cosim/route_geometry.hpp"
 #include "cosim/runner/controllers.hpp"
+#include "cosim/runner/signal_log.hpp"
 #include "cosim/runner/ego_plant.hpp"
 #include "cosim/spat_forecast.hpp"
 #include "cosim/traci_sim.hpp"
@@ -275,6 +276,9 @@ RunSummary runScenario(const ScenarioConfig& c) {
 
   std::unique_ptr<TrafficSim> sim;
   TraceWriter trace;
+  SignalLog signal_log;
+  RouteGeometry geom;  // outside the try: the signal log of a failed run is written with it
+  bool geom_ready = false;
   std::string ego_type = c.ego_type;
   double t_insert = 0.0;
   try {
@@ -345,12 +349,12 @@ RunSummary runScenario(const ScenarioConfig& c) {
             "the network has no route 'ego_route': give --ego-route \"EDGE EDGE ...\" or --ego-from/--ego-to");
       }
     }
-    RouteGeometry geom;
     try {
       geom = buildRouteGeometry(*sim, edges, 10.0);
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(std::string("--ego-route: ") + e.what());
     }
+    geom_ready = true;
 
     std::unique_ptr<EgoController> ctl;
     if (c.controller == "baseline") {
@@ -419,6 +423,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
       in.leader = sim->leader(c.leader_range_m);
       in.signals = forecastSignals(sim->signalsAhead(signal_range), in.t_s, s.speed_mps, spat);
       for (auto& w : in.signals) w.route_signal_id = geom.matchSignal(w.tls_id, dist + w.distance_m);
+      signal_log.observe(in.t_s, dt, in.signals, geom);
       in.soc = plant.soc();
       const ControlOutput co = ctl->step(in);
       if (co.solved) {
@@ -529,6 +534,12 @@ RunSummary runScenario(const ScenarioConfig& c) {
       sim->close();
     }
     if (trace.f.is_open()) trace.f.flush();
+    if (!out.empty() && geom_ready) {
+      try {
+        signal_log.write(out, geom);
+      } catch (const std::exception&) {
+      }
+    }
     sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     try {
       writeSummary();
@@ -537,6 +548,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
     throw ScenarioError(c.controller + " on " + c.corridor + ": " + e.what());
   }
   if (trace.f.is_open()) trace.f.close();
+  if (!out.empty()) signal_log.write(out, geom);
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   sum.real_time_factor = sum.wall_s > 0.0 ? sum.travel_time_s / sum.wall_s : 0.0;
   writeSummary();

@@ -63,6 +63,13 @@ TEST(CosimRunner, BaselineOnSmokeCompletesWithEveryOutput) {
   const std::string trace = slurp(fs::path(c.out_dir) / "baseline" / "trace.csv");
   EXPECT_EQ(trace.rfind("time_s,distance_m,speed_mps", 0), 0u);
   EXPECT_GT(std::count(trace.begin(), trace.end(), '\n'), 500);
+  // What the plots draw the signals and stop signs from: smoke has three signals and a stop sign.
+  const std::string signals = slurp(fs::path(c.out_dir) / "baseline" / "signals.csv");
+  EXPECT_EQ(signals.rfind("signal_id,position_m,t_start_s,t_end_s,state\n", 0), 0u);
+  EXPECT_NE(signals.find(",r\n"), std::string::npos);
+  EXPECT_NE(signals.find(",G\n"), std::string::npos);
+  const std::string stops = slurp(fs::path(c.out_dir) / "baseline" / "stop_signs.csv");
+  EXPECT_EQ(stops.rfind("stop_id,position_m\nSTOP1,", 0), 0u);
 }
 
 TEST(CosimRunner, DpMpcRunsAreReproducible) {
