@@ -150,7 +150,12 @@ eco::route::SpatForecast toRouteForecast(const std::vector<SignalWindows>& windo
     const bool dup = std::any_of(f.signals.begin(), f.signals.end(),
                                  [&](const eco::route::SignalForecast& s) { return s.signal_id == w.route_signal_id; });
     if (dup) continue;  // the nearest reading of a signal wins
-    f.signals.push_back(eco::route::SignalForecast{w.route_signal_id, w.green});
+    eco::route::SignalForecast sig{w.route_signal_id, {}};
+    for (const auto& g : w.green) {
+      if (g.start_s >= t_now_s + horizon_s) break;
+      sig.green.push_back({g.start_s, std::min(g.end_s, t_now_s + horizon_s)});
+    }
+    f.signals.push_back(sig);
   }
   return f;
 }

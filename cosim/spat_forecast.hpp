@@ -66,8 +66,8 @@ std::vector<SignalWindows> forecastSignals(const std::vector<SignalAhead>& ahead
 // True when t_s is inside a green window.
 bool isGreenAt(const SignalWindows& w, double t_s);
 
-// The DP's type. Each signal goes in under its route_signal_id; those still at -1 (not on the Route) are
-// left out.
+// The DP's type, its windows clipped to [t_now_s, t_now_s + horizon_s]. Each signal goes in under its
+// route_signal_id; those still at -1 (not on the Route) are left out.
 eco::route::SpatForecast toRouteForecast(const std::vector<SignalWindows>& windows, double t_now_s, double horizon_s);
 
 }  // namespace eco::cosim

@@ -13,7 +13,7 @@ namespace eco::mpc {
 
 DpMpc::DpMpc(const route::Route& route, const dp::GridSpec& grid, const model::VehicleParams& vp,
              const dp::DpSettings& settings, dp::RouteValue terminal, dp::Backend backend,
-             const LookaheadOptions* lookahead)
+             const LookaheadOptions* lookahead, const dp::CorridorOptions* corridor)
     : route_(route),
       grid_(grid),
       vp_(vp),
@@ -21,7 +21,15 @@ DpMpc::DpMpc(const route::Route& route, const dp::GridSpec& grid, const model::V
       terminal_(std::move(terminal)),
       solver_(dp::makeSolver(backend, grid, vp)) {
   solver_->setKeepTables(false);  // the MPC needs the first command only (Policy::first_command)
+  if (lookahead && corridor) throw std::invalid_argument("dp-mpc: the look-ahead DP and the corridor DP exclude each other");
   if (lookahead) lookahead_ = std::make_unique<Lookahead>(route_, grid_, vp_, settings_, backend, *lookahead);
+  if (corridor) corridor_ = std::make_unique<dp::CorridorDp>(route_, grid_, vp_, settings_, *corridor);
+}
+
+double DpMpc::solveCorridor(int station, double t_s, const std::vector<dp::CorridorSignal>& signals) {
+  if (!corridor_) throw std::logic_error("dp-mpc: solveCorridor without a corridor DP");
+  corridor_->solve(station, t_s, signals);
+  return corridor_->lastSolveMs();
 }
 
 float DpMpc::forecastHorizon_s() const {
@@ -34,6 +42,7 @@ MpcOutput DpMpc::step(const MpcInput& in) {
   const auto t0 = std::chrono::steady_clock::now();
   dp::buildHorizonProblem(route_, in.station, in.t_s, in.spat, terminal_, grid_, settings_, x, &problem_);
   if (lookahead_) lookahead_->setTerminal(in.station, in.t_s, in.spat, x, &problem_);
+  if (corridor_ && corridor_->solved()) corridor_->addToTerminal(&problem_);
   solver_->solveInto(problem_, &policy_);
   out.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out.status = policy_.status;
@@ -94,8 +103,12 @@ dp::Command fallbackBrake(const dp::GridSpec& g, const model::VehicleParams& vp,
 RunResult runRecedingHorizon(const route::Route& route, const std::vector<route::FixedTimeSignal>& signals,
                              const dp::GridSpec& grid, const model::VehicleParams& vp, const dp::DpSettings& settings,
                              const dp::RouteValue& terminal, float soc_start, dp::Backend backend,
-                             const LookaheadOptions* lookahead) {
-  DpMpc mpc(route, grid, vp, settings, terminal, backend, lookahead);
+                             const LookaheadOptions* lookahead, const dp::CorridorOptions* corridor) {
+  DpMpc mpc(route, grid, vp, settings, terminal, backend, lookahead, corridor);
+  if (corridor) {
+    const double trip_s = corridor->span_s + route.length_m();  // beyond any trip at >= 1 m/s
+    mpc.solveCorridor(0, 0.0, dp::corridorSignals(dp::forecastFixedTime(route, signals, 0, 0.0, 0.0f, trip_s, settings)));
+  }
   RunResult res;
   RunPoint pt;
   pt.soc = soc_start;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "dp/corridor_dp.hpp"
 #include "dp/dp_solver.hpp"
 #include "dp/policy_use.hpp"
 #include "dp/problem_builder.hpp"
@@ -43,11 +44,16 @@ struct MpcOutput {
 class DpMpc {
  public:
   // terminal: the route DP (loadOrSolveRouteDp) for the same route, grid and settings. lookahead: when
-  // given, the look-ahead DP (mpc/lookahead.hpp) sets the terminal cost of every horizon instead.
+  // given, the look-ahead DP (mpc/lookahead.hpp) adds its time-dependent part to the terminal cost of every
+  // horizon. corridor: when given, the corridor DP (dp/corridor_dp.hpp) does, once solveCorridor() has run
+  // (not both: std::invalid_argument).
   DpMpc(const route::Route& route, const dp::GridSpec& grid, const model::VehicleParams& vp,
         const dp::DpSettings& settings, dp::RouteValue terminal, dp::Backend backend,
-        const LookaheadOptions* lookahead = nullptr);
+        const LookaheadOptions* lookahead = nullptr, const dp::CorridorOptions* corridor = nullptr);
   MpcOutput step(const MpcInput& in);
+  // (Re-)solves the corridor DP from (station, t_s) with these signal windows; returns its wall time, ms.
+  double solveCorridor(int station, double t_s, const std::vector<dp::CorridorSignal>& signals);
+  const dp::CorridorDp* corridor() const { return corridor_.get(); }
   // The span a forecast given to step() must cover: the horizon's t_f, or the look-ahead's when longer.
   float forecastHorizon_s() const;
   const dp::HorizonProblem& lastProblem() const { return problem_; }
@@ -62,6 +68,7 @@ class DpMpc {
   dp::RouteValue terminal_;
   std::unique_ptr<dp::DpSolver> solver_;
   std::unique_ptr<Lookahead> lookahead_;
+  std::unique_ptr<dp::CorridorDp> corridor_;
   dp::HorizonProblem problem_;
   dp::Policy policy_;
 };
@@ -91,9 +98,10 @@ struct RunResult {
 
 // Drives the whole route from rest at station 0 with SoC soc_start. Fallback when a horizon is infeasible:
 // the strongest braking that the model allows (fuel cut, full regeneration), counted in infeasible_steps.
+// With a corridor DP, it is solved once at the start from the fixed-time programs (exact for the whole trip).
 RunResult runRecedingHorizon(const route::Route& route, const std::vector<route::FixedTimeSignal>& signals,
                              const dp::GridSpec& grid, const model::VehicleParams& vp, const dp::DpSettings& settings,
                              const dp::RouteValue& terminal, float soc_start, dp::Backend backend,
-                             const LookaheadOptions* lookahead = nullptr);
+                             const LookaheadOptions* lookahead = nullptr, const dp::CorridorOptions* corridor = nullptr);
 
 }  // namespace eco::mpc

@@ -67,8 +67,12 @@ class DpMpcController final : public EgoController {
     la.soc_target = o.soc_start;
     la.soc_correction_efficiency = cfg.plant.soc_correction_efficiency;
     la.cache_dir = o.cache_dir;
+    dp::CorridorOptions co;
+    co.green_end_margin_s = static_cast<float>(o.corridor_margin_s);
+    co.soc_nominal = o.soc_start;
+    co.soc_correction_efficiency = cfg.plant.soc_correction_efficiency;
     mpc_ = std::make_unique<mpc::DpMpc>(route_, grid_, vp_, settings_, std::move(terminal), dp::parseBackend(o.backend),
-                                        o.lookahead_steps > 0 ? &la : nullptr);
+                                        o.lookahead_steps > 0 ? &la : nullptr, o.corridor_dp ? &co : nullptr);
     if (!o.record_path.empty()) {
       record_.open(o.record_path);
       if (!record_) throw std::runtime_error(o.record_path + ": cannot write the MPC record");
@@ -152,6 +156,7 @@ class DpMpcController final : public EgoController {
     }
     const bool resolve = !have_plan_ || st != station_ || (interval_ok && (v < kStandingSpeed_mps || spat_changed));
     if (resolve && !hold) {
+      if (mpc_->corridor()) updateCorridor(in, st);
       mpc::MpcInput mi;
       mi.station = st;
       mi.t_s = in.t_s;
@@ -296,11 +301,53 @@ class DpMpcController final : public EgoController {
     return false;
   }
 
+  // The corridor DP from station st, solved at the first solve and again every kCorridorResolve_s while an
+  // actuated signal lies ahead (its conservative windows move; fixed-time windows are exact for the trip).
+  // A fixed-time signal's windows are known over the bridge's whole forecast, an actuated one's over t_f;
+  // later, and for a signal SUMO did not report, the corridor DP counts it open.
+  void updateCorridor(const ControlInput& in, int st) {
+    constexpr double kCorridorResolve_s = 15.0;
+    if (corridor_t_s_ > -1e8 && (!corridor_actuated_ || in.t_s - corridor_t_s_ < kCorridorResolve_s)) return;
+    std::vector<dp::CorridorSignal> sigs;
+    corridor_actuated_ = false;
+    for (int k = st + 1; k < route_.stations(); ++k) {
+      if (route_.feature[k] != eco::route::Feature::kSignal) continue;
+      dp::CorridorSignal c{route_.signal_id[k], {}, in.t_s};
+      if (const SignalWindows* w = signalAt(in, c.signal_id)) {
+        c.green = w->green;
+        c.known_until_s = in.t_s + (w->exact ? opt_.corridor_forecast_s : opt_.tf_s);
+        corridor_actuated_ = corridor_actuated_ || !w->exact;
+      }
+      sigs.push_back(std::move(c));
+    }
+    const double ms = mpc_->solveCorridor(st, in.t_s, sigs);
+    corridor_t_s_ = in.t_s;
+    if (std::getenv("ECO_DEBUG_CORRIDOR")) {  // its own plan from here: arrival at each stop line
+      std::fprintf(stderr, "corridor DP t=%.1f station %d v=%.2f: solved in %.0f ms; plan:", in.t_s, st,
+                   in.ego.speed_mps, ms);
+      for (const auto& p : mpc_->corridor()->plan(st, static_cast<float>(in.ego.speed_mps), in.t_s)) {
+        if (route_.feature[p.station] != eco::route::Feature::kNone || p.station == route_.stations() - 1)
+          std::fprintf(stderr, " [%d m %.1f s %.1f m/s%s]", p.station * 10, p.t_s, p.v_mps,
+                       p.wait_s > 0 ? (" wait " + std::to_string(static_cast<int>(p.wait_s))).c_str() : "");
+      }
+      std::fprintf(stderr, "\n");
+    }
+  }
+
   // The SPaT forecast for the horizon from station st: every route signal of the window must be in it;
-  // one SUMO did not report (it should not happen) goes in as red, the conservative reading.
+  // one SUMO did not report (it should not happen) goes in as red, the conservative reading. Signals beyond
+  // the window are left out.
   eco::route::SpatForecast forecastFor(const ControlInput& in, int st) {
     eco::route::SpatForecast f = toRouteForecast(in.signals, in.t_s, mpc_->forecastHorizon_s());
     const int end = std::min(st + std::max(grid_.n_steps, opt_.lookahead_steps), route_.stations() - 1);
+    f.signals.erase(std::remove_if(f.signals.begin(), f.signals.end(),
+                                   [&](const eco::route::SignalForecast& sf) {
+                                     for (int k = st + 1; k <= end; ++k) {
+                                       if (route_.signal_id[k] == sf.signal_id) return false;
+                                     }
+                                     return true;
+                                   }),
+                    f.signals.end());
     for (int k = st + 1; k <= end; ++k) {
       if (route_.feature[k] != eco::route::Feature::kSignal) continue;
       if (!f.find(route_.signal_id[k])) {
@@ -328,6 +375,8 @@ class DpMpcController final : public EgoController {
   int station_ = -1;
   double solve_t_s_ = -1e9;
   eco::route::SpatForecast last_spat_;  // the forecast of the last solve
+  double corridor_t_s_ = -1e9;          // time of the last corridor-DP solve
+  bool corridor_actuated_ = false;      // an actuated signal was ahead at that solve
   std::ofstream record_;                // --record-mpc
   bool have_plan_ = false;
   bool infeasible_ = false;

@@ -66,6 +66,10 @@ struct DpMpcOptions {
   double tf_s = 80.0;
   int lookahead_steps = 0;        // look-ahead DP (mpc/lookahead.hpp) over this many steps; 0: off
   double lookahead_tf_s = 240.0;  // its time axis
+  // Corridor DP (dp/corridor_dp.hpp): the signals of the whole remaining route priced in the terminal cost.
+  bool corridor_dp = false;
+  double corridor_margin_s = 0.0;     // its green windows end this much earlier
+  double corridor_forecast_s = 0.0;   // the span of the bridge's forecast (SpatOptions::horizon_s)
   double resolve_interval_s = 1.0;  // re-solve while standing (waiting at a signal or behind a car)
   double filter_decel_mps2 = 3.0;   // the safety filter's braking (the yellow rule's a_comf too)
   double gamma = -1.0;              // stage-cost weight of fuel vs time (< 0: DpSettings' default)

@@ -21,6 +21,7 @@
 #include "cosim/runner/ego_plant.hpp"
 #include "cosim/spat_forecast.hpp"
 #include "cosim/traci_sim.hpp"
+#include "dp/corridor_dp.hpp"
 #include "params/vehicle_config.hpp"
 #include "plant/cycle_runner.hpp"
 
@@ -43,6 +44,7 @@ constexpr double kOverrideTolerance_mps = 0.05;  // SUMO's speed differs from th
 constexpr double kInsertTimeout_s = 300.0;       // the ego must find room on its first lane by then
 constexpr double kSignalRangeExtra_m = 50.0;     // signals reported beyond the DP horizon
 constexpr double kWarnEvery_s = 60.0;            // progress line period
+constexpr double kCorridorSlowest_mps = 5.0;     // the corridor DP's forecast covers a trip at this mean speed
 // SUMO's driver brakes for a yellow it can stop at with its vType's decel (SUMO's default passenger decel,
 // which the built corridors' ego keeps): what it could not stop for, the DP may plan to enter as well.
 constexpr double kYellowEntryDecel_mps2 = 4.5;
@@ -172,6 +174,11 @@ struct TraceWriter {
          "leader_gap_m,leader_speed_mps,signal_id,signal_dist_m,signal_state,signal_green_now,lane,override,filter\n";
   }
 };
+
+// The span of the SPaT forecast the corridor DP reads: its time axis for a slow trip over the whole route.
+double corridorForecast_s(const RouteGeometry& geom) {
+  return dp::CorridorOptions{}.span_s + geom.length_m / kCorridorSlowest_mps;
+}
 
 }  // namespace
 
@@ -370,6 +377,9 @@ RunSummary runScenario(const ScenarioConfig& c) {
       o.tf_s = c.tf_s;
       o.lookahead_steps = c.lookahead_steps;
       o.lookahead_tf_s = c.lookahead_tf_s;
+      o.corridor_dp = c.corridor_dp;
+      o.corridor_margin_s = c.corridor_margin_s;
+      o.corridor_forecast_s = corridorForecast_s(geom);
       o.cache_dir = c.cache_dir;
       o.soc_start = soc0;
       o.record_path = c.record_mpc;
@@ -401,9 +411,12 @@ RunSummary runScenario(const ScenarioConfig& c) {
     EgoPlant plant(vcfg, soc0);
     const double dt = sim->stepLength_s();
     const bool lookahead = commands && c.lookahead_steps > 0;
-    const double signal_range = std::max(c.horizon_steps, lookahead ? c.lookahead_steps : 0) * c.dd_m + kSignalRangeExtra_m;
+    const bool corridor_dp = commands && c.corridor_dp;
+    const double signal_range =
+        corridor_dp ? 1e9 : std::max(c.horizon_steps, lookahead ? c.lookahead_steps : 0) * c.dd_m + kSignalRangeExtra_m;
     SpatOptions spat;
     spat.horizon_s = lookahead ? std::max(c.tf_s, c.lookahead_tf_s - mpc::Lookahead::kOpenTail_s) : c.tf_s;
+    if (corridor_dp) spat.horizon_s = corridorForecast_s(geom);
     spat.comfortable_decel_mps2 = 3.0;
     spat.yellow_entry_decel_mps2 = kYellowEntryDecel_mps2;
     EgoState s = sim->egoState();

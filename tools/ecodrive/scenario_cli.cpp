@@ -43,6 +43,11 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "horizon's terminal cost (0, the default: the route DP's alone, as in the paper; docs/TUNING.md)")(
       "lookahead-tf", po::value(&c.lookahead_tf_s)->default_value(240.0),
       "the look-ahead DP's time axis [s]; the SPaT forecast covers all but its last 60 s")(
+      "corridor-dp", po::value(&c.corridor_dp)->default_value(false),
+      "on | off: a time-dependent DP over the whole remaining route prices every signal ahead in the horizon's "
+      "terminal cost (dp/corridor_dp.hpp)")(
+      "corridor-margin", po::value(&c.corridor_margin_s)->default_value(0.0),
+      "the corridor DP aims this many seconds inside each green window [s]")(
       "accel-max", po::value(&c.accel_max_mps2)->default_value(-1.0),
       "DP acceleration limit a_max [m/s^2] (default: the DP's)")(
       "gamma", po::value(&c.gamma)->default_value(-1.0),
@@ -74,6 +79,10 @@ void finishScenarioConfig(cosim::ScenarioConfig& c, const std::string& ego_route
     throw std::invalid_argument(
         "--lookahead-steps / --lookahead-tf: expected 0 (off) or at least --horizon-steps / --tf + 60 s");
   }
+  if (c.corridor_dp && c.lookahead_steps != 0) {
+    throw std::invalid_argument("--corridor-dp on and --lookahead-steps: give one or the other");
+  }
+  if (!(c.corridor_margin_s >= 0.0)) throw std::invalid_argument("--corridor-margin: expected >= 0 s");
   if (c.backend != "auto") dp::parseBackend(c.backend);  // throws with the name
   dp::parseGridSizes(c.grid);
   c.glosa_range_m = c.horizon_steps * c.dd_m;

@@ -1,0 +1,333 @@
+#include "dp/corridor_dp.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "dp/route_dp.hpp"
+#include "dp/transition.hpp"
+
+namespace eco::dp {
+
+struct CorridorDp::Step {
+  float cost;  // gamma * fuel + (1 - gamma) * dt + the SoC price of the battery energy used
+  float dt_s;
+  float v_next_mps;
+  int iv_next;
+  float fv_next;
+  int it_shift;
+  float ft_shift;
+  bool feasible;
+  bool stops;
+};
+
+namespace {
+
+constexpr double kOpenEnd_s = 1.0e9;
+
+using WindowList = std::vector<route::GreenWindow>;  // relative to the time origin, sorted [start, end)
+
+bool greenIn(const WindowList& w, double t) {
+  for (const route::GreenWindow& g : w) {
+    if (g.start_s <= t && t < g.end_s) return true;
+  }
+  return false;
+}
+
+// Departure of a car standing at the line from a: a in green, else the next window's start; -1: none.
+double departureIn(const WindowList& w, double a) {
+  if (greenIn(w, a)) return a;
+  for (const route::GreenWindow& g : w) {
+    if (g.start_s > a) return g.start_s;
+  }
+  return -1.0;
+}
+
+// A signal's windows relative to t0, ends moved earlier by the margin, open from known_until on.
+WindowList relativeWindows(const CorridorSignal& sig, double t0, float margin_s) {
+  WindowList w;
+  const double open_from = sig.known_until_s;
+  for (const route::GreenWindow& g : sig.green) {
+    if (g.start_s >= open_from) break;
+    const double end = std::min(g.end_s, open_from);
+    // A window running into the unknown part is not cut short by the margin: it stays open.
+    const double end_m = end >= open_from ? end : end - margin_s;
+    if (end_m <= g.start_s || end_m <= t0) continue;
+    w.push_back({std::max(g.start_s, t0) - t0, end_m - t0});
+  }
+  const double open_rel = std::max(open_from, t0) - t0;
+  if (!w.empty() && w.back().end_s >= open_rel) {
+    w.back().end_s = kOpenEnd_s;
+  } else {
+    w.push_back({open_rel, kOpenEnd_s});
+  }
+  return w;
+}
+
+// J at (v position, t position) of one station's rows (n_t per speed node), lerpFeasible in v then t.
+float interpVT(const float* j, int n_t, int iv, float fv, int it, float ft) {
+  const int r0 = iv * n_t, r1 = (fv > 0.0f ? iv + 1 : iv) * n_t;
+  const float a = lerpFeasible(j[r0 + it], j[r1 + it], fv);
+  const int it1 = ft > 0.0f ? it + 1 : it;
+  const float b = lerpFeasible(j[r0 + it1], j[r1 + it1], fv);
+  return tlerp(a, b, ft);
+}
+
+AxisPos clampedPos(float x, float dx, int n) {
+  AxisPos p = axisPos(x, 0.0f, dx, n, kSnapFraction);
+  if (!p.inside && p.i < 0) p = AxisPos{0, 0.0f, true};
+  if (!p.inside) p = AxisPos{n - 1, 0.0f, true};
+  return p;
+}
+
+}  // namespace
+
+std::vector<CorridorSignal> corridorSignals(const route::SpatForecast& spat) {
+  std::vector<CorridorSignal> out;
+  for (const route::SignalForecast& s : spat.signals) out.push_back({s.signal_id, s.green, spat.t_now_s + spat.horizon_s});
+  return out;
+}
+
+CorridorDp::CorridorDp(const route::Route& route, const GridSpec& h, const model::VehicleParams& vp,
+                       const DpSettings& settings, const CorridorOptions& opt)
+    : route_(route), grid_(h), vp_(vp), settings_(settings), opt_(opt) {
+  route.validate();
+  if (!(opt.dv_mps > 0.0f) || opt.n_te < 2 || opt.n_tb < 2 || !(opt.span_s > 0.0f) || opt.green_end_margin_s < 0.0f) {
+    throw std::invalid_argument("corridor DP: expected dv_mps > 0, at least 2 nodes of T_eng and T_bsg, span_s > 0 "
+                                "and green_end_margin_s >= 0");
+  }
+  if (std::fabs(route.dd_m - h.dd_m) > 1e-6f) {
+    throw std::invalid_argument("corridor DP: route '" + route.name + "' dd_m " + std::to_string(route.dd_m) +
+                                " differs from the grid's " + std::to_string(h.dd_m));
+  }
+  grid_.n_v = static_cast<int>(std::ceil(h.vMax() / opt.dv_mps)) + 1;
+  grid_.dv_mps = h.vMax() / static_cast<float>(grid_.n_v - 1);
+  grid_.n_soc = 1;
+  grid_.soc0 = opt.soc_nominal;
+  grid_.dsoc = 0.0f;
+  const float te_max = h.tEng(h.n_te - 1), tb_max = h.tBsg(h.n_tb - 1);
+  grid_.n_te = opt.n_te;
+  grid_.dt_eng_nm = (te_max - h.t_eng0_nm) / static_cast<float>(opt.n_te - 1);
+  grid_.n_tb = opt.n_tb;
+  grid_.dt_bsg_nm = (tb_max - h.t_bsg0_nm) / static_cast<float>(opt.n_tb - 1);
+  grid_.n_t = 0;
+  soc_price_ = socPrice(vp, settings, opt.soc_nominal, opt.soc_correction_efficiency);
+
+  // V_open: every signal open, no time state (the route DP's reading), J = 0 at the route's end.
+  const int n_st = route.stations(), nv = grid_.n_v, nc = grid_.nControls();
+  open_.assign(static_cast<size_t>(n_st) * nv, kInfeasibleCost);
+  std::fill_n(open_.begin() + static_cast<std::ptrdiff_t>(n_st - 1) * nv, nv, 0.0f);
+  std::vector<Step> steps;
+  for (int s = n_st - 2; s >= 0; --s) {
+    buildSteps(s, true, &steps);
+    const float* jn = open_.data() + static_cast<size_t>(s + 1) * nv;
+    float* jh = open_.data() + static_cast<size_t>(s) * nv;
+    for (int iv = 0; iv < nv; ++iv) {
+      float best = kInfeasibleCost;
+      for (int c = 0; c < nc; ++c) {
+        const Step& st = steps[static_cast<size_t>(iv) * nc + c];
+        if (!st.feasible) continue;
+        const int iv1 = st.fv_next > 0.0f ? st.iv_next + 1 : st.iv_next;
+        best = std::min(best, st.cost + lerpFeasible(jn[st.iv_next], jn[iv1], st.fv_next));
+      }
+      jh[iv] = best;
+    }
+  }
+}
+
+CorridorDp::Step CorridorDp::stepFrom(int s, bool open, float v_mps, int c) const {
+  Step out{};
+  GridSpec g = grid_;
+  if (open) g.n_t = 1 << 24;  // no time axis: any step time is inside
+  const route::Feature f = route_.feature[s + 1];
+  StepLimits lim;
+  lim.grade_rad = route_.grade_rad[s];
+  lim.v_max_next_mps = route_.v_max_mps[s + 1];
+  // Between stop lines the car keeps moving (DpSettings::v_min_moving_mps), as in the horizon.
+  lim.v_min_next_mps = f == route::Feature::kNone ? std::max(route_.v_min_mps[s + 1], settings_.v_min_moving_mps)
+                                                  : route_.v_min_mps[s + 1];
+  lim.end_feature = f == route::Feature::kStopSign ? kEndStopSign
+                    : (f == route::Feature::kSignal && !open ? kEndSignal : kEndNone);
+  lim.gamma = settings_.gamma;
+  lim.accel_min_mps2 = settings_.accel_min_mps2;
+  lim.accel_max_mps2 = settings_.accel_max_mps2;
+  lim.snap = kSnapFraction;
+  const Transition tr = evalTransition(vp_, g, lim, v_mps, grid_.tEng(c / grid_.n_tb), grid_.tBsg(c % grid_.n_tb));
+  if (!tr.feasible) return out;
+  float i_a = 0.0f;
+  if (!socCurrent(vp_, opt_.soc_nominal, tr.bat_power_w, &i_a)) return out;
+  const float dsoc = opt_.soc_nominal - model::socAfter(vp_, opt_.soc_nominal, i_a, tr.dt_s);
+  return Step{tr.stage_cost + soc_price_ * dsoc, tr.dt_s, tr.v_next_mps, tr.iv_next, tr.fv_next, tr.it_shift, tr.ft_shift, true,
+              tr.stops != 0};
+}
+
+// The transitions of step s -> s+1 for every (v node, control); nodes faster than the limit at s: none.
+void CorridorDp::buildSteps(int s, bool open, std::vector<Step>* out) const {
+  const int nv = grid_.n_v, nc = grid_.nControls();
+  out->assign(static_cast<size_t>(nv) * nc, Step{});
+  const float v_cap = route_.v_max_mps[s] + grid_.dv_mps;
+#pragma omp parallel for schedule(static)
+  for (int e = 0; e < nv * nc; ++e) {
+    if (grid_.v(e / nc) <= v_cap) (*out)[e] = stepFrom(s, open, grid_.v(e / nc), e % nc);
+  }
+}
+
+void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal>& signals) {
+  const int last = route_.stations() - 1;
+  if (station < 0 || station >= last) {
+    throw std::invalid_argument("corridor DP: station " + std::to_string(station) + " outside 0 .. " +
+                                std::to_string(last - 1) + " of route '" + route_.name + "'");
+  }
+  const auto t_start = std::chrono::steady_clock::now();
+  const int n_st = last - station + 1;
+  // The time axis: the earliest arrival at the route's end (every step at the faster of its two limits plus
+  // the one speed node above a limit that buildSteps keeps) plus the span. Nodes earlier than a station's
+  // earliest arrival are solved too: leaving them out would make the boundary of the solved set creep up
+  // the time axis by up to a node per station (lerpFeasible), into the times a car can reach.
+  double earliest_end_s = 0.0;
+  for (int s = station + 1; s <= last; ++s) {
+    const float v = std::min(grid_.vMax(), std::max(route_.v_max_mps[s - 1], route_.v_max_mps[s]) + grid_.dv_mps);
+    earliest_end_s += route_.dd_m / v;
+  }
+  const float dt = grid_.dt_grid_s;
+  grid_.n_t = static_cast<int>(std::ceil((earliest_end_s + opt_.span_s) / dt)) + 1;
+  const int nt = grid_.n_t, nv = grid_.n_v, nc = grid_.nControls();
+  first_station_ = station;
+  t_origin_s_ = t_s;
+  const size_t per_station = static_cast<size_t>(nv) * nt;
+  value_.assign(per_station * n_st, kInfeasibleCost);
+  std::fill_n(value_.begin() + static_cast<std::ptrdiff_t>(per_station * (n_st - 1)), per_station, 0.0f);
+  windows_.assign(n_st, {});
+
+  std::vector<Step> steps;
+  for (int s = last - 1; s >= station; --s) {
+    const int k = s - station;
+    WindowList win;
+    const bool signal = route_.feature[s + 1] == route::Feature::kSignal;
+    if (signal) {
+      const int id = route_.signal_id[s + 1];
+      const auto it = std::find_if(signals.begin(), signals.end(), [&](const CorridorSignal& c) { return c.signal_id == id; });
+      if (it == signals.end()) {
+        first_station_ = -1;
+        throw std::invalid_argument("corridor DP: signal " + std::to_string(id) + " at station " + std::to_string(s + 1) +
+                                    " of route '" + route_.name + "' has no windows");
+      }
+      win = relativeWindows(*it, t_s, opt_.green_end_margin_s);
+    }
+    windows_[k] = win;
+    buildSteps(s, false, &steps);
+    const float* jn = value_.data() + per_station * (k + 1);
+    float* jh = value_.data() + per_station * k;
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int iv = 0; iv < nv; ++iv) {
+      float* row = jh + static_cast<size_t>(iv) * nt;
+      for (int c = 0; c < nc; ++c) {
+        const Step& st = steps[static_cast<size_t>(iv) * nc + c];
+        if (!st.feasible) continue;
+        if (signal && st.stops) {  // stop at the line, leave at the next green
+          for (int it = 0; it < nt; ++it) {
+            const float a = dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift;
+            const float dep = static_cast<float>(departureIn(win, a));
+            if (dep < 0.0f) continue;
+            const AxisPos p = axisPos(dep, 0.0f, dt, nt, kSnapFraction);
+            if (!p.inside) continue;
+            const float f = st.cost + waitAt(dep - a) + interpVT(jn, nt, 0, 0.0f, p.i, p.f);
+            row[it] = std::min(row[it], f);
+          }
+          continue;
+        }
+        const int end = nt - st.it_shift - (st.ft_shift > 0.0f ? 1 : 0);  // arrival inside the time axis
+        for (int it = 0; it < end; ++it) {
+          if (signal && !greenIn(win, dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift)) continue;
+          const float f = st.cost + interpVT(jn, nt, st.iv_next, st.fv_next, it + st.it_shift, st.ft_shift);
+          row[it] = std::min(row[it], f);
+        }
+      }
+    }
+  }
+  solve_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
+}
+
+float CorridorDp::waitAt(float wait_s) const {
+  float i_aux_a = 0.0f;  // the auxiliary load while standing at the line, priced like any battery energy
+  model::batteryCurrent_a(vp_, opt_.soc_nominal, vp_.aux_power_w, &i_aux_a);
+  const float aux = soc_price_ * (opt_.soc_nominal - model::socAfter(vp_, opt_.soc_nominal, i_aux_a, wait_s));
+  return waitCost(vp_, settings_.gamma, wait_s) + aux;
+}
+
+std::vector<CorridorDp::PlanPoint> CorridorDp::plan(int station, float v_mps, double t_s) const {
+  std::vector<PlanPoint> out;
+  if (!solved() || station < first_station_ || station >= route_.stations()) return out;
+  PlanPoint p{station, t_s, v_mps, 0.0f, 0.0};
+  out.push_back(p);
+  for (int s = station; s + 1 < route_.stations(); ++s) {
+    const bool signal = route_.feature[s + 1] == route::Feature::kSignal;
+    const WindowList& win = windows_[s - first_station_];
+    const double t_go = p.t_s + p.wait_s;
+    double best = kFeasibleLimit;
+    PlanPoint next{};
+    for (int c = 0; c < grid_.nControls(); ++c) {
+      const Step st = stepFrom(s, false, p.v_mps, c);
+      if (!st.feasible) continue;
+      const double a = t_go + st.dt_s;
+      double f = 0.0, wait = 0.0;
+      if (signal && st.stops) {
+        const double dep = departureIn(win, a - t_origin_s_);
+        if (dep < 0.0) continue;
+        wait = dep + t_origin_s_ - a;
+        f = st.cost + waitAt(static_cast<float>(wait)) + value(s + 1, 0.0f, a + wait);
+      } else {
+        if (signal && !greenIn(win, a - t_origin_s_)) continue;
+        f = st.cost + value(s + 1, st.v_next_mps, a);
+      }
+      if (f < best) {
+        best = f;
+        next = PlanPoint{s + 1, a, st.v_next_mps, wait, p.cost + f - value(s + 1, st.v_next_mps, a + wait)};
+      }
+    }
+    if (best >= kFeasibleLimit) break;  // no feasible control: the plan ends here
+    p = next;
+    out.push_back(p);
+  }
+  return out;
+}
+
+float CorridorDp::value(int station, float v_mps, double t_s) const {
+  if (!solved() || station < first_station_ || station >= route_.stations()) return kInfeasibleCost;
+  const AxisPos pv = clampedPos(v_mps, grid_.dv_mps, grid_.n_v);
+  const AxisPos pt = axisPos(static_cast<float>(t_s - t_origin_s_), 0.0f, grid_.dt_grid_s, grid_.n_t, kSnapFraction);
+  if (!pt.inside) return kInfeasibleCost;
+  const float* j = value_.data() + static_cast<size_t>(station - first_station_) * grid_.n_v * grid_.n_t;
+  return interpVT(j, grid_.n_t, pv.i, pv.f, pt.i, pt.f);
+}
+
+float CorridorDp::openValue(int station, float v_mps) const {
+  if (station < 0 || station >= route_.stations()) return kInfeasibleCost;
+  const AxisPos pv = clampedPos(v_mps, grid_.dv_mps, grid_.n_v);
+  const float* j = open_.data() + static_cast<size_t>(station) * grid_.n_v;
+  return lerpFeasible(j[pv.i], j[pv.f > 0.0f ? pv.i + 1 : pv.i], pv.f);
+}
+
+void CorridorDp::addToTerminal(HorizonProblem* h) const {
+  const int s_end = h->start_station + h->n_steps;
+  if (!solved() || s_end < first_station_ || s_end >= route_.stations()) {
+    throw std::invalid_argument("corridor DP: terminal station " + std::to_string(s_end) + " is not in the solved range");
+  }
+  const GridSpec& hg = h->grid;
+  for (int iv = 0; iv < hg.n_v; ++iv) {
+    const float v = hg.v(iv);
+    const float open = openValue(s_end, v);
+    for (int it = 0; it < hg.n_t; ++it) {
+      const float j = value(s_end, v, h->t_start_s + hg.t(it));
+      const bool feasible = j < kFeasibleLimit && open < kFeasibleLimit;
+      for (int isoc = 0; isoc < hg.n_soc; ++isoc) {
+        float& c = h->terminal_cost[hg.stateIndex(iv, isoc, it)];
+        c = feasible && c < kFeasibleLimit ? c + (j - open) : kInfeasibleCost;
+      }
+    }
+  }
+}
+
+}  // namespace eco::dp

@@ -1,0 +1,110 @@
+#pragma once
+// The corridor DP: a time-dependent DP over the whole remaining route, J(s, v, t), with every signal's
+// green windows in absolute time. The paper's terminal cost (route_dp.hpp) has no time state, so a horizon
+// 200 m long cannot know that arriving 13 s later at a stop sign costs a full red two signals further on
+// (docs/TUNING.md, session 4: urban's TL12 behind STOP2). Fixed-time programs are known to the second
+// for the whole trip, so their cost can be priced where it is decided: the horizon's terminal cost becomes
+//
+//   c_T(v, xi, t) = V_route(v, xi) + [J(s_end, v, t) - V_open(s_end, v)]
+//
+// where the bracket is what the signals beyond the horizon add to the cost-to-go when arriving at s_end at
+// time t, and V_open is the same DP with every signal open (the route DP's partial information). The route
+// DP on the horizon's fine SoC axis keeps pricing the SoC.
+//
+// The state has no SoC: the battery is priced linearly at the SoC-corrected fuel's rate (dp::socPrice) at
+// one nominal SoC, so each transition's cost depends on (s, v, control) only, not on t. The transitions
+// are the horizon DP's (evalTransition: model, torque and acceleration limits, speed limits, stop signs,
+// the minimum speed between stop lines), on a coarse grid (1 m/s, 12 x 3 torques). A car may stop at a
+// signal's line and leave at the start of its next green (the time jump); a crossing is tested at its
+// continuous arrival time. Beyond a signal's known_until_s it counts as open (an actuated signal's later
+// greens are not known: they must not make the value infeasible).
+//
+// Time axis: absolute t = t_origin + it * dt (the horizon grid's time step), from the solve's time to the
+// earliest possible arrival at the route's end plus span_s. Layout: value[(s - first_station) * n_v * n_t +
+// iv * n_t + it].
+#include <vector>
+
+#include "dp/grid.hpp"
+#include "dp/horizon_problem.hpp"
+#include "model/vehicle_params.hpp"
+#include "route/route.hpp"
+
+namespace eco::dp {
+
+struct CorridorOptions {
+  float dv_mps = 1.0f;              // speed step over the horizon grid's range
+  int n_te = 23, n_tb = 3;          // torque nodes over the horizon grid's ranges (12: no start from rest within a_max)
+  float span_s = 900.0f;            // time axis beyond the earliest possible arrival at the route's end
+  float green_end_margin_s = 0.0f;  // each green window ends this much earlier for this DP (aim inside it)
+  float soc_nominal = 0.5f;         // SoC of the battery current and of the SoC price
+  float soc_correction_efficiency = 0.30f;  // the plant's [accounting] value (dp::socPrice)
+};
+
+// One signal's green windows, absolute time, sorted [start, end); open from known_until_s on.
+struct CorridorSignal {
+  int signal_id = -1;
+  std::vector<route::GreenWindow> green;
+  double known_until_s = 0.0;
+};
+
+// The windows of every signal of a forecast, known until the forecast's end.
+std::vector<CorridorSignal> corridorSignals(const route::SpatForecast& spat);
+
+class CorridorDp {
+ public:
+  // Throws std::invalid_argument when the options do not fit (dv, torque nodes, span).
+  CorridorDp(const route::Route& route, const GridSpec& horizon_grid, const model::VehicleParams& vp,
+             const DpSettings& settings, const CorridorOptions& opt);
+
+  // Solves J for stations station .. last from absolute time t_s on. Every signal of the route at or beyond
+  // station + 1 must be in signals (std::invalid_argument otherwise, naming it).
+  void solve(int station, double t_s, const std::vector<CorridorSignal>& signals);
+  bool solved() const { return first_station_ >= 0; }
+  int firstStation() const { return first_station_; }
+  double tOrigin_s() const { return t_origin_s_; }
+  double tEnd_s() const { return t_origin_s_ + grid_.dt_grid_s * (grid_.n_t - 1); }
+  double lastSolveMs() const { return solve_ms_; }
+
+  // J(station, v, t), interpolated on (v, t); kInfeasibleCost outside the solved range or where infeasible.
+  float value(int station, float v_mps, double t_s) const;
+  // V_open(station, v): the same DP with every signal open (no time state).
+  float openValue(int station, float v_mps) const;
+  // Adds J(s_end, v, t_start + t) - V_open(s_end, v) to h->terminal_cost at every (v, xi, t) node (the
+  // horizon's own grid); kInfeasibleCost where either is infeasible. Requires solved() and s_end within.
+  void addToTerminal(HorizonProblem* h) const;
+
+  // The corridor DP's own plan from (station, v, t): at each station the control that minimises its cost plus
+  // J at the next state, on the continuous state (the car it would drive, for diagnostics and tests).
+  struct PlanPoint {
+    int station;
+    double t_s;     // on arrival (before any wait)
+    float v_mps;
+    double wait_s;  // stood at this station's signal
+    double cost;    // cumulative stage cost
+  };
+  std::vector<PlanPoint> plan(int station, float v_mps, double t_s) const;
+
+  const GridSpec& grid() const { return grid_; }
+
+ private:
+  struct Step;  // one transition of the coarse grid with its cost
+  // The transition of step s -> s+1 from speed v with control c (timed: signals as stop lines).
+  Step stepFrom(int s, bool open, float v_mps, int c) const;
+  void buildSteps(int s, bool open, std::vector<Step>* out) const;
+  float waitAt(float wait_s) const;  // cost of standing wait_s at a line (time, restart, auxiliary load)
+
+  const route::Route& route_;
+  GridSpec grid_;  // coarse v and torque axes; n_t set by solve()
+  model::VehicleParams vp_;
+  DpSettings settings_;
+  CorridorOptions opt_;
+  float soc_price_ = 0.0f;
+  int first_station_ = -1;
+  double t_origin_s_ = 0.0;
+  double solve_ms_ = 0.0;
+  std::vector<float> value_;     // J (layout above)
+  std::vector<float> open_;      // V_open: value_ layout without t, for every station of the route
+  std::vector<std::vector<route::GreenWindow>> windows_;  // per station from first_station_: relative, as solved
+};
+
+}  // namespace eco::dp

@@ -1,0 +1,128 @@
+// The corridor DP (dp/corridor_dp.hpp): J(s, v, t) over the whole route with the signals' windows.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "dp/corridor_dp.hpp"
+#include "dp/problem_builder.hpp"
+#include "dp/route_dp.hpp"
+#include "dp/transition.hpp"
+#include "dp_test_fixtures.hpp"
+#include "mpc/dp_mpc.hpp"
+
+namespace eco::dp {
+namespace {
+
+std::vector<CorridorSignal> windowsOf(const BenchScenario& sc, const DpSettings& st, double span_s) {
+  return corridorSignals(forecastFixedTime(sc.route, sc.signals, 0, 0.0, 0.0f, span_s, st));
+}
+
+// Phase of a fixed-time signal at t: true when green.
+bool greenAt(const route::FixedTimeSignal& sig, double t) {
+  const double u = std::fmod(std::fmod(t - sig.offset_s, sig.cycle_s()) + sig.cycle_s(), sig.cycle_s());
+  return u < sig.green_s;
+}
+
+// With every signal green for ever, time does not matter: J(s, v, t) is the signal-free value wherever a car
+// can be, to the last bit (the interpolation in t of equal values is exact) unless a stop at a green line
+// were cheaper than driving through, which it is not.
+TEST(CorridorDp, AlwaysGreenSignalsGiveTheOpenValue) {
+  const GridSpec g = coarseGrid();
+  const BenchScenario sc = makeBenchScenario(g, vehicle());
+  const DpSettings st;
+  CorridorOptions o;
+  o.span_s = 300.0f;
+  CorridorDp c(sc.route, g, vehicle(), st, o);
+  std::vector<CorridorSignal> green;
+  for (const auto& s : sc.signals) green.push_back({s.id, {{0.0, 1e7}}, 1e7});
+  c.solve(0, 0.0, green);
+  int compared = 0;
+  for (int s = 1; s < sc.route.stations(); s += 7) {
+    for (float v = 4.0f; v <= sc.route.v_max_mps[s]; v += 2.5f) {
+      const float open = c.openValue(s, v);
+      if (open >= kFeasibleLimit) continue;
+      // From 5 m/s on average (reachable) to the time that still arrives at 4 m/s (inside the axis).
+      const double t_late = c.tEnd_s() - sc.route.dd_m * (sc.route.stations() - 1 - s) / 4.0;
+      for (double t = 2.0 * s; t < std::min(2.0 * s + 200.0, t_late); t += 17.0) {
+        EXPECT_FLOAT_EQ(c.value(s, v, t), open) << "station " << s << " v " << v << " t " << t;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 100);
+}
+
+// The fixed-time signals of the bench corridor: the value depends on the arrival time and is never below the
+// signal-free value; the DP's own plan from rest crosses every signal in green (or waits for it) and arrives.
+TEST(CorridorDp, SignalsMakeTheValueTimeDependentAndThePlanKeepsThem) {
+  const GridSpec g = coarseGrid();
+  const BenchScenario sc = makeBenchScenario(g, vehicle());
+  const DpSettings st;
+  CorridorOptions o;
+  o.span_s = 400.0f;
+  CorridorDp c(sc.route, g, vehicle(), st, o);
+  c.solve(0, 0.0, windowsOf(sc, st, 2000.0));
+  // 100 m before signal 3 (1000 m) at 12 m/s: the arrival time decides between crossing and a wait.
+  const int s = sc.route.stationOf(900.0f);
+  float lo = kInfeasibleCost, hi = 0.0f;
+  for (double t = 80.0; t < 240.0; t += 1.0) {
+    const float j = c.value(s, 12.0f, t);
+    ASSERT_LT(j, kFeasibleLimit) << "t " << t;
+    EXPECT_GE(j, c.openValue(s, 12.0f) - 1e-3f) << "t " << t;
+    lo = std::min(lo, j);
+    hi = std::max(hi, j);
+  }
+  EXPECT_GT(hi - lo, (1.0f - st.gamma) * 10.0f) << "a red ahead must cost at least some of its wait";
+
+  const auto plan = c.plan(0, 0.0f, 0.0);
+  ASSERT_EQ(static_cast<int>(plan.size()), sc.route.stations()) << "the plan must reach the route's end";
+  for (const auto& p : plan) {
+    EXPECT_LE(p.v_mps, sc.route.v_max_mps[p.station] + 1e-4f);
+    if (sc.route.feature[p.station] == route::Feature::kStopSign) EXPECT_EQ(p.v_mps, 0.0f);
+    if (sc.route.feature[p.station] != route::Feature::kSignal) continue;
+    const auto& sig = *std::find_if(sc.signals.begin(), sc.signals.end(),
+                                    [&](const route::FixedTimeSignal& f) { return f.id == sc.route.signal_id[p.station]; });
+    EXPECT_TRUE(greenAt(sig, p.t_s + p.wait_s)) << "signal " << sig.id << " crossed at " << p.t_s + p.wait_s;
+  }
+  std::printf("corridor plan: %.1f s to the end, cost %.1f\n", plan.back().t_s, plan.back().cost);
+}
+
+// In the receding horizon: every horizon's terminal cost gets the corridor DP's time-dependent part, and the
+// full-route run keeps every signal and limit.
+TEST(CorridorDp, RecedingHorizonRunWithTheCorridorTerminal) {
+  const GridSpec g = coarseGrid();
+  const model::VehicleParams& vp = vehicle();
+  const BenchScenario sc = makeBenchScenario(g, vp);
+  const DpSettings st;
+  const RouteValue rv =
+      loadOrSolveRouteDp(sc.route, g, vp, st, sc.soc_start, std::string(ECO_BINARY_DIR) + "/test-cache");
+  CorridorOptions o;
+  o.soc_nominal = sc.soc_start;
+  const mpc::RunResult a =
+      mpc::runRecedingHorizon(sc.route, sc.signals, g, vp, st, rv, sc.soc_start, Backend::kCpuParallel, nullptr, &o);
+  ASSERT_EQ(static_cast<int>(a.points.size()), sc.route.stations());
+  EXPECT_EQ(a.red_violations, 0);
+  for (const mpc::RunPoint& q : a.points) EXPECT_LE(q.v_mps, sc.route.v_max_mps[q.station] + 1e-4f);
+  EXPECT_NEAR(a.soc_end, sc.soc_start, 0.05f);
+  std::printf("route run with the corridor DP: fuel %.1f g, %.1f s, %d stops, %d infeasible\n", a.fuel_g,
+              a.travel_time_s, a.stops, a.infeasible_steps);
+}
+
+TEST(CorridorDp, RejectsAMissingSignalAndBadOptions) {
+  const GridSpec g = coarseGrid();
+  const BenchScenario sc = makeBenchScenario(g, vehicle());
+  const DpSettings st;
+  CorridorDp c(sc.route, g, vehicle(), st, CorridorOptions{});
+  std::vector<CorridorSignal> sigs = windowsOf(sc, st, 600.0);
+  sigs.pop_back();
+  EXPECT_THROW(c.solve(0, 0.0, sigs), std::invalid_argument);
+  EXPECT_FALSE(c.solved());
+  CorridorOptions bad;
+  bad.span_s = 0.0f;
+  EXPECT_THROW(CorridorDp(sc.route, g, vehicle(), st, bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace eco::dp
