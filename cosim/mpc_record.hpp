@@ -6,15 +6,19 @@
 // SUMO (cosim/ is not built without SUMO, this header needs nothing of it).
 //
 // Text, one item per line; floats with %.9g (exact for float) and times with %.17g (exact for double):
-//   ecodrive-mpc-record 3
+//   ecodrive-mpc-record 4
 //   grid <paper|coarse|NV,...>  horizon_steps <N>  dd <m>  tf <s>  v_max <m/s>  yellow_decel <m/s2>  soc_start <x>
 //        gamma <g>  accel_max <m/s2>  lookahead_steps <N>  lookahead_tf <s>  v_min_moving <m/s>
+//        corridor_dp <0|1>  corridor_margin <s>  soc_correction_efficiency <x>
 //   route <name> <length_m> <dd_m>
 //   speed <n>      then n lines: from_m v_max_mps v_min_mps
 //   grade <n>      then n lines: from_m grade_rad
 //   signals <n>    then n lines: id position_m
 //   stops <n>      then n lines: position_m
-//   solve <station> <t_s> <v_mps> <soc> <horizon_s> <n_signals> {<id> <n_windows> {<start_s> <end_s>}}
+//   corridor <station> <t_s> <n_signals> {<id> <known_until_s> <n_windows> {<start_s> <end_s>}}
+//         (the corridor DP solved before the next solve; format 3, without the corridor DP, is read too)
+//   solve <station> <t_s> <v_mps> <soc> <use_corridor 0|1 (format 4)> <horizon_s> <n_signals>
+//         {<id> <n_windows> {<start_s> <end_s>}}
 //         -> <status> <feasible> <t_eng_nm> <t_bsg_nm> <v_target_mps> <solve_ms>
 #include <cstdio>
 #include <fstream>
@@ -36,10 +40,21 @@ struct Header {
   int lookahead_steps = 0;  // 0: no look-ahead DP
   float lookahead_tf_s = 0.0f;
   float v_min_moving_mps = 4.0f;
+  bool corridor_dp = false;
+  float corridor_margin_s = 0.0f;
+  float soc_correction_efficiency = 0.30f;  // the corridor DP's SoC price
   route::RouteSpec route;
 };
 
+// A corridor-DP solve (DpMpc::solveCorridor's arguments).
+struct CorridorSolve {
+  int station = 0;
+  double t_s = 0.0;
+  std::vector<dp::CorridorSignal> signals;
+};
+
 struct Solve {
+  std::vector<CorridorSolve> corridor_before;  // corridor-DP solves between the previous solve and this one
   mpc::MpcInput in;
   int status = 0;
   bool feasible = false;
@@ -48,13 +63,15 @@ struct Solve {
 };
 
 inline void writeHeader(std::ostream& o, const Header& h) {
-  char b[320];
-  o << "ecodrive-mpc-record 3\n";
+  char b[400];
+  o << "ecodrive-mpc-record 4\n";
   std::snprintf(b, sizeof b,
                 "grid %s horizon_steps %d dd %.9g tf %.9g v_max %.9g yellow_decel %.9g soc_start %.9g gamma %.9g "
-                "accel_max %.9g lookahead_steps %d lookahead_tf %.9g v_min_moving %.9g\n",
+                "accel_max %.9g lookahead_steps %d lookahead_tf %.9g v_min_moving %.9g corridor_dp %d "
+                "corridor_margin %.9g soc_correction_efficiency %.9g\n",
                 h.grid.c_str(), h.horizon_steps, h.dd_m, h.tf_s, h.v_max_mps, h.yellow_decel_mps2, h.soc_start, h.gamma,
-                h.accel_max_mps2, h.lookahead_steps, h.lookahead_tf_s, h.v_min_moving_mps);
+                h.accel_max_mps2, h.lookahead_steps, h.lookahead_tf_s, h.v_min_moving_mps, h.corridor_dp ? 1 : 0,
+                h.corridor_margin_s, h.soc_correction_efficiency);
   o << b;
   std::snprintf(b, sizeof b, "route %s %.9g %.9g\n", h.route.name.c_str(), h.route.length_m, h.route.dd_m);
   o << b << "speed " << h.route.speed.size() << "\n";
@@ -79,10 +96,25 @@ inline void writeHeader(std::ostream& o, const Header& h) {
   }
 }
 
+inline void writeCorridor(std::ostream& o, const CorridorSolve& c) {
+  char b[96];
+  std::snprintf(b, sizeof b, "corridor %d %.17g %zu", c.station, c.t_s, c.signals.size());
+  o << b;
+  for (const auto& sig : c.signals) {
+    std::snprintf(b, sizeof b, " %d %.17g %zu", sig.signal_id, sig.known_until_s, sig.green.size());
+    o << b;
+    for (const auto& w : sig.green) {
+      std::snprintf(b, sizeof b, " %.17g %.17g", w.start_s, w.end_s);
+      o << b;
+    }
+  }
+  o << "\n";
+}
+
 inline void writeSolve(std::ostream& o, const Solve& s) {
   char b[512];
-  std::snprintf(b, sizeof b, "solve %d %.17g %.9g %.9g %.17g %zu", s.in.station, s.in.t_s, s.in.v_mps, s.in.soc,
-                s.in.spat.horizon_s, s.in.spat.signals.size());
+  std::snprintf(b, sizeof b, "solve %d %.17g %.9g %.9g %d %.17g %zu", s.in.station, s.in.t_s, s.in.v_mps, s.in.soc,
+                s.in.use_corridor ? 1 : 0, s.in.spat.horizon_s, s.in.spat.signals.size());
   o << b;
   for (const auto& sig : s.in.spat.signals) {
     o << " " << sig.signal_id << " " << sig.green.size();
@@ -116,15 +148,15 @@ inline void read(const std::string& path, Header* h, std::vector<Solve>* solves)
     if (!(is >> word >> n) || word != key) fail(std::string("expected '") + key + " N'");
     return n;
   };
+  int version = 0;
   {
     auto is = next();
-    int version = 0;
-    if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version != 3)
-      fail("not an ecodrive MPC record of this version (3): record it again with this build");
+    if (!(is >> word >> version) || word != "ecodrive-mpc-record" || (version != 3 && version != 4))
+      fail("not an ecodrive MPC record of versions 3 or 4: record it again with this build");
   }
   {
     auto is = next();
-    std::string k[12];
+    std::string k[15];
     if (!(is >> k[0] >> h->grid >> k[1] >> h->horizon_steps >> k[2] >> h->dd_m >> k[3] >> h->tf_s >> k[4] >>
           h->v_max_mps >> k[5] >> h->yellow_decel_mps2 >> k[6] >> h->soc_start >> k[7] >> h->gamma >> k[8] >>
           h->accel_max_mps2 >> k[9] >> h->lookahead_steps >> k[10] >> h->lookahead_tf_s >> k[11] >> h->v_min_moving_mps) ||
@@ -132,6 +164,13 @@ inline void read(const std::string& path, Header* h, std::vector<Solve>* solves)
         k[11] != "v_min_moving") {
       fail("bad grid line");
     }
+    int corridor = 0;
+    if (version == 4 && (!(is >> k[12] >> corridor >> k[13] >> h->corridor_margin_s >> k[14] >>
+                           h->soc_correction_efficiency) ||
+                         k[12] != "corridor_dp" || k[13] != "corridor_margin" || k[14] != "soc_correction_efficiency")) {
+      fail("bad grid line (corridor DP fields)");
+    }
+    h->corridor_dp = corridor != 0;
   }
   {
     auto is = next();
@@ -161,16 +200,39 @@ inline void read(const std::string& path, Header* h, std::vector<Solve>* solves)
     if (!(is >> p)) fail("bad stop sign");
     h->route.stop_signs_m.push_back(p);
   }
+  std::vector<CorridorSolve> corridors;  // read since the last solve line
   while (std::getline(f, line)) {
     ++lineno;
     if (line.empty()) continue;
     std::istringstream is(line);
+    if (line.rfind("corridor ", 0) == 0) {
+      CorridorSolve c;
+      size_t nsig = 0;
+      if (!(is >> word >> c.station >> c.t_s >> nsig)) fail("bad corridor line");
+      for (size_t i = 0; i < nsig; ++i) {
+        dp::CorridorSignal sig;
+        size_t nw = 0;
+        if (!(is >> sig.signal_id >> sig.known_until_s >> nw)) fail("bad corridor signal");
+        for (size_t k = 0; k < nw; ++k) {
+          route::GreenWindow w{};
+          if (!(is >> w.start_s >> w.end_s)) fail("bad corridor green window");
+          sig.green.push_back(w);
+        }
+        c.signals.push_back(std::move(sig));
+      }
+      corridors.push_back(std::move(c));
+      continue;
+    }
     Solve s;
+    s.corridor_before = std::move(corridors);
+    corridors.clear();
     size_t nsig = 0;
-    if (!(is >> word >> s.in.station >> s.in.t_s >> s.in.v_mps >> s.in.soc >> s.in.spat.horizon_s >> nsig) ||
-        word != "solve") {
+    int use_corridor = 1;
+    if (!(is >> word >> s.in.station >> s.in.t_s >> s.in.v_mps >> s.in.soc) || word != "solve" ||
+        (version == 4 && !(is >> use_corridor)) || !(is >> s.in.spat.horizon_s >> nsig)) {
       fail("bad solve line");
     }
+    s.in.use_corridor = use_corridor != 0;
     s.in.spat.t_now_s = s.in.t_s;
     for (size_t i = 0; i < nsig; ++i) {
       route::SignalForecast sig;

@@ -26,6 +26,11 @@ struct CorridorDp::Step {
 namespace {
 
 constexpr double kOpenEnd_s = 1.0e9;
+// The terminal's extra where the corridor DP finds no way on (a red ahead that the speed cannot stop for, or
+// beyond its time axis): large but finite, so that the horizon avoids such an end where it can, and is not
+// made infeasible where the car, held back by traffic or a grid rounding, cannot (measured: 58 infeasible
+// horizons on urban with light traffic, coarse grid, when it was kInfeasibleCost). ~ 5000 s at gamma 0.8.
+constexpr float kCorridorInfeasibleCost = 1000.0f;
 
 using WindowList = std::vector<route::GreenWindow>;  // relative to the time origin, sorted [start, end)
 
@@ -319,12 +324,18 @@ void CorridorDp::addToTerminal(HorizonProblem* h) const {
   for (int iv = 0; iv < hg.n_v; ++iv) {
     const float v = hg.v(iv);
     const float open = openValue(s_end, v);
+    if (!(open < kFeasibleLimit)) {
+      for (int isoc = 0; isoc < hg.n_soc; ++isoc) {
+        for (int it = 0; it < hg.n_t; ++it) h->terminal_cost[hg.stateIndex(iv, isoc, it)] = kInfeasibleCost;
+      }
+      continue;
+    }
     for (int it = 0; it < hg.n_t; ++it) {
       const float j = value(s_end, v, h->t_start_s + hg.t(it));
-      const bool feasible = j < kFeasibleLimit && open < kFeasibleLimit;
+      const float extra = j < kFeasibleLimit ? j - open : kCorridorInfeasibleCost;
       for (int isoc = 0; isoc < hg.n_soc; ++isoc) {
         float& c = h->terminal_cost[hg.stateIndex(iv, isoc, it)];
-        c = feasible && c < kFeasibleLimit ? c + (j - open) : kInfeasibleCost;
+        if (c < kFeasibleLimit) c += extra;
       }
     }
   }

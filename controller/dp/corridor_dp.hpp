@@ -70,7 +70,8 @@ class CorridorDp {
   // V_open(station, v): the same DP with every signal open (no time state).
   float openValue(int station, float v_mps) const;
   // Adds J(s_end, v, t_start + t) - V_open(s_end, v) to h->terminal_cost at every (v, xi, t) node (the
-  // horizon's own grid); kInfeasibleCost where either is infeasible. Requires solved() and s_end within.
+  // horizon's own grid); a large finite cost where J is infeasible, kInfeasibleCost where V_open is.
+  // Requires solved() and s_end within.
   void addToTerminal(HorizonProblem* h) const;
 
   // The corridor DP's own plan from (station, v, t): at each station the control that minimises its cost plus

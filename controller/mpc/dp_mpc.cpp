@@ -42,7 +42,7 @@ MpcOutput DpMpc::step(const MpcInput& in) {
   const auto t0 = std::chrono::steady_clock::now();
   dp::buildHorizonProblem(route_, in.station, in.t_s, in.spat, terminal_, grid_, settings_, x, &problem_);
   if (lookahead_) lookahead_->setTerminal(in.station, in.t_s, in.spat, x, &problem_);
-  if (corridor_ && corridor_->solved()) corridor_->addToTerminal(&problem_);
+  if (corridor_ && corridor_->solved() && in.use_corridor) corridor_->addToTerminal(&problem_);
   solver_->solveInto(problem_, &policy_);
   out.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out.status = policy_.status;

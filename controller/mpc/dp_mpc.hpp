@@ -27,6 +27,9 @@ struct MpcInput {
   float v_mps = 0.0f;        // measured speed
   float soc = 0.5f;          // measured SoC
   route::SpatForecast spat;  // forecast at t_s covering the signals of the next horizon
+  // The corridor DP's part of the terminal cost (when the MPC has one): off while a leader sets the pace (its
+  // plan is for a free road, its timing would be wrong behind a queue).
+  bool use_corridor = true;
 };
 
 struct MpcOutput {

@@ -89,6 +89,9 @@ class DpMpcController final : public EgoController {
       h.lookahead_steps = o.lookahead_steps;
       h.lookahead_tf_s = static_cast<float>(o.lookahead_tf_s);
       h.v_min_moving_mps = settings_.v_min_moving_mps;
+      h.corridor_dp = o.corridor_dp;
+      h.corridor_margin_s = static_cast<float>(o.corridor_margin_s);
+      h.soc_correction_efficiency = cfg.plant.soc_correction_efficiency;
       h.route = g.toRouteSpec("ego_route", o.dd_m);
       mpcrec::writeHeader(record_, h);
     }
@@ -162,6 +165,7 @@ class DpMpcController final : public EgoController {
       mi.t_s = in.t_s;
       mi.v_mps = static_cast<float>(v);
       mi.soc = in.soc;
+      mi.use_corridor = !in.leader.present;
       mi.spat = (spat_changed || (have_plan_ && st == station_ && interval_ok)) ? spat : forecastFor(in, st);
       last_spat_ = mi.spat;
       out.solved = true;
@@ -322,6 +326,7 @@ class DpMpcController final : public EgoController {
     }
     const double ms = mpc_->solveCorridor(st, in.t_s, sigs);
     corridor_t_s_ = in.t_s;
+    if (record_.is_open()) mpcrec::writeCorridor(record_, mpcrec::CorridorSolve{st, in.t_s, sigs});
     if (std::getenv("ECO_DEBUG_CORRIDOR")) {  // its own plan from here: arrival at each stop line
       std::fprintf(stderr, "corridor DP t=%.1f station %d v=%.2f: solved in %.0f ms; plan:", in.t_s, st,
                    in.ego.speed_mps, ms);

@@ -53,7 +53,7 @@ struct ScenarioConfig {
   double tf_s = 80.0;
   int lookahead_steps = 0;        // look-ahead DP window (mpc/lookahead.hpp); 0: off (the paper's terminal cost)
   double lookahead_tf_s = 240.0;  // its time axis (the SPaT window: all but its last minute)
-  bool corridor_dp = false;        // the corridor DP prices every signal ahead in the terminal cost
+  bool corridor_dp = true;         // the corridor DP prices every signal ahead in the terminal cost
   double corridor_margin_s = 0.0;  // its green windows end this much earlier
   double gamma = -1.0;      // DP stage-cost weight (fuel vs time); < 0: the DP's default
   double accel_max_mps2 = -1.0;  // DP acceleration limit a_max; < 0: the DP's default

@@ -62,5 +62,13 @@ function(eco_run_option_error name expected)
   set_tests_properties(${name} PROPERTIES LABELS cosim TIMEOUT 60 ENVIRONMENT SUMO_HOME=/usr/share/sumo)
 endfunction()
 eco_run_option_error(cosim_run_lookahead_shorter_than_horizon "--lookahead-steps / --lookahead-tf: expected 0"
-                     --lookahead-steps 5)
+                     --corridor-dp off --lookahead-steps 5)
 eco_run_option_error(cosim_run_accel_max_out_of_range "--accel-max 9.000000: expected" --accel-max 9)
+eco_run_option_error(cosim_run_corridor_dp_with_lookahead "--corridor-dp on (the default) and --lookahead-steps: give one or the other"
+                     --corridor-dp on --lookahead-steps 80)
+
+# --record-mpc with the corridor DP, replayed by `ecodrive mpc-replay`: the same commands.
+add_test(NAME cosim_record_replay_corridor
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_replay.sh $<TARGET_FILE:ecodrive> ${CMAKE_BINARY_DIR}/sumo_networks
+                 ${CMAKE_BINARY_DIR}/tests/cosim/record_replay)
+set_tests_properties(cosim_record_replay_corridor PROPERTIES LABELS cosim TIMEOUT 300 ENVIRONMENT SUMO_HOME=/usr/share/sumo)

@@ -70,12 +70,23 @@ int runMpcReplay(const Args& args) {
   la.soc_target = h.soc_start;
   la.soc_correction_efficiency = params::loadConfig(ini).plant.soc_correction_efficiency;
   la.cache_dir = cache_dir;
+  dp::CorridorOptions co;
+  co.green_end_margin_s = h.corridor_margin_s;
+  co.soc_nominal = h.soc_start;
+  co.soc_correction_efficiency = h.soc_correction_efficiency;
   mpc::DpMpc mpc(route, grid, vp, settings, std::move(terminal), dp::parseBackend(backend),
-                 h.lookahead_steps > 0 ? &la : nullptr);
+                 h.lookahead_steps > 0 ? &la : nullptr, h.corridor_dp ? &co : nullptr);
+  double corridor_ms = 0.0;
+  int corridor_solves = 0;
   std::vector<double> ms;
   int mismatches = 0;
   double rec_sum = 0.0, max_dt = 0.0;
   for (const auto& s : solves) {
+    for (const auto& c : s.corridor_before) {  // on the CPU, as in the co-simulation
+      if (!h.corridor_dp) throw std::runtime_error(record + ": corridor lines in a record without the corridor DP");
+      corridor_ms += mpc.solveCorridor(c.station, c.t_s, c.signals);
+      ++corridor_solves;
+    }
     const mpc::MpcOutput o = mpc.step(s.in);
     ms.push_back(o.solve_ms);
     rec_sum += s.solve_ms;
@@ -110,6 +121,7 @@ int runMpcReplay(const Args& args) {
   std::printf("ecodrive mpc-replay: %s, %zu solves, grid %s, backend %s\n", record.c_str(), solves.size(),
               h.grid.c_str(), dp::toString(mpc.backend()));
   std::printf("  route DP (terminal cost): %.1f s (cache or solve)\n", route_dp_s);
+  if (h.corridor_dp) std::printf("  corridor DP: %d solves, %.1f s (CPU, not in the solve times)\n", corridor_solves, corridor_ms / 1000.0);
   std::printf("  solve ms: mean %.2f  variance %.2f  max %.2f   (without the first: mean %.2f var %.2f max %.2f)\n",
               mean, var, mx, mean1, var1, mx1);
   std::printf("  recorded solve ms mean %.2f; total solve time here %.1f s vs recorded %.1f s\n",

@@ -40,12 +40,12 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "tf", po::value(&c.tf_s)->default_value(80.0), "t_f: the time the horizon may take, and the SPaT window [s]")(
       "lookahead-steps", po::value(&c.lookahead_steps)->default_value(0),
       "experimental: a look-ahead DP over this many spatial steps (e.g. 80) adds a time-dependent part to the "
-      "horizon's terminal cost (0, the default: the route DP's alone, as in the paper; docs/TUNING.md)")(
+      "horizon's terminal cost instead of the corridor DP (with --corridor-dp off; docs/TUNING.md)")(
       "lookahead-tf", po::value(&c.lookahead_tf_s)->default_value(240.0),
       "the look-ahead DP's time axis [s]; the SPaT forecast covers all but its last 60 s")(
-      "corridor-dp", po::value(&c.corridor_dp)->default_value(false),
+      "corridor-dp", po::value(&c.corridor_dp)->default_value(true, "on"),
       "on | off: a time-dependent DP over the whole remaining route prices every signal ahead in the horizon's "
-      "terminal cost (dp/corridor_dp.hpp)")(
+      "terminal cost (dp/corridor_dp.hpp); off: the route DP's alone, as in the paper")(
       "corridor-margin", po::value(&c.corridor_margin_s)->default_value(0.0),
       "the corridor DP aims this many seconds inside each green window [s]")(
       "accel-max", po::value(&c.accel_max_mps2)->default_value(-1.0),
@@ -80,7 +80,7 @@ void finishScenarioConfig(cosim::ScenarioConfig& c, const std::string& ego_route
         "--lookahead-steps / --lookahead-tf: expected 0 (off) or at least --horizon-steps / --tf + 60 s");
   }
   if (c.corridor_dp && c.lookahead_steps != 0) {
-    throw std::invalid_argument("--corridor-dp on and --lookahead-steps: give one or the other");
+    throw std::invalid_argument("--corridor-dp on (the default) and --lookahead-steps: give one or the other");
   }
   if (!(c.corridor_margin_s >= 0.0)) throw std::invalid_argument("--corridor-margin: expected >= 0 s");
   if (c.backend != "auto") dp::parseBackend(c.backend);  // throws with the name
