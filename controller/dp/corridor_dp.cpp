@@ -71,13 +71,10 @@ WindowList relativeWindows(const CorridorSignal& sig, double t0, float margin_s)
   return w;
 }
 
-// J at (v position, t position) of one station's rows (n_t per speed node), lerpFeasible in v then t.
-float interpVT(const float* j, int n_t, int iv, float fv, int it, float ft) {
-  const int r0 = iv * n_t, r1 = (fv > 0.0f ? iv + 1 : iv) * n_t;
-  const float a = lerpFeasible(j[r0 + it], j[r1 + it], fv);
-  const int it1 = ft > 0.0f ? it + 1 : it;
-  const float b = lerpFeasible(j[r0 + it1], j[r1 + it1], fv);
-  return tlerp(a, b, ft);
+// The layout of V_open's rows: one value per speed node (a one-node time axis).
+GridSpec openGrid(GridSpec g) {
+  g.n_t = 1;
+  return g;
 }
 
 AxisPos clampedPos(float x, float dx, int n) {
@@ -119,11 +116,13 @@ CorridorDp::CorridorDp(const route::Route& route, const GridSpec& h, const model
   grid_.dt_bsg_nm = (tb_max - h.t_bsg0_nm) / static_cast<float>(opt.n_tb - 1);
   grid_.n_t = 0;
   soc_price_ = socPrice(vp, settings, opt.soc_nominal, opt.soc_correction_efficiency);
+  model::batteryCurrent_a(vp, opt.soc_nominal, vp.aux_power_w, &i_aux_a_);
 
   // V_open: every signal open, no time state (the route DP's reading), J = 0 at the route's end.
   const int n_st = route.stations(), nv = grid_.n_v, nc = grid_.nControls();
   open_.assign(static_cast<size_t>(n_st) * nv, kInfeasibleCost);
   std::fill_n(open_.begin() + static_cast<std::ptrdiff_t>(n_st - 1) * nv, nv, 0.0f);
+  const GridSpec g1 = openGrid(grid_);
   std::vector<Step> steps;
   for (int s = n_st - 2; s >= 0; --s) {
     buildSteps(s, true, &steps);
@@ -134,8 +133,7 @@ CorridorDp::CorridorDp(const route::Route& route, const GridSpec& h, const model
       for (int c = 0; c < nc; ++c) {
         const Step& st = steps[static_cast<size_t>(iv) * nc + c];
         if (!st.feasible) continue;
-        const int iv1 = st.fv_next > 0.0f ? st.iv_next + 1 : st.iv_next;
-        best = std::min(best, st.cost + lerpFeasible(jn[st.iv_next], jn[iv1], st.fv_next));
+        best = std::min(best, st.cost + bilerp(jn, cellRows(g1, st.iv_next, st.fv_next, 0, 0.0f), 0));
       }
       jh[iv] = best;
     }
@@ -238,15 +236,16 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
             if (dep < 0.0f) continue;
             const AxisPos p = axisPos(dep, 0.0f, dt, nt, kSnapFraction);
             if (!p.inside) continue;
-            const float f = st.cost + waitAt(dep - a) + interpVT(jn, nt, 0, 0.0f, p.i, p.f);
+            const float f = st.cost + waitAt(dep - a) + interpNext(jn, cellRows(grid_, 0, 0.0f, 0, 0.0f), p.i, p.f);
             row[it] = std::min(row[it], f);
           }
           continue;
         }
+        const CellRows rows = cellRows(grid_, st.iv_next, st.fv_next, 0, 0.0f);
         const int end = nt - st.it_shift - (st.ft_shift > 0.0f ? 1 : 0);  // arrival inside the time axis
         for (int it = 0; it < end; ++it) {
           if (signal && !greenIn(win, dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift)) continue;
-          const float f = st.cost + interpVT(jn, nt, st.iv_next, st.fv_next, it + st.it_shift, st.ft_shift);
+          const float f = st.cost + interpNext(jn, rows, it + st.it_shift, st.ft_shift);
           row[it] = std::min(row[it], f);
         }
       }
@@ -256,9 +255,8 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
 }
 
 float CorridorDp::waitAt(float wait_s) const {
-  float i_aux_a = 0.0f;  // the auxiliary load while standing at the line, priced like any battery energy
-  model::batteryCurrent_a(vp_, opt_.soc_nominal, vp_.aux_power_w, &i_aux_a);
-  const float aux = soc_price_ * (opt_.soc_nominal - model::socAfter(vp_, opt_.soc_nominal, i_aux_a, wait_s));
+  // The auxiliary load while standing at the line, priced like any battery energy.
+  const float aux = soc_price_ * (opt_.soc_nominal - model::socAfter(vp_, opt_.soc_nominal, i_aux_a_, wait_s));
   return waitCost(vp_, settings_.gamma, wait_s) + aux;
 }
 
@@ -305,14 +303,14 @@ float CorridorDp::value(int station, float v_mps, double t_s) const {
   const AxisPos pt = axisPos(static_cast<float>(t_s - t_origin_s_), 0.0f, grid_.dt_grid_s, grid_.n_t, kSnapFraction);
   if (!pt.inside) return kInfeasibleCost;
   const float* j = value_.data() + static_cast<size_t>(station - first_station_) * grid_.n_v * grid_.n_t;
-  return interpVT(j, grid_.n_t, pv.i, pv.f, pt.i, pt.f);
+  return interpNext(j, cellRows(grid_, pv.i, pv.f, 0, 0.0f), pt.i, pt.f);
 }
 
 float CorridorDp::openValue(int station, float v_mps) const {
   if (station < 0 || station >= route_.stations()) return kInfeasibleCost;
   const AxisPos pv = clampedPos(v_mps, grid_.dv_mps, grid_.n_v);
   const float* j = open_.data() + static_cast<size_t>(station) * grid_.n_v;
-  return lerpFeasible(j[pv.i], j[pv.f > 0.0f ? pv.i + 1 : pv.i], pv.f);
+  return bilerp(j, cellRows(openGrid(grid_), pv.i, pv.f, 0, 0.0f), 0);
 }
 
 void CorridorDp::addToTerminal(HorizonProblem* h) const {

@@ -60,8 +60,6 @@ class CorridorDp {
   // station + 1 must be in signals (std::invalid_argument otherwise, naming it).
   void solve(int station, double t_s, const std::vector<CorridorSignal>& signals);
   bool solved() const { return first_station_ >= 0; }
-  int firstStation() const { return first_station_; }
-  double tOrigin_s() const { return t_origin_s_; }
   double tEnd_s() const { return t_origin_s_ + grid_.dt_grid_s * (grid_.n_t - 1); }
   double lastSolveMs() const { return solve_ms_; }
 
@@ -100,6 +98,7 @@ class CorridorDp {
   DpSettings settings_;
   CorridorOptions opt_;
   float soc_price_ = 0.0f;
+  float i_aux_a_ = 0.0f;  // battery current of the auxiliary load at the nominal SoC (a wait at a line)
   int first_station_ = -1;
   double t_origin_s_ = 0.0;
   double solve_ms_ = 0.0;

@@ -19,6 +19,13 @@ std::vector<CorridorSignal> windowsOf(const BenchScenario& sc, const DpSettings&
   return corridorSignals(forecastFixedTime(sc.route, sc.signals, 0, 0.0, 0.0f, span_s, st));
 }
 
+// The corridor DP of the bench corridor with a time axis of the trip plus span_s (solve() not yet called).
+CorridorDp benchCorridor(const BenchScenario& sc, const GridSpec& g, float span_s) {
+  CorridorOptions o;
+  o.span_s = span_s;
+  return CorridorDp(sc.route, g, vehicle(), DpSettings{}, o);
+}
+
 // Phase of a fixed-time signal at t: true when green.
 bool greenAt(const route::FixedTimeSignal& sig, double t) {
   const double u = std::fmod(std::fmod(t - sig.offset_s, sig.cycle_s()) + sig.cycle_s(), sig.cycle_s());
@@ -31,10 +38,7 @@ bool greenAt(const route::FixedTimeSignal& sig, double t) {
 TEST(CorridorDp, AlwaysGreenSignalsGiveTheOpenValue) {
   const GridSpec g = coarseGrid();
   const BenchScenario sc = makeBenchScenario(g, vehicle());
-  const DpSettings st;
-  CorridorOptions o;
-  o.span_s = 300.0f;
-  CorridorDp c(sc.route, g, vehicle(), st, o);
+  CorridorDp c = benchCorridor(sc, g, 300.0f);
   std::vector<CorridorSignal> green;
   for (const auto& s : sc.signals) green.push_back({s.id, {{0.0, 1e7}}, 1e7});
   c.solve(0, 0.0, green);
@@ -60,9 +64,7 @@ TEST(CorridorDp, SignalsMakeTheValueTimeDependentAndThePlanKeepsThem) {
   const GridSpec g = coarseGrid();
   const BenchScenario sc = makeBenchScenario(g, vehicle());
   const DpSettings st;
-  CorridorOptions o;
-  o.span_s = 400.0f;
-  CorridorDp c(sc.route, g, vehicle(), st, o);
+  CorridorDp c = benchCorridor(sc, g, 400.0f);
   c.solve(0, 0.0, windowsOf(sc, st, 2000.0));
   // 100 m before signal 3 (1000 m) at 12 m/s: the arrival time decides between crossing and a wait.
   const int s = sc.route.stationOf(900.0f);
@@ -80,7 +82,9 @@ TEST(CorridorDp, SignalsMakeTheValueTimeDependentAndThePlanKeepsThem) {
   ASSERT_EQ(static_cast<int>(plan.size()), sc.route.stations()) << "the plan must reach the route's end";
   for (const auto& p : plan) {
     EXPECT_LE(p.v_mps, sc.route.v_max_mps[p.station] + 1e-4f);
-    if (sc.route.feature[p.station] == route::Feature::kStopSign) EXPECT_EQ(p.v_mps, 0.0f);
+    if (sc.route.feature[p.station] == route::Feature::kStopSign) {
+      EXPECT_EQ(p.v_mps, 0.0f);
+    }
     if (sc.route.feature[p.station] != route::Feature::kSignal) continue;
     const auto& sig = *std::find_if(sc.signals.begin(), sc.signals.end(),
                                     [&](const route::FixedTimeSignal& f) { return f.id == sc.route.signal_id[p.station]; });
@@ -96,8 +100,7 @@ TEST(CorridorDp, RecedingHorizonRunWithTheCorridorTerminal) {
   const model::VehicleParams& vp = vehicle();
   const BenchScenario sc = makeBenchScenario(g, vp);
   const DpSettings st;
-  const RouteValue rv =
-      loadOrSolveRouteDp(sc.route, g, vp, st, sc.soc_start, std::string(ECO_BINARY_DIR) + "/test-cache");
+  const RouteValue rv = benchRouteValue(sc, g, st);
   CorridorOptions o;
   o.soc_nominal = sc.soc_start;
   const mpc::RunResult a =

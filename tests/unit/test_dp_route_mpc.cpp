@@ -94,8 +94,7 @@ TEST(RecedingHorizon, FullRouteRunIsFeasibleAndRespectsSignals) {
   const model::VehicleParams& vp = vehicle();
   const BenchScenario sc = makeBenchScenario(g, vp);
   const DpSettings st;
-  const RouteValue rv =
-      loadOrSolveRouteDp(sc.route, g, vp, st, sc.soc_start, std::string(ECO_BINARY_DIR) + "/test-cache");
+  const RouteValue rv = benchRouteValue(sc, g, st);
   const mpc::RunResult a =
       mpc::runRecedingHorizon(sc.route, sc.signals, g, vp, st, rv, sc.soc_start, Backend::kCpuSerial);
   ASSERT_EQ(static_cast<int>(a.points.size()), sc.route.stations());
