@@ -6,17 +6,18 @@
 // SUMO (cosim/ is not built without SUMO, this header needs nothing of it).
 //
 // Text, one item per line; floats with %.9g (exact for float) and times with %.17g (exact for double):
-//   ecodrive-mpc-record 4
+//   ecodrive-mpc-record 5
 //   grid <paper|coarse|NV,...>  horizon_steps <N>  dd <m>  tf <s>  v_max <m/s>  yellow_decel <m/s2>  soc_start <x>
 //        gamma <g>  accel_max <m/s2>  lookahead_steps <N>  lookahead_tf <s>  v_min_moving <m/s>
-//        corridor_dp <0|1>  corridor_margin <s>  soc_correction_efficiency <x>
+//        corridor_dp <0|1>  corridor_margin <s>  soc_correction_efficiency <x>  late_cost <per s (format 5)>
 //   route <name> <length_m> <dd_m>
 //   speed <n>      then n lines: from_m v_max_mps v_min_mps
 //   grade <n>      then n lines: from_m grade_rad
 //   signals <n>    then n lines: id position_m
 //   stops <n>      then n lines: position_m
-//   corridor <station> <t_s> <n_signals> {<id> <known_until_s> <n_windows> {<start_s> <end_s>}}
-//         (the corridor DP solved before the next solve; format 3, without the corridor DP, is read too)
+//   corridor <station> <t_s> <deadline_s (format 5)> <n_signals> {<id> <known_until_s> <n_windows> {<start_s> <end_s>}}
+//         (the corridor DP solved before the next solve; formats 3, without the corridor DP, and 4, without the
+//         trip-time budget, are read too)
 //   solve <station> <t_s> <v_mps> <soc> <use_corridor 0|1 (format 4)> <horizon_s> <n_signals>
 //         {<id> <n_windows> {<start_s> <end_s>}}
 //         -> <status> <feasible> <t_eng_nm> <t_bsg_nm> <v_target_mps> <solve_ms>
@@ -43,6 +44,7 @@ struct Header {
   bool corridor_dp = false;
   float corridor_margin_s = 0.0f;
   float soc_correction_efficiency = 0.30f;  // the corridor DP's SoC price
+  float late_cost_per_s = dp::CorridorOptions{}.late_cost_per_s;  // its price of arriving late
   route::RouteSpec route;
 };
 
@@ -51,6 +53,7 @@ struct CorridorSolve {
   int station = 0;
   double t_s = 0.0;
   std::vector<dp::CorridorSignal> signals;
+  double arrival_deadline_s = dp::kNoDeadline_s;
 };
 
 struct Solve {
@@ -64,14 +67,14 @@ struct Solve {
 
 inline void writeHeader(std::ostream& o, const Header& h) {
   char b[400];
-  o << "ecodrive-mpc-record 4\n";
+  o << "ecodrive-mpc-record 5\n";
   std::snprintf(b, sizeof b,
                 "grid %s horizon_steps %d dd %.9g tf %.9g v_max %.9g yellow_decel %.9g soc_start %.9g gamma %.9g "
                 "accel_max %.9g lookahead_steps %d lookahead_tf %.9g v_min_moving %.9g corridor_dp %d "
-                "corridor_margin %.9g soc_correction_efficiency %.9g\n",
+                "corridor_margin %.9g soc_correction_efficiency %.9g late_cost %.9g\n",
                 h.grid.c_str(), h.horizon_steps, h.dd_m, h.tf_s, h.v_max_mps, h.yellow_decel_mps2, h.soc_start, h.gamma,
                 h.accel_max_mps2, h.lookahead_steps, h.lookahead_tf_s, h.v_min_moving_mps, h.corridor_dp ? 1 : 0,
-                h.corridor_margin_s, h.soc_correction_efficiency);
+                h.corridor_margin_s, h.soc_correction_efficiency, h.late_cost_per_s);
   o << b;
   std::snprintf(b, sizeof b, "route %s %.9g %.9g\n", h.route.name.c_str(), h.route.length_m, h.route.dd_m);
   o << b << "speed " << h.route.speed.size() << "\n";
@@ -98,7 +101,7 @@ inline void writeHeader(std::ostream& o, const Header& h) {
 
 inline void writeCorridor(std::ostream& o, const CorridorSolve& c) {
   char b[96];
-  std::snprintf(b, sizeof b, "corridor %d %.17g %zu", c.station, c.t_s, c.signals.size());
+  std::snprintf(b, sizeof b, "corridor %d %.17g %.17g %zu", c.station, c.t_s, c.arrival_deadline_s, c.signals.size());
   o << b;
   for (const auto& sig : c.signals) {
     std::snprintf(b, sizeof b, " %d %.17g %zu", sig.signal_id, sig.known_until_s, sig.green.size());
@@ -151,8 +154,8 @@ inline void read(const std::string& path, Header* h, std::vector<Solve>* solves)
   int version = 0;
   {
     auto is = next();
-    if (!(is >> word >> version) || word != "ecodrive-mpc-record" || (version != 3 && version != 4))
-      fail("not an ecodrive MPC record of versions 3 or 4: record it again with this build");
+    if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version < 3 || version > 5)
+      fail("not an ecodrive MPC record of versions 3 to 5: record it again with this build");
   }
   {
     auto is = next();
@@ -165,11 +168,12 @@ inline void read(const std::string& path, Header* h, std::vector<Solve>* solves)
       fail("bad grid line");
     }
     int corridor = 0;
-    if (version == 4 && (!(is >> k[12] >> corridor >> k[13] >> h->corridor_margin_s >> k[14] >>
+    if (version >= 4 && (!(is >> k[12] >> corridor >> k[13] >> h->corridor_margin_s >> k[14] >>
                            h->soc_correction_efficiency) ||
                          k[12] != "corridor_dp" || k[13] != "corridor_margin" || k[14] != "soc_correction_efficiency")) {
       fail("bad grid line (corridor DP fields)");
     }
+    if (version >= 5 && (!(is >> k[0] >> h->late_cost_per_s) || k[0] != "late_cost")) fail("bad grid line (late_cost)");
     h->corridor_dp = corridor != 0;
   }
   {
@@ -208,7 +212,9 @@ inline void read(const std::string& path, Header* h, std::vector<Solve>* solves)
     if (line.rfind("corridor ", 0) == 0) {
       CorridorSolve c;
       size_t nsig = 0;
-      if (!(is >> word >> c.station >> c.t_s >> nsig)) fail("bad corridor line");
+      if (!(is >> word >> c.station >> c.t_s) || (version >= 5 && !(is >> c.arrival_deadline_s)) || !(is >> nsig)) {
+        fail("bad corridor line");
+      }
       for (size_t i = 0; i < nsig; ++i) {
         dp::CorridorSignal sig;
         size_t nw = 0;
@@ -229,7 +235,7 @@ inline void read(const std::string& path, Header* h, std::vector<Solve>* solves)
     size_t nsig = 0;
     int use_corridor = 1;
     if (!(is >> word >> s.in.station >> s.in.t_s >> s.in.v_mps >> s.in.soc) || word != "solve" ||
-        (version == 4 && !(is >> use_corridor)) || !(is >> s.in.spat.horizon_s >> nsig)) {
+        (version >= 4 && !(is >> use_corridor)) || !(is >> s.in.spat.horizon_s >> nsig)) {
       fail("bad solve line");
     }
     s.in.use_corridor = use_corridor != 0;

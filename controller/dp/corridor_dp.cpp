@@ -96,9 +96,10 @@ CorridorDp::CorridorDp(const route::Route& route, const GridSpec& h, const model
                        const DpSettings& settings, const CorridorOptions& opt)
     : route_(route), grid_(h), vp_(vp), settings_(settings), opt_(opt) {
   route.validate();
-  if (!(opt.dv_mps > 0.0f) || opt.n_te < 2 || opt.n_tb < 2 || !(opt.span_s > 0.0f) || opt.green_end_margin_s < 0.0f) {
-    throw std::invalid_argument("corridor DP: expected dv_mps > 0, at least 2 nodes of T_eng and T_bsg, span_s > 0 "
-                                "and green_end_margin_s >= 0");
+  if (!(opt.dv_mps > 0.0f) || opt.n_te < 2 || opt.n_tb < 2 || !(opt.span_s > 0.0f) || opt.green_end_margin_s < 0.0f ||
+      !(opt.late_cost_per_s >= 0.0f)) {
+    throw std::invalid_argument("corridor DP: expected dv_mps > 0, at least 2 nodes of T_eng and T_bsg, span_s > 0, "
+                                "green_end_margin_s >= 0 and late_cost_per_s >= 0");
   }
   if (std::fabs(route.dd_m - h.dd_m) > 1e-6f) {
     throw std::invalid_argument("corridor DP: route '" + route.name + "' dd_m " + std::to_string(route.dd_m) +
@@ -177,7 +178,8 @@ void CorridorDp::buildSteps(int s, bool open, std::vector<Step>* out) const {
   }
 }
 
-void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal>& signals) {
+void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal>& signals,
+                       double arrival_deadline_s) {
   const int last = route_.stations() - 1;
   if (station < 0 || station >= last) {
     throw std::invalid_argument("corridor DP: station " + std::to_string(station) + " outside 0 .. " +
@@ -201,7 +203,11 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
   t_origin_s_ = t_s;
   const size_t per_station = static_cast<size_t>(nv) * nt;
   value_.assign(per_station * n_st, kInfeasibleCost);
-  std::fill_n(value_.begin() + static_cast<std::ptrdiff_t>(per_station * (n_st - 1)), per_station, 0.0f);
+  float* j_end = value_.data() + per_station * (n_st - 1);
+  for (int it = 0; it < nt; ++it) {
+    const double late_s = std::max(0.0, t_s + dt * it - arrival_deadline_s);
+    for (int iv = 0; iv < nv; ++iv) j_end[static_cast<size_t>(iv) * nt + it] = opt_.late_cost_per_s * static_cast<float>(late_s);
+  }
   windows_.assign(n_st, {});
 
   std::vector<Step> steps;

@@ -20,7 +20,8 @@
 // greens are not known: they must not make the value infeasible).
 //
 // Time axis: absolute t = t_origin + it * dt (the horizon grid's time step), from the solve's time to the
-// earliest possible arrival at the route's end plus span_s. Layout: value[(s - first_station) * n_v * n_t +
+// earliest possible arrival at the route's end plus span_s (J at the end: the lateness beyond a deadline,
+// else 0). Layout: value[(s - first_station) * n_v * n_t +
 // iv * n_t + it].
 #include <vector>
 
@@ -38,7 +39,13 @@ struct CorridorOptions {
   float green_end_margin_s = 0.0f;  // each green window ends this much earlier for this DP (aim inside it)
   float soc_nominal = 0.5f;         // SoC of the battery current and of the SoC price
   float soc_correction_efficiency = 0.30f;  // the plant's [accounting] value (dp::socPrice)
+  // The price of each second of arrival at the route's end after the solve's deadline, stage-cost units
+  // (at gamma 0.8, 1.0 is 1.25 g/s: five times the time weight of the stage cost).
+  float late_cost_per_s = 1.0f;
 };
+
+// solve()'s deadline when the trip has none.
+constexpr double kNoDeadline_s = 1.0e30;
 
 // One signal's green windows, absolute time, sorted [start, end); open from known_until_s on.
 struct CorridorSignal {
@@ -57,8 +64,11 @@ class CorridorDp {
              const DpSettings& settings, const CorridorOptions& opt);
 
   // Solves J for stations station .. last from absolute time t_s on. Every signal of the route at or beyond
-  // station + 1 must be in signals (std::invalid_argument otherwise, naming it).
-  void solve(int station, double t_s, const std::vector<CorridorSignal>& signals);
+  // station + 1 must be in signals (std::invalid_argument otherwise, naming it). Arriving at the route's end
+  // after arrival_deadline_s (absolute) costs late_cost_per_s a second: the trip's time budget, met where
+  // the fuel it takes is worth it at that price.
+  void solve(int station, double t_s, const std::vector<CorridorSignal>& signals,
+             double arrival_deadline_s = kNoDeadline_s);
   bool solved() const { return first_station_ >= 0; }
   double tEnd_s() const { return t_origin_s_ + grid_.dt_grid_s * (grid_.n_t - 1); }
   double lastSolveMs() const { return solve_ms_; }

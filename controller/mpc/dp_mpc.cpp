@@ -26,9 +26,10 @@ DpMpc::DpMpc(const route::Route& route, const dp::GridSpec& grid, const model::V
   if (corridor) corridor_ = std::make_unique<dp::CorridorDp>(route_, grid_, vp_, settings_, *corridor);
 }
 
-double DpMpc::solveCorridor(int station, double t_s, const std::vector<dp::CorridorSignal>& signals) {
+double DpMpc::solveCorridor(int station, double t_s, const std::vector<dp::CorridorSignal>& signals,
+                            double arrival_deadline_s) {
   if (!corridor_) throw std::logic_error("dp-mpc: solveCorridor without a corridor DP");
-  corridor_->solve(station, t_s, signals);
+  corridor_->solve(station, t_s, signals, arrival_deadline_s);
   return corridor_->lastSolveMs();
 }
 

@@ -54,8 +54,10 @@ class DpMpc {
         const dp::DpSettings& settings, dp::RouteValue terminal, dp::Backend backend,
         const LookaheadOptions* lookahead = nullptr, const dp::CorridorOptions* corridor = nullptr);
   MpcOutput step(const MpcInput& in);
-  // (Re-)solves the corridor DP from (station, t_s) with these signal windows; returns its wall time, ms.
-  double solveCorridor(int station, double t_s, const std::vector<dp::CorridorSignal>& signals);
+  // (Re-)solves the corridor DP from (station, t_s) with these signal windows and the trip's arrival deadline
+  // (dp::CorridorDp::solve); returns its wall time, ms.
+  double solveCorridor(int station, double t_s, const std::vector<dp::CorridorSignal>& signals,
+                       double arrival_deadline_s = dp::kNoDeadline_s);
   const dp::CorridorDp* corridor() const { return corridor_.get(); }
   // The span a forecast given to step() must cover: the horizon's t_f, or the look-ahead's when longer.
   float forecastHorizon_s() const;

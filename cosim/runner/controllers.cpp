@@ -92,6 +92,7 @@ class DpMpcController final : public EgoController {
       h.corridor_dp = o.corridor_dp;
       h.corridor_margin_s = static_cast<float>(o.corridor_margin_s);
       h.soc_correction_efficiency = cfg.plant.soc_correction_efficiency;
+      h.late_cost_per_s = co.late_cost_per_s;
       h.route = g.toRouteSpec("ego_route", o.dd_m);
       mpcrec::writeHeader(record_, h);
     }
@@ -305,15 +306,23 @@ class DpMpcController final : public EgoController {
     return false;
   }
 
-  // The corridor DP from station st, solved at the first solve and again every kCorridorResolve_s while an
-  // actuated signal lies ahead (its conservative windows move; fixed-time windows are exact for the trip).
-  // A fixed-time signal's windows are known over the bridge's whole forecast, an actuated one's over t_f;
-  // later, and for a signal SUMO did not report, the corridor DP counts it open.
+  // The corridor DP from station st, solved at the first solve, again every kCorridorResolve_s while an
+  // actuated signal lies ahead (its conservative windows move; fixed-time windows are exact for the trip),
+  // and as soon as a signal that SUMO did not report at the last solve is reported (SUMO's getNextTLS sees
+  // about 3 km ahead: mixed's TL03-TL05 are not in it at the start). A fixed-time signal's windows are known
+  // over the bridge's whole forecast, an actuated one's over t_f; later, and for a signal not reported, the
+  // corridor DP counts it open.
   void updateCorridor(const ControlInput& in, int st) {
     constexpr double kCorridorResolve_s = 15.0;
-    if (corridor_t_s_ > -1e8 && (!corridor_actuated_ || in.t_s - corridor_t_s_ < kCorridorResolve_s)) return;
+    const bool newly_reported = std::any_of(corridor_unreported_.begin(), corridor_unreported_.end(),
+                                            [&](int id) { return signalAt(in, id) != nullptr; });
+    if (corridor_t_s_ > -1e8 && !newly_reported &&
+        (!corridor_actuated_ || in.t_s - corridor_t_s_ < kCorridorResolve_s)) {
+      return;
+    }
     std::vector<dp::CorridorSignal> sigs;
     corridor_actuated_ = false;
+    corridor_unreported_.clear();
     for (int k = st + 1; k < route_.stations(); ++k) {
       if (route_.feature[k] != eco::route::Feature::kSignal) continue;
       dp::CorridorSignal c{route_.signal_id[k], {}, in.t_s};
@@ -321,12 +330,15 @@ class DpMpcController final : public EgoController {
         c.green = w->green;
         c.known_until_s = in.t_s + (w->exact ? opt_.corridor_forecast_s : opt_.tf_s);
         corridor_actuated_ = corridor_actuated_ || !w->exact;
+      } else {
+        corridor_unreported_.push_back(c.signal_id);
       }
       sigs.push_back(std::move(c));
     }
-    const double ms = mpc_->solveCorridor(st, in.t_s, sigs);
+    if (deadline_s_ < 0.0) deadline_s_ = opt_.trip_time_budget_s > 0.0 ? in.t_s + opt_.trip_time_budget_s : dp::kNoDeadline_s;
+    const double ms = mpc_->solveCorridor(st, in.t_s, sigs, deadline_s_);
     corridor_t_s_ = in.t_s;
-    if (record_.is_open()) mpcrec::writeCorridor(record_, mpcrec::CorridorSolve{st, in.t_s, sigs});
+    if (record_.is_open()) mpcrec::writeCorridor(record_, mpcrec::CorridorSolve{st, in.t_s, sigs, deadline_s_});
     if (std::getenv("ECO_DEBUG_CORRIDOR")) {  // its own plan from here: arrival at each stop line
       std::fprintf(stderr, "corridor DP t=%.1f station %d v=%.2f: solved in %.0f ms; plan:", in.t_s, st,
                    in.ego.speed_mps, ms);
@@ -382,6 +394,8 @@ class DpMpcController final : public EgoController {
   eco::route::SpatForecast last_spat_;  // the forecast of the last solve
   double corridor_t_s_ = -1e9;          // time of the last corridor-DP solve
   bool corridor_actuated_ = false;      // an actuated signal was ahead at that solve
+  std::vector<int> corridor_unreported_;  // route signals ahead that SUMO did not report at that solve
+  double deadline_s_ = -1.0;            // the trip's arrival deadline (set at the first corridor solve)
   std::ofstream record_;                // --record-mpc
   bool have_plan_ = false;
   bool infeasible_ = false;

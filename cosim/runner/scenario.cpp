@@ -220,6 +220,7 @@ std::string summaryJson(const RunSummary& s) {
     << "  \"fuel_corrected_g\": " << num(s.fuel_corrected_g) << ",\n"
     << "  \"fuel_corrected_l_per_100km\": " << num(s.fuel_corrected_l_per_100km) << ",\n"
     << "  \"travel_time_s\": " << num(s.travel_time_s) << ",\n"
+    << "  \"trip_time_budget_s\": " << num(s.trip_time_budget_s) << ",\n"
     << "  \"stops\": " << s.stops << ",\n"
     << "  \"soc_start\": " << num(s.soc_start) << ",\n"
     << "  \"soc_end\": " << num(s.soc_end) << ",\n"
@@ -379,6 +380,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
       o.lookahead_tf_s = c.lookahead_tf_s;
       o.corridor_dp = c.corridor_dp;
       o.corridor_margin_s = c.corridor_margin_s;
+      o.trip_time_budget_s = c.trip_time_budget_s;
       o.corridor_forecast_s = corridorForecast_s(geom);
       o.cache_dir = c.cache_dir;
       o.soc_start = soc0;
@@ -387,6 +389,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
       o.accel_max_mps2 = c.accel_max_mps2;
       ctl = makeDpMpcController(geom, vcfg, o);
       sum.backend = c.backend;
+      sum.trip_time_budget_s = c.trip_time_budget_s;
     }
 
     while (sim->time_s() < c.warmup_s - 1e-9) sim->step();

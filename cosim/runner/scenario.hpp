@@ -55,6 +55,7 @@ struct ScenarioConfig {
   double lookahead_tf_s = 240.0;  // its time axis (the SPaT window: all but its last minute)
   bool corridor_dp = true;         // the corridor DP prices every signal ahead in the terminal cost
   double corridor_margin_s = 0.0;  // its green windows end this much earlier
+  double trip_time_budget_s = 0.0;  // the corridor DP's arrival deadline after the ego's departure; 0: none
   double gamma = -1.0;      // DP stage-cost weight (fuel vs time); < 0: the DP's default
   double accel_max_mps2 = -1.0;  // DP acceleration limit a_max; < 0: the DP's default
   std::string vehicle_ini;  // "" = config/vehicle.ini
@@ -71,6 +72,7 @@ struct RunSummary {
   double fuel_g = 0.0, fuel_l_per_100km = 0.0, mpg = 0.0;
   double fuel_corrected_g = 0.0, fuel_corrected_l_per_100km = 0.0;
   double travel_time_s = 0.0;
+  double trip_time_budget_s = 0.0;  // dp-mpc's (ScenarioConfig::trip_time_budget_s); 0: none
   int stops = 0;
   double soc_start = 0.0, soc_end = 0.0, soc_min = 0.0, soc_max = 0.0;
   bool soc_in_window = true;

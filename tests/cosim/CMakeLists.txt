@@ -66,6 +66,12 @@ eco_run_option_error(cosim_run_lookahead_shorter_than_horizon "--lookahead-steps
 eco_run_option_error(cosim_run_accel_max_out_of_range "--accel-max 9.000000: expected" --accel-max 9)
 eco_run_option_error(cosim_run_corridor_dp_with_lookahead "--corridor-dp on (the default) and --lookahead-steps: give one or the other"
                      --corridor-dp on --lookahead-steps 80)
+eco_run_option_error(cosim_run_trip_time_budget_malformed "--trip-time-budget 'baseline+x%': expected none, seconds"
+                     --trip-time-budget baseline+x%)
+eco_run_option_error(cosim_run_trip_time_budget_baseline_in_run "only `ecodrive compare` runs a baseline"
+                     --trip-time-budget baseline+5%)
+eco_run_option_error(cosim_run_trip_time_budget_without_corridor "--trip-time-budget needs --corridor-dp on"
+                     --trip-time-budget 300 --corridor-dp off)
 
 # --record-mpc with the corridor DP, replayed by `ecodrive mpc-replay`: the same commands.
 add_test(NAME cosim_record_replay_corridor

@@ -2,6 +2,7 @@
 // against what the signals then show, leader reading, speed modes and violations.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cosim/route_geometry.hpp"
@@ -168,25 +169,25 @@ TEST(ScriptedSim, ForecastMatchesWhatTheSignalThenShows) {
 
 #include "cosim/runner/controllers.hpp"
 #include "cosim/runner/ego_plant.hpp"
+#include "cosim/mpc_record.hpp"
 #include "params/vehicle_config.hpp"
 
 namespace eco::cosim {
 namespace {
 
-// The dp-mpc controller and the plant adapter in closed loop on the scripted road (coarse grid, strict
-// speed mode, so nothing but the controller keeps the car out of the reds): it arrives, runs no red, keeps
-// the SoC in its window, and the plant delivers what the sim drove.
-TEST(ScriptedSim, DpMpcClosedLoopInStrictMode) {
-  ScriptedRoad r;
-  r.length_m = 800.0;
-  r.speed_limit_mps = 13.89;
-  r.signals = {ScriptedSignal{"A", 250.0, {{"G", 20, 20, 20}, {"y", 3, 3, 3}, {"r", 27, 27, 27}}, 5.0},
-               ScriptedSignal{"B", 560.0, {{"r", 25, 25, 25}, {"G", 25, 25, 25}, {"y", 3, 3, 3}}, 0.0}};
-  ScriptedTrafficSim sim(r);
+struct ClosedLoopResult {
+  bool arrived = false;
+  int red = 0, solves = 0, not_met = 0;
+  double soc_min = 1.0, soc_max = 0.0;
+};
+
+// Drives the scripted road with the dp-mpc controller and the plant adapter in closed loop, in strict speed
+// mode (nothing but the controller keeps the car out of the reds), the signals sensed within sensing_m.
+ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, DpMpcOptions o, double sensing_m) {
+  ScriptedTrafficSim sim(road);
   sim.start(SimStartSpec{});
   const RouteGeometry g = buildRouteGeometry(sim, sim.routeEdges("ego_route"));
   const params::VehicleConfig cfg = params::loadConfig(params::defaultVehicleIni());
-  DpMpcOptions o;
   o.grid = "coarse";
   o.backend = "cpu-serial";
   o.cache_dir = std::string(ECO_BINARY_DIR) + "/tests/cosim/scripted_cache";
@@ -199,8 +200,8 @@ TEST(ScriptedSim, DpMpcClosedLoopInStrictMode) {
   sim.step();
   sim.setEgoSpeedMode(kSpeedModeStrict);
   SpatOptions spat;
-  int red = 0, solves = 0, not_met = 0;
-  double soc_min = 1.0, soc_max = 0.0;
+  spat.horizon_s = o.corridor_dp ? o.corridor_forecast_s : o.tf_s;
+  ClosedLoopResult res;
   EgoState s = sim.egoState();
   while (sim.egoInNetwork() && sim.time_s() < 400.0) {
     ControlInput in;
@@ -209,29 +210,75 @@ TEST(ScriptedSim, DpMpcClosedLoopInStrictMode) {
     in.distance_m = s.distance_m;
     in.ego = s;
     in.leader = sim.leader(150.0);
-    in.signals = forecastSignals(sim.signalsAhead(250.0), in.t_s, s.speed_mps, spat);
+    in.signals = forecastSignals(sim.signalsAhead(sensing_m), in.t_s, s.speed_mps, spat);
     for (auto& w : in.signals) w.route_signal_id = g.matchSignal(w.tls_id, s.distance_m + w.distance_m);
     in.soc = plant.soc();
     const ControlOutput co = ctl->step(in);
-    solves += co.solved ? 1 : 0;
+    res.solves += co.solved ? 1 : 0;
     sim.setEgoSpeed(co.speed_cmd_mps);
     const double v0 = s.speed_mps;
     sim.step();
-    red += static_cast<int>(sim.lastEvents().ego_red_light.size());
+    res.red += static_cast<int>(sim.lastEvents().ego_red_light.size());
     if (!sim.egoInNetwork()) break;
     s = sim.egoState();
     const auto po = plant.step(static_cast<float>(v0), static_cast<float>((s.speed_mps - v0) / in.dt_s), 0.0f,
                                static_cast<float>(in.dt_s), co.split);
-    not_met += po.demand_met ? 0 : 1;
-    soc_min = std::min<double>(soc_min, po.soc);
-    soc_max = std::max<double>(soc_max, po.soc);
+    res.not_met += po.demand_met ? 0 : 1;
+    res.soc_min = std::min<double>(res.soc_min, po.soc);
+    res.soc_max = std::max<double>(res.soc_max, po.soc);
   }
-  EXPECT_TRUE(sim.egoArrived());
-  EXPECT_EQ(red, 0);
-  EXPECT_GT(solves, 40);
-  EXPECT_LE(not_met, 5);
-  EXPECT_GE(soc_min, cfg.vehicle.soc_min);
-  EXPECT_LE(soc_max, cfg.vehicle.soc_max);
+  res.arrived = sim.egoArrived();
+  return res;
+}
+
+// The dp-mpc controller in closed loop: it arrives, runs no red, keeps the SoC in its window, and the plant
+// delivers what the sim drove.
+TEST(ScriptedSim, DpMpcClosedLoopInStrictMode) {
+  ScriptedRoad r;
+  r.length_m = 800.0;
+  r.speed_limit_mps = 13.89;
+  r.signals = {ScriptedSignal{"A", 250.0, {{"G", 20, 20, 20}, {"y", 3, 3, 3}, {"r", 27, 27, 27}}, 5.0},
+               ScriptedSignal{"B", 560.0, {{"r", 25, 25, 25}, {"G", 25, 25, 25}, {"y", 3, 3, 3}}, 0.0}};
+  const ClosedLoopResult res = driveClosedLoop(r, DpMpcOptions{}, 250.0);
+  const params::VehicleConfig cfg = params::loadConfig(params::defaultVehicleIni());
+  EXPECT_TRUE(res.arrived);
+  EXPECT_EQ(res.red, 0);
+  EXPECT_GT(res.solves, 40);
+  EXPECT_LE(res.not_met, 5);
+  EXPECT_GE(res.soc_min, cfg.vehicle.soc_min);
+  EXPECT_LE(res.soc_max, cfg.vehicle.soc_max);
+}
+
+// With the corridor DP, a fixed-time signal beyond the sensing range at the start (SUMO reports about 3 km
+// ahead) is counted open at first, and the corridor DP is solved again as soon as it is reported: the MPC
+// record holds a later corridor solve with that signal's windows known.
+TEST(ScriptedSim, CorridorDpIsSolvedAgainWhenASignalIsFirstReported) {
+  ScriptedRoad r;
+  r.length_m = 1000.0;
+  r.speed_limit_mps = 13.89;
+  r.signals = {ScriptedSignal{"A", 200.0, {{"G", 30, 30, 30}, {"y", 3, 3, 3}, {"r", 27, 27, 27}}, 5.0},
+               ScriptedSignal{"B", 800.0, {{"r", 25, 25, 25}, {"G", 25, 25, 25}, {"y", 3, 3, 3}}, 0.0}};
+  DpMpcOptions o;
+  o.corridor_dp = true;
+  o.corridor_forecast_s = 600.0;
+  o.record_path = std::string(ECO_BINARY_DIR) + "/tests/cosim/scripted_corridor.mpc";
+  const ClosedLoopResult res = driveClosedLoop(r, o, 300.0);
+  EXPECT_TRUE(res.arrived);
+  EXPECT_EQ(res.red, 0);
+  mpcrec::Header h;
+  std::vector<mpcrec::Solve> solves;
+  mpcrec::read(o.record_path, &h, &solves);
+  std::vector<mpcrec::CorridorSolve> corridor;
+  for (const auto& sv : solves) corridor.insert(corridor.end(), sv.corridor_before.begin(), sv.corridor_before.end());
+  ASSERT_GE(corridor.size(), 2u);
+  const auto knownB = [](const mpcrec::CorridorSolve& c) {
+    for (const auto& sig : c.signals) {
+      if (sig.signal_id == 1) return sig.known_until_s > c.t_s && !sig.green.empty();
+    }
+    return false;
+  };
+  EXPECT_FALSE(knownB(corridor.front())) << "B is 800 m ahead at the start, beyond the 300 m sensing range";
+  EXPECT_TRUE(std::any_of(corridor.begin(), corridor.end(), knownB)) << "no corridor solve with B's windows";
 }
 
 }  // namespace

@@ -93,6 +93,36 @@ TEST(CorridorDp, SignalsMakeTheValueTimeDependentAndThePlanKeepsThem) {
   std::printf("corridor plan: %.1f s to the end, cost %.1f\n", plan.back().t_s, plan.back().cost);
 }
 
+// A trip-time budget: a deadline later than any plan's arrival changes nothing (to the bit); one earlier than
+// the unhurried plan's arrival makes the plan arrive earlier; the
+// lateness is priced at late_cost_per_s a second at the route's end.
+TEST(CorridorDp, ArrivalDeadlineHurriesThePlan) {
+  const GridSpec g = coarseGrid();
+  const BenchScenario sc = makeBenchScenario(g, vehicle());
+  const DpSettings st;
+  const std::vector<CorridorSignal> sigs = windowsOf(sc, st, 2000.0);
+  CorridorDp c = benchCorridor(sc, g, 400.0f);
+  c.solve(0, 0.0, sigs);
+  const auto free_plan = c.plan(0, 0.0f, 0.0);
+  ASSERT_EQ(static_cast<int>(free_plan.size()), sc.route.stations());
+  const int s = sc.route.stationOf(900.0f);
+  const float j_free = c.value(s, 12.0f, 150.0);
+
+  c.solve(0, 0.0, sigs, c.tEnd_s() + 10.0);
+  EXPECT_EQ(c.value(s, 12.0f, 150.0), j_free);
+
+  const double t_free = free_plan.back().t_s;
+  const double deadline = t_free - 25.0;
+  c.solve(0, 0.0, sigs, deadline);
+  const int last = sc.route.stations() - 1;
+  EXPECT_FLOAT_EQ(c.value(last, 10.0f, deadline + 20.0), CorridorOptions{}.late_cost_per_s * 20.0f);
+  EXPECT_EQ(c.value(last, 10.0f, deadline - 5.0), 0.0f);
+  const auto hurried = c.plan(0, 0.0f, 0.0);
+  ASSERT_EQ(static_cast<int>(hurried.size()), sc.route.stations());
+  EXPECT_LT(hurried.back().t_s, t_free - 5.0) << "the deadline must buy time";
+  std::printf("corridor plan: %.1f s free, %.1f s with a deadline at %.1f s\n", t_free, hurried.back().t_s, deadline);
+}
+
 // In the receding horizon: every horizon's terminal cost gets the corridor DP's time-dependent part, and the
 // full-route run keeps every signal and limit.
 TEST(CorridorDp, RecedingHorizonRunWithTheCorridorTerminal) {
@@ -125,6 +155,9 @@ TEST(CorridorDp, RejectsAMissingSignalAndBadOptions) {
   CorridorOptions bad;
   bad.span_s = 0.0f;
   EXPECT_THROW(CorridorDp(sc.route, g, vehicle(), st, bad), std::invalid_argument);
+  CorridorOptions bad_late;
+  bad_late.late_cost_per_s = -1.0f;
+  EXPECT_THROW(CorridorDp(sc.route, g, vehicle(), st, bad_late), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // `ecodrive compare`: baseline, glosa and dp-mpc on the same corridor, density and seed, one after the
 // other (each its own SUMO run); prints the comparison table and writes it to DIR/compare.txt with --out.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -21,12 +22,14 @@ int runCompare(const Args& args) {
 #else
   namespace po = boost::program_options;
   cosim::ScenarioConfig cfg;
-  std::string ego_route, controllers_text;
+  ScenarioText text;
+  text.trip_time_budget = "baseline+5%";
+  std::string controllers_text;
   po::options_description desc("ecodrive compare options");
   desc.add_options()("help,h", "this help")("controllers",
                                             po::value(&controllers_text)->default_value("baseline,glosa,dp-mpc"),
                                             "comma-separated controllers to run");
-  addScenarioOptions(desc, cfg, ego_route);
+  addScenarioOptions(desc, cfg, text);
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).run(), vm);
   if (vm.count("help")) {
@@ -35,7 +38,7 @@ int runCompare(const Args& args) {
     return 0;
   }
   po::notify(vm);
-  finishScenarioConfig(cfg, ego_route);
+  const TripTimeBudget budget = finishScenarioConfig(cfg, text);
   std::vector<std::string> controllers;
   std::stringstream ss(controllers_text);
   for (std::string c; std::getline(ss, c, ',');) {
@@ -45,11 +48,37 @@ int runCompare(const Args& args) {
     controllers.push_back(c);
   }
   if (controllers.empty()) throw std::invalid_argument("--controllers: none given");
+  const bool budget_from_baseline = budget.from_baseline && cfg.corridor_dp;
+  if (budget_from_baseline) {
+    const auto base = std::find(controllers.begin(), controllers.end(), "baseline");
+    const auto mpc = std::find(controllers.begin(), controllers.end(), "dp-mpc");
+    if (mpc != controllers.end() && base > mpc) {
+      throw std::invalid_argument("--trip-time-budget " + text.trip_time_budget +
+                                  ": --controllers must run baseline before dp-mpc (or give seconds or none)");
+    }
+  }
   std::vector<cosim::RunSummary> runs;
   bool failed = false;
+  std::string budget_note = cfg.trip_time_budget_s > 0.0 ? "trip-time budget " + text.trip_time_budget + " s"
+                                                          : "no trip-time budget";
   for (const auto& c : controllers) {
     cosim::ScenarioConfig one = cfg;
     one.controller = c;
+    if (c == "dp-mpc" && budget_from_baseline) {
+      const auto base = std::find_if(runs.begin(), runs.end(), [](const cosim::RunSummary& r) {
+        return r.controller == "baseline" && r.complete;
+      });
+      char b[160];
+      if (base != runs.end()) {
+        one.trip_time_budget_s = base->travel_time_s * (1.0 + budget.baseline_share);
+        std::snprintf(b, sizeof b, "dp-mpc trip-time budget %.1f s (%s)", one.trip_time_budget_s,
+                      text.trip_time_budget.c_str());
+      } else {
+        std::snprintf(b, sizeof b, "no trip-time budget (%s: the baseline run failed)", text.trip_time_budget.c_str());
+        std::fprintf(stderr, "ecodrive compare: %s\n", b);
+      }
+      budget_note = b;
+    }
     if (!cfg.quiet) std::fprintf(stderr, "ecodrive compare: running %s ...\n", c.c_str());
     try {
       runs.push_back(cosim::runScenario(one));
@@ -64,7 +93,8 @@ int runCompare(const Args& args) {
   }
   std::ostringstream head;
   head << "ecodrive compare: " << cfg.corridor << ", density " << cfg.density << ", seed " << cfg.seed
-       << (cfg.strict ? ", strict" : "") << ", backend " << cfg.backend << ", grid " << cfg.grid << "\n";
+       << (cfg.strict ? ", strict" : "") << ", backend " << cfg.backend << ", grid " << cfg.grid << ", "
+       << budget_note << "\n";
   const std::string table = head.str() + comparisonTable(runs);
   std::printf("%s", table.c_str());
   if (!cfg.out_dir.empty()) {

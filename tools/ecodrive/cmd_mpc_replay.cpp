@@ -74,6 +74,7 @@ int runMpcReplay(const Args& args) {
   co.green_end_margin_s = h.corridor_margin_s;
   co.soc_nominal = h.soc_start;
   co.soc_correction_efficiency = h.soc_correction_efficiency;
+  co.late_cost_per_s = h.late_cost_per_s;
   mpc::DpMpc mpc(route, grid, vp, settings, std::move(terminal), dp::parseBackend(backend),
                  h.lookahead_steps > 0 ? &la : nullptr, h.corridor_dp ? &co : nullptr);
   double corridor_ms = 0.0;
@@ -84,7 +85,7 @@ int runMpcReplay(const Args& args) {
   for (const auto& s : solves) {
     for (const auto& c : s.corridor_before) {  // on the CPU, as in the co-simulation
       if (!h.corridor_dp) throw std::runtime_error(record + ": corridor lines in a record without the corridor DP");
-      corridor_ms += mpc.solveCorridor(c.station, c.t_s, c.signals);
+      corridor_ms += mpc.solveCorridor(c.station, c.t_s, c.signals, c.arrival_deadline_s);
       ++corridor_solves;
     }
     const mpc::MpcOutput o = mpc.step(s.in);

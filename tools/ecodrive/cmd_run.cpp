@@ -19,11 +19,11 @@ int runRun(const Args& args) {
 #else
   namespace po = boost::program_options;
   cosim::ScenarioConfig cfg;
-  std::string ego_route;
+  ScenarioText text;
   po::options_description desc("ecodrive run options");
   desc.add_options()("help,h", "this help")("controller", po::value(&cfg.controller)->default_value("baseline"),
                                             "baseline | glosa | dp-mpc");
-  addScenarioOptions(desc, cfg, ego_route);
+  addScenarioOptions(desc, cfg, text);
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).run(), vm);
   if (vm.count("help")) {
@@ -33,7 +33,10 @@ int runRun(const Args& args) {
     return 0;
   }
   po::notify(vm);
-  finishScenarioConfig(cfg, ego_route);
+  if (finishScenarioConfig(cfg, text).from_baseline) {
+    throw std::invalid_argument("--trip-time-budget " + text.trip_time_budget +
+                                ": only `ecodrive compare` runs a baseline; give seconds (or none) to `ecodrive run`");
+  }
   cosim::RunSummary s;
   try {
     s = cosim::runScenario(cfg);

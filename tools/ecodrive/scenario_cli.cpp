@@ -1,6 +1,7 @@
 #ifdef ECO_HAS_SUMO
 #include "scenario_cli.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -12,7 +13,39 @@ namespace eco::cli {
 
 namespace po = boost::program_options;
 
-void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c, std::string& ego_route_text) {
+TripTimeBudget parseTripTimeBudget(const std::string& text) {
+  const auto bad = [&]() {
+    return std::invalid_argument("--trip-time-budget '" + text +
+                                 "': expected none, seconds (> 0), baseline or baseline+P% (P >= 0)");
+  };
+  TripTimeBudget b;
+  if (text == "none") return b;
+  const std::string base = "baseline";
+  if (text.rfind(base, 0) == 0) {
+    b.from_baseline = true;
+    if (text.size() == base.size()) return b;
+    if (text[base.size()] != '+' || text.back() != '%') throw bad();
+    const std::string pct = text.substr(base.size() + 1, text.size() - base.size() - 2);
+    size_t used = 0;
+    try {
+      b.baseline_share = std::stod(pct, &used) / 100.0;
+    } catch (const std::exception&) {
+      throw bad();
+    }
+    if (used != pct.size() || !(b.baseline_share >= 0.0)) throw bad();
+    return b;
+  }
+  size_t used = 0;
+  try {
+    b.seconds = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw bad();
+  }
+  if (used != text.size() || !(b.seconds > 0.0) || !std::isfinite(b.seconds)) throw bad();
+  return b;
+}
+
+void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c, ScenarioText& text) {
   desc.add_options()("corridor", po::value(&c.corridor)->default_value("urban"),
                      "urban | mixed | smoke (built corridors) or PATH.sumocfg (any SUMO network)")(
       "density", po::value(&c.density)->default_value("none"),
@@ -21,7 +54,7 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "out", po::value(&c.out_dir), "write DIR/CONTROLLER/{summary.json,trace.csv} (and SUMO's outputs)")(
       "warmup-s", po::value(&c.warmup_s)->default_value(120.0),
       "background traffic simulated before the ego enters [s]")(
-      "ego-route", po::value(&ego_route_text), "the ego's edges, \"EDGE EDGE ...\" (default: the route 'ego_route')")(
+      "ego-route", po::value(&text.ego_route), "the ego's edges, \"EDGE EDGE ...\" (default: the route 'ego_route')")(
       "ego-from", po::value(&c.ego_from), "with --ego-to: the ego's route as SUMO's router finds it")(
       "ego-to", po::value(&c.ego_to), "see --ego-from")("ego-type", po::value(&c.ego_type)->default_value("ego"),
                                                         "vType of the ego (a user network: DEFAULT_VEHTYPE)")(
@@ -48,6 +81,9 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "terminal cost (dp/corridor_dp.hpp); off: the route DP's alone, as in the paper")(
       "corridor-margin", po::value(&c.corridor_margin_s)->default_value(0.0),
       "the corridor DP aims this many seconds inside each green window [s]")(
+      "trip-time-budget", po::value(&text.trip_time_budget)->default_value(text.trip_time_budget),
+      "dp-mpc: arrive within this after departing, or pay for each second late in the corridor DP: none | "
+      "SECONDS | baseline[+P%] (compare: the baseline run's travel time plus P %)")(
       "accel-max", po::value(&c.accel_max_mps2)->default_value(-1.0),
       "DP acceleration limit a_max [m/s^2] (default: the DP's)")(
       "gamma", po::value(&c.gamma)->default_value(-1.0),
@@ -59,10 +95,10 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "fail when the ego has not arrived after this [s]")("quiet", po::bool_switch(&c.quiet), "no progress lines");
 }
 
-void finishScenarioConfig(cosim::ScenarioConfig& c, const std::string& ego_route_text) {
-  std::istringstream is(ego_route_text);
+TripTimeBudget finishScenarioConfig(cosim::ScenarioConfig& c, const ScenarioText& text) {
+  std::istringstream is(text.ego_route);
   for (std::string e; is >> e;) c.ego_route.push_back(e);
-  if (!ego_route_text.empty() && c.ego_route.empty()) throw std::invalid_argument("--ego-route: no edges given");
+  if (!text.ego_route.empty() && c.ego_route.empty()) throw std::invalid_argument("--ego-route: no edges given");
   if (!c.ego_route.empty() && (!c.ego_from.empty() || !c.ego_to.empty())) {
     throw std::invalid_argument("--ego-route and --ego-from/--ego-to: give one or the other");
   }
@@ -86,6 +122,12 @@ void finishScenarioConfig(cosim::ScenarioConfig& c, const std::string& ego_route
   if (c.backend != "auto") dp::parseBackend(c.backend);  // throws with the name
   dp::parseGridSizes(c.grid);
   c.glosa_range_m = c.horizon_steps * c.dd_m;
+  const TripTimeBudget budget = parseTripTimeBudget(text.trip_time_budget);
+  if (!budget.from_baseline && budget.seconds > 0.0 && !c.corridor_dp) {
+    throw std::invalid_argument("--trip-time-budget needs --corridor-dp on (the corridor DP prices the lateness)");
+  }
+  c.trip_time_budget_s = budget.seconds;
+  return budget;
 }
 
 std::string comparisonTable(const std::vector<cosim::RunSummary>& runs) {

@@ -10,12 +10,30 @@
 
 namespace eco::cli {
 
-// Adds the scenario options to desc, writing into cfg (controller excluded: run and compare differ there).
+// The options read as text and parsed by finishScenarioConfig. trip_time_budget's value when called is the
+// option's default (run: none; compare: baseline+5%).
+struct ScenarioText {
+  std::string ego_route;
+  std::string trip_time_budget = "none";
+};
+
+// dp-mpc's trip-time budget: none, seconds, or the baseline's travel time plus a share (compare only).
+struct TripTimeBudget {
+  double seconds = 0.0;  // 0: none
+  bool from_baseline = false;
+  double baseline_share = 0.0;  // budget = baseline travel time x (1 + baseline_share)
+};
+// Parses "none", "S" (seconds > 0), "baseline" or "baseline+P%"; std::invalid_argument naming the option.
+TripTimeBudget parseTripTimeBudget(const std::string& text);
+
+// Adds the scenario options to desc, writing into cfg and text (controller excluded: run and compare differ
+// there).
 void addScenarioOptions(boost::program_options::options_description& desc, cosim::ScenarioConfig& cfg,
-                        std::string& ego_route_text);
-// Checks and completes cfg after notify(): splits --ego-route, validates density, backend, grid, ranges.
-// Throws std::invalid_argument naming the option and what was expected.
-void finishScenarioConfig(cosim::ScenarioConfig& cfg, const std::string& ego_route_text);
+                        ScenarioText& text);
+// Checks and completes cfg after notify(): splits --ego-route, validates density, backend, grid, ranges,
+// sets cfg.trip_time_budget_s from seconds. Returns the trip-time budget as given. Throws
+// std::invalid_argument naming the option and what was expected.
+TripTimeBudget finishScenarioConfig(cosim::ScenarioConfig& cfg, const ScenarioText& text);
 
 // The table of `ecodrive compare` (metrics as rows, one column per controller), savings vs baseline.
 std::string comparisonTable(const std::vector<cosim::RunSummary>& runs);
