@@ -220,4 +220,24 @@ eco::route::RouteSpec RouteGeometry::toRouteSpec(const std::string& name, double
   return spec;
 }
 
+std::vector<SignalAhead> routeSignalsBeyond(TrafficSim& sim, const RouteGeometry& g, double distance_m,
+                                            const std::vector<int>& known_ids, double min_ahead_m) {
+  std::vector<SignalAhead> out;
+  for (const RouteSignalRef& r : g.signals) {  // in route order
+    const double ahead_m = r.position_m - distance_m;
+    if (ahead_m < min_ahead_m || r.link_index < 0) continue;
+    if (std::find(known_ids.begin(), known_ids.end(), r.id) != known_ids.end()) continue;
+    SignalAhead a;
+    a.tls_id = r.tls_id;
+    a.link_index = r.link_index;
+    a.distance_m = ahead_m;
+    a.program = sim.signalProgram(r.tls_id);
+    const std::string& state = a.program.phases.at(a.program.current_phase).state;
+    if (r.link_index >= static_cast<int>(state.size())) continue;
+    a.state = state[r.link_index];
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
 }  // namespace eco::cosim

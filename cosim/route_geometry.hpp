@@ -76,4 +76,13 @@ struct RouteGeometry {
 // edge when an edge is not in the network or two consecutive edges are not connected.
 RouteGeometry buildRouteGeometry(TrafficSim& sim, const std::vector<std::string>& edges, double sample_step_m = 10.0);
 
+// The route signals at least min_ahead_m ahead of the ego at distance_m that are not among known_ids (the
+// route signals SUMO's signalsAhead reported and matchSignal placed), read from their programs as the
+// corridor's signal controllers would broadcast them (V2I): the corridor DP needs every fixed-time program
+// of the trip from the start. SUMO 1.15's getNextTLS looks about 3 km ahead, and beyond ~3 km its distances
+// can be off by hundreds of metres (mixed: TL03 reported at 4236 m, its line is at 3944 m), so such a
+// signal is not matched until it is nearer. Signals whose link on the route is unknown are left out.
+std::vector<SignalAhead> routeSignalsBeyond(TrafficSim& sim, const RouteGeometry& g, double distance_m,
+                                            const std::vector<int>& known_ids, double min_ahead_m);
+
 }  // namespace eco::cosim

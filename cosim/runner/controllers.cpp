@@ -71,6 +71,7 @@ class DpMpcController final : public EgoController {
     co.green_end_margin_s = static_cast<float>(o.corridor_margin_s);
     co.soc_nominal = o.soc_start;
     co.soc_correction_efficiency = cfg.plant.soc_correction_efficiency;
+    co.late_cost_per_s = static_cast<float>(o.late_cost_per_s);
     mpc_ = std::make_unique<mpc::DpMpc>(route_, grid_, vp_, settings_, std::move(terminal), dp::parseBackend(o.backend),
                                         o.lookahead_steps > 0 ? &la : nullptr, o.corridor_dp ? &co : nullptr);
     if (!o.record_path.empty()) {

@@ -71,6 +71,7 @@ struct DpMpcOptions {
   double corridor_margin_s = 0.0;     // its green windows end this much earlier
   double corridor_forecast_s = 0.0;   // the span of the bridge's forecast (SpatOptions::horizon_s)
   double trip_time_budget_s = 0.0;    // its arrival deadline, after the first step's time; 0: none
+  double late_cost_per_s = dp::CorridorOptions{}.late_cost_per_s;  // its price of a second late
   double resolve_interval_s = 1.0;  // re-solve while standing (waiting at a signal or behind a car)
   double filter_decel_mps2 = 3.0;   // the safety filter's braking (the yellow rule's a_comf too)
   double gamma = -1.0;              // stage-cost weight of fuel vs time (< 0: DpSettings' default)

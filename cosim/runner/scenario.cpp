@@ -43,6 +43,9 @@ constexpr double kStopArm_mps = 1.0;
 constexpr double kOverrideTolerance_mps = 0.05;  // SUMO's speed differs from the command by more
 constexpr double kInsertTimeout_s = 300.0;       // the ego must find room on its first lane by then
 constexpr double kSignalRangeExtra_m = 50.0;     // signals reported beyond the DP horizon
+// Route signals this far ahead that SUMO did not report (or placed wrongly) are read from their programs
+// (routeSignalsBeyond); a signal this far ahead cannot be the one the safety filter brakes for.
+constexpr double kBeyondSumo_m = 1000.0;
 constexpr double kWarnEvery_s = 60.0;            // progress line period
 constexpr double kCorridorSlowest_mps = 5.0;     // the corridor DP's forecast covers a trip at this mean speed
 // SUMO's driver brakes for a yellow it can stop at with its vType's decel (SUMO's default passenger decel,
@@ -180,6 +183,21 @@ double corridorForecast_s(const RouteGeometry& geom) {
   return dp::CorridorOptions{}.span_s + geom.length_m / kCorridorSlowest_mps;
 }
 
+// Adds to `signals` (SUMO's, matched to the route) the route signals at least kBeyondSumo_m ahead that SUMO
+// did not report or placed wrongly, read from their programs, and keeps the list nearest first.
+void addSignalsBeyondSumo(TrafficSim& sim, const RouteGeometry& geom, double dist_m, double speed_mps,
+                          const SpatOptions& spat, std::vector<SignalWindows>* signals) {
+  std::vector<int> known;
+  for (const auto& w : *signals) known.push_back(w.route_signal_id);
+  for (auto& w : forecastSignals(routeSignalsBeyond(sim, geom, dist_m, known, kBeyondSumo_m), sim.time_s(), speed_mps,
+                                 spat)) {
+    w.route_signal_id = geom.matchSignal(w.tls_id, dist_m + w.distance_m);
+    signals->push_back(std::move(w));
+  }
+  std::stable_sort(signals->begin(), signals->end(),
+                   [](const SignalWindows& a, const SignalWindows& b) { return a.distance_m < b.distance_m; });
+}
+
 }  // namespace
 
 std::string defaultCorridorsDir() { return ECO_CORRIDORS_DIR; }
@@ -221,6 +239,7 @@ std::string summaryJson(const RunSummary& s) {
     << "  \"fuel_corrected_l_per_100km\": " << num(s.fuel_corrected_l_per_100km) << ",\n"
     << "  \"travel_time_s\": " << num(s.travel_time_s) << ",\n"
     << "  \"trip_time_budget_s\": " << num(s.trip_time_budget_s) << ",\n"
+    << "  \"late_cost_per_s\": " << num(s.late_cost_per_s) << ",\n"
     << "  \"stops\": " << s.stops << ",\n"
     << "  \"soc_start\": " << num(s.soc_start) << ",\n"
     << "  \"soc_end\": " << num(s.soc_end) << ",\n"
@@ -381,6 +400,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
       o.corridor_dp = c.corridor_dp;
       o.corridor_margin_s = c.corridor_margin_s;
       o.trip_time_budget_s = c.trip_time_budget_s;
+      o.late_cost_per_s = c.late_cost_per_s;
       o.corridor_forecast_s = corridorForecast_s(geom);
       o.cache_dir = c.cache_dir;
       o.soc_start = soc0;
@@ -390,6 +410,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
       ctl = makeDpMpcController(geom, vcfg, o);
       sum.backend = c.backend;
       sum.trip_time_budget_s = c.trip_time_budget_s;
+      sum.late_cost_per_s = c.late_cost_per_s;
     }
 
     while (sim->time_s() < c.warmup_s - 1e-9) sim->step();
@@ -439,7 +460,8 @@ RunSummary runScenario(const ScenarioConfig& c) {
       in.leader = sim->leader(c.leader_range_m);
       in.signals = forecastSignals(sim->signalsAhead(signal_range), in.t_s, s.speed_mps, spat);
       for (auto& w : in.signals) w.route_signal_id = geom.matchSignal(w.tls_id, dist + w.distance_m);
-      signal_log.observe(in.t_s, dt, in.signals, geom);
+      signal_log.observe(in.t_s, dt, in.signals, geom);  // what SUMO reported: the plots' "in range"
+      if (corridor_dp) addSignalsBeyondSumo(*sim, geom, dist, s.speed_mps, spat, &in.signals);
       in.soc = plant.soc();
       const ControlOutput co = ctl->step(in);
       if (co.solved) {

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "dp/corridor_dp.hpp"
+
 namespace eco::cosim {
 
 class ScenarioError : public std::runtime_error {
@@ -56,6 +58,7 @@ struct ScenarioConfig {
   bool corridor_dp = true;         // the corridor DP prices every signal ahead in the terminal cost
   double corridor_margin_s = 0.0;  // its green windows end this much earlier
   double trip_time_budget_s = 0.0;  // the corridor DP's arrival deadline after the ego's departure; 0: none
+  double late_cost_per_s = dp::CorridorOptions{}.late_cost_per_s;  // its price of a second late
   double gamma = -1.0;      // DP stage-cost weight (fuel vs time); < 0: the DP's default
   double accel_max_mps2 = -1.0;  // DP acceleration limit a_max; < 0: the DP's default
   std::string vehicle_ini;  // "" = config/vehicle.ini
@@ -73,6 +76,7 @@ struct RunSummary {
   double fuel_corrected_g = 0.0, fuel_corrected_l_per_100km = 0.0;
   double travel_time_s = 0.0;
   double trip_time_budget_s = 0.0;  // dp-mpc's (ScenarioConfig::trip_time_budget_s); 0: none
+  double late_cost_per_s = 0.0;     // dp-mpc's price of a second late (ScenarioConfig::late_cost_per_s)
   int stops = 0;
   double soc_start = 0.0, soc_end = 0.0, soc_min = 0.0, soc_max = 0.0;
   bool soc_in_window = true;

@@ -148,6 +148,32 @@ TEST(ScriptedSim, LeaderReadingAndFollowingWithoutCollision) {
   EXPECT_NEAR(sim.egoState().speed_mps, 6.0, 0.2);  // caught up and following
 }
 
+// Route signals the sim did not report are read from their programs: those not among the known ids and at
+// least the minimum distance ahead, with the state the signal shows now.
+TEST(ScriptedSim, RouteSignalsBeyondTheReportedOnes) {
+  ScriptedRoad r = road();
+  r.length_m = 3000.0;
+  ScriptedSignal far = r.signals[0];
+  far.id = "J2";
+  far.position_m = 2500.0;
+  far.offset_s = 40.0;
+  r.signals.push_back(far);
+  ScriptedTrafficSim sim(r);
+  startWithEgo(sim);
+  const RouteGeometry g = buildRouteGeometry(sim, sim.routeEdges("ego_route"));
+  ASSERT_EQ(g.signals.size(), 2u);
+  const double d = sim.egoState().distance_m;
+  const auto beyond = routeSignalsBeyond(sim, g, d, {g.signals[0].id}, 1000.0);
+  ASSERT_EQ(beyond.size(), 1u);
+  EXPECT_EQ(beyond[0].tls_id, "J2");
+  EXPECT_NEAR(beyond[0].distance_m, g.signals[1].position_m - d, 1e-9);
+  const SignalProgram p = sim.signalProgram("J2");
+  EXPECT_EQ(beyond[0].state, p.phases[p.current_phase].state[0]);
+  EXPECT_EQ(beyond[0].program.current_phase, p.current_phase);
+  EXPECT_TRUE(routeSignalsBeyond(sim, g, d, {g.signals[1].id}, 1000.0).empty()) << "J2 known, J1 too near";
+  EXPECT_EQ(routeSignalsBeyond(sim, g, d, {}, 0.0).size(), 2u);
+}
+
 TEST(ScriptedSim, ForecastMatchesWhatTheSignalThenShows) {
   ScriptedTrafficSim sim(road());
   startWithEgo(sim);

@@ -84,6 +84,9 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "trip-time-budget", po::value(&text.trip_time_budget)->default_value(text.trip_time_budget),
       "dp-mpc: arrive within this after departing, or pay for each second late in the corridor DP: none | "
       "SECONDS | baseline[+P%] (compare: the baseline run's travel time plus P %)")(
+      "late-cost", po::value(&c.late_cost_per_s)->default_value(c.late_cost_per_s),
+      "the corridor DP's price of each second of arrival after the trip-time budget, in stage-cost units "
+      "(gamma fuel_g + (1 - gamma) s): at gamma 0.8, 1 is 1.25 g/s")(
       "accel-max", po::value(&c.accel_max_mps2)->default_value(-1.0),
       "DP acceleration limit a_max [m/s^2] (default: the DP's)")(
       "gamma", po::value(&c.gamma)->default_value(-1.0),
@@ -119,6 +122,7 @@ TripTimeBudget finishScenarioConfig(cosim::ScenarioConfig& c, const ScenarioText
     throw std::invalid_argument("--corridor-dp on (the default) and --lookahead-steps: give one or the other");
   }
   if (!(c.corridor_margin_s >= 0.0)) throw std::invalid_argument("--corridor-margin: expected >= 0 s");
+  if (!(c.late_cost_per_s >= 0.0)) throw std::invalid_argument("--late-cost: expected >= 0");
   if (c.backend != "auto") dp::parseBackend(c.backend);  // throws with the name
   dp::parseGridSizes(c.grid);
   c.glosa_range_m = c.horizon_steps * c.dd_m;
