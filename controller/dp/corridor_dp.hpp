@@ -39,9 +39,10 @@ struct CorridorOptions {
   float green_end_margin_s = 0.0f;  // each green window ends this much earlier for this DP (aim inside it)
   float soc_nominal = 0.5f;         // SoC of the battery current and of the SoC price
   float soc_correction_efficiency = 0.30f;  // the plant's [accounting] value (dp::socPrice)
-  // The price of each second of arrival at the route's end after the solve's deadline, stage-cost units
-  // (at gamma 0.8, 1.0 is 1.25 g/s: five times the time weight of the stage cost).
-  float late_cost_per_s = 1.0f;
+  // The price of each second of arrival at the route's end after the solve's deadline, stage-cost units: at
+  // gamma 0.8, 10 is 12.5 g/s, far above what a second saved costs in fuel at the limits, so the budget is
+  // kept wherever the limits and the signals allow (1, 1.25 g/s, let mixed run 40 s over: docs/TUNING.md).
+  float late_cost_per_s = 10.0f;
 };
 
 // solve()'s deadline when the trip has none.

@@ -86,7 +86,7 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "SECONDS | baseline[+P%] (compare: the baseline run's travel time plus P %)")(
       "late-cost", po::value(&c.late_cost_per_s)->default_value(c.late_cost_per_s),
       "the corridor DP's price of each second of arrival after the trip-time budget, in stage-cost units "
-      "(gamma fuel_g + (1 - gamma) s): at gamma 0.8, 1 is 1.25 g/s")(
+      "(gamma fuel_g + (1 - gamma) s): at gamma 0.8, 10 is 12.5 g/s")(
       "accel-max", po::value(&c.accel_max_mps2)->default_value(-1.0),
       "DP acceleration limit a_max [m/s^2] (default: the DP's)")(
       "gamma", po::value(&c.gamma)->default_value(-1.0),
