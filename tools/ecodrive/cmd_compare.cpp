@@ -23,7 +23,6 @@ int runCompare(const Args& args) {
   namespace po = boost::program_options;
   cosim::ScenarioConfig cfg;
   ScenarioText text;
-  text.trip_time_budget = "baseline+5%";
   std::string controllers_text;
   po::options_description desc("ecodrive compare options");
   desc.add_options()("help,h", "this help")("controllers",

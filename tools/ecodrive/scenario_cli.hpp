@@ -10,8 +10,7 @@
 
 namespace eco::cli {
 
-// The options read as text and parsed by finishScenarioConfig. trip_time_budget's value when called is the
-// option's default (run: none; compare: baseline+5%).
+// The options read as text and parsed by finishScenarioConfig.
 struct ScenarioText {
   std::string ego_route;
   std::string trip_time_budget = "none";
