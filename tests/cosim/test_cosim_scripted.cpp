@@ -201,6 +201,16 @@ TEST(ScriptedSim, ForecastMatchesWhatTheSignalThenShows) {
 namespace eco::cosim {
 namespace {
 
+// A 50 km/h road with two fixed-time signals: A (green first, 50 s cycle) at a_m, B (red first, 53 s) at b_m.
+ScriptedRoad twoSignalRoad(double length_m, double a_m, double b_m) {
+  ScriptedRoad r;
+  r.length_m = length_m;
+  r.speed_limit_mps = 13.89;
+  r.signals = {ScriptedSignal{"A", a_m, {{"G", 20, 20, 20}, {"y", 3, 3, 3}, {"r", 27, 27, 27}}, 5.0},
+               ScriptedSignal{"B", b_m, {{"r", 25, 25, 25}, {"G", 25, 25, 25}, {"y", 3, 3, 3}}, 0.0}};
+  return r;
+}
+
 struct ClosedLoopResult {
   bool arrived = false;
   int red = 0, solves = 0, not_met = 0;
@@ -260,12 +270,7 @@ ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, DpMpcOptions o, doubl
 // The dp-mpc controller in closed loop: it arrives, runs no red, keeps the SoC in its window, and the plant
 // delivers what the sim drove.
 TEST(ScriptedSim, DpMpcClosedLoopInStrictMode) {
-  ScriptedRoad r;
-  r.length_m = 800.0;
-  r.speed_limit_mps = 13.89;
-  r.signals = {ScriptedSignal{"A", 250.0, {{"G", 20, 20, 20}, {"y", 3, 3, 3}, {"r", 27, 27, 27}}, 5.0},
-               ScriptedSignal{"B", 560.0, {{"r", 25, 25, 25}, {"G", 25, 25, 25}, {"y", 3, 3, 3}}, 0.0}};
-  const ClosedLoopResult res = driveClosedLoop(r, DpMpcOptions{}, 250.0);
+  const ClosedLoopResult res = driveClosedLoop(twoSignalRoad(800.0, 250.0, 560.0), DpMpcOptions{}, 250.0);
   const params::VehicleConfig cfg = params::loadConfig(params::defaultVehicleIni());
   EXPECT_TRUE(res.arrived);
   EXPECT_EQ(res.red, 0);
@@ -279,16 +284,11 @@ TEST(ScriptedSim, DpMpcClosedLoopInStrictMode) {
 // ahead) is counted open at first, and the corridor DP is solved again as soon as it is reported: the MPC
 // record holds a later corridor solve with that signal's windows known.
 TEST(ScriptedSim, CorridorDpIsSolvedAgainWhenASignalIsFirstReported) {
-  ScriptedRoad r;
-  r.length_m = 1000.0;
-  r.speed_limit_mps = 13.89;
-  r.signals = {ScriptedSignal{"A", 200.0, {{"G", 30, 30, 30}, {"y", 3, 3, 3}, {"r", 27, 27, 27}}, 5.0},
-               ScriptedSignal{"B", 800.0, {{"r", 25, 25, 25}, {"G", 25, 25, 25}, {"y", 3, 3, 3}}, 0.0}};
   DpMpcOptions o;
   o.corridor_dp = true;
   o.corridor_forecast_s = 600.0;
   o.record_path = std::string(ECO_BINARY_DIR) + "/tests/cosim/scripted_corridor.mpc";
-  const ClosedLoopResult res = driveClosedLoop(r, o, 300.0);
+  const ClosedLoopResult res = driveClosedLoop(twoSignalRoad(1000.0, 200.0, 800.0), o, 300.0);
   EXPECT_TRUE(res.arrived);
   EXPECT_EQ(res.red, 0);
   mpcrec::Header h;

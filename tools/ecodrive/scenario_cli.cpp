@@ -82,8 +82,9 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "corridor-margin", po::value(&c.corridor_margin_s)->default_value(0.0),
       "the corridor DP aims this many seconds inside each green window [s]")(
       "trip-time-budget", po::value(&text.trip_time_budget)->default_value(text.trip_time_budget),
-      "dp-mpc: arrive within this after departing, or pay for each second late in the corridor DP: none | "
-      "SECONDS | baseline[+P%] (compare: the baseline run's travel time plus P %)")(
+      "experimental (docs/TUNING.md, session 6): dp-mpc arrives within this after departing, or pays for each "
+      "second late in the corridor DP: none | SECONDS | baseline[+P%] (compare: the baseline run's travel time "
+      "plus P %)")(
       "late-cost", po::value(&c.late_cost_per_s)->default_value(c.late_cost_per_s),
       "the corridor DP's price of each second of arrival after the trip-time budget, in stage-cost units "
       "(gamma fuel_g + (1 - gamma) s): at gamma 0.8, 10 is 12.5 g/s")(
