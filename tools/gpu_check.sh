@@ -11,6 +11,7 @@
 #   ECO_GPU_QUICK=1 bash tools/gpu_check.sh   # fewer bench problems (a smoke run)
 #   ECO_GPU_ALL_TESTS=1 bash tools/gpu_check.sh   # build everything and run the CPU tests there too
 #   ECO_GPU_COMPARE="base=DIR ..." bash tools/gpu_check.sh   # also bench other versions of gpu/ on this card
+#                                   (default: each folder of .deps/gpu-variants/, by its name)
 #   ECO_GPU_NCU=1 bash tools/gpu_check.sh   # also each kernel's time (Nsight Compute) -> ncu.txt
 #   ECO_GPU_REPLAY_BACKENDS=cuda bash tools/gpu_check.sh   # replay on these backends (default: cuda cpu-parallel)
 #
@@ -59,6 +60,12 @@ fi
 
 compare_names=()
 compare_pids=()
+# Without ECO_GPU_COMPARE, every folder of .deps/gpu-variants/ (ignored, carried with .deps) is compared.
+if [[ -z ${ECO_GPU_COMPARE:-} ]]; then
+  for dir in .deps/gpu-variants/*/; do
+    [[ -d $dir ]] && ECO_GPU_COMPARE+="${ECO_GPU_COMPARE:+ }$(basename "$dir")=${dir%/}"
+  done
+fi
 for spec in ${ECO_GPU_COMPARE:-}; do
   name=${spec%%=*}
   src=/tmp/eco-compare/$name

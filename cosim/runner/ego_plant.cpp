@@ -13,6 +13,7 @@ constexpr float kForceTolerance_n = 5.0f;        // what counts as "delivered" i
 constexpr int kBisections = 14;                  // 2000 N m / 2^14 ~ 0.1 N m
 constexpr float kEngineTorqueLow_nm = -1000.0f;  // below any closed-throttle torque: the plant clamps
 constexpr float kEngineTorqueHigh_nm = 1000.0f;  // above any full-load torque: the plant clamps
+constexpr float kBsgTorqueLow_nm = -1000.0f;     // below any generating limit: the plant clamps
 
 }  // namespace
 
@@ -28,22 +29,22 @@ plant::PlantStepOutput EgoPlant::step(float v0_mps, float accel_mps2, float grad
   const bool standing_braking = in.speed_mps < 0.05f && accel_mps2 <= 0.0f;
   const bool engine_on =
       plant::baselineEngineOn(cfg_.ems, in.speed_mps, standing_braking ? 0.0f : f_want, plant_.state().soc);
-  auto trial = [&](float t_eng) {
+  auto trial = [&](float t_eng, float t_bsg) {
     plant::Plant copy = plant_;
     plant::PlantStepInput t = in;
-    t.split = plant::TorqueSplitRequest{engine_on, t_eng, split->bsg_torque_nm};
+    t.split = plant::TorqueSplitRequest{engine_on, t_eng, t_bsg};
     return copy.step(t);
   };
   float t_eng = split->engine_torque_nm;
   if (engine_on) {
-    const plant::PlantStepOutput first = trial(t_eng);
+    const plant::PlantStepOutput first = trial(t_eng, split->bsg_torque_nm);
     if (!first.demand_met) {
       // Short of SUMO's acceleration: the least engine torque that delivers it (or full load).
       float lo = t_eng, hi = kEngineTorqueHigh_nm;
-      if (trial(hi).demand_met) {
+      if (trial(hi, split->bsg_torque_nm).demand_met) {
         for (int i = 0; i < kBisections; ++i) {
           const float mid = 0.5f * (lo + hi);
-          (trial(mid).demand_met ? hi : lo) = mid;
+          (trial(mid, split->bsg_torque_nm).demand_met ? hi : lo) = mid;
         }
       }
       t_eng = hi;
@@ -54,14 +55,27 @@ plant::PlantStepOutput EgoPlant::step(float v0_mps, float accel_mps2, float grad
       float lo = kEngineTorqueLow_nm, hi = t_eng;
       for (int i = 0; i < kBisections; ++i) {
         const float mid = 0.5f * (lo + hi);
-        const plant::PlantStepOutput o = trial(mid);
+        const plant::PlantStepOutput o = trial(mid, split->bsg_torque_nm);
         (o.demand_met && o.brake_force_n < -kForceTolerance_n ? hi : lo) = mid;
       }
       t_eng = hi;
     }
     max_correction_nm_ = std::max(max_correction_nm_, std::fabs(t_eng - split->engine_torque_nm));
   }
-  in.split = plant::TorqueSplitRequest{engine_on, t_eng, split->bsg_torque_nm};
+  float t_bsg = split->bsg_torque_nm;
+  if (engine_on && in.speed_mps > 0.05f && trial(t_eng, t_bsg).brake_force_n < -kForceTolerance_n) {
+    // Still braking with the engine at closed throttle: the BSG takes the brakes' work as far as it can
+    // (the least BSG torque at which the demand is still met; the plant clamps it to the generating and SoC
+    // limits), as the baseline's energy management does in overrun. Without this the DP's torque, chosen
+    // for its own 10 m step, would leave to the friction brakes energy that the powertrain could recover.
+    float lo = kBsgTorqueLow_nm, hi = t_bsg;
+    for (int i = 0; i < kBisections; ++i) {
+      const float mid = 0.5f * (lo + hi);
+      (trial(t_eng, mid).demand_met ? hi : lo) = mid;
+    }
+    t_bsg = hi;
+  }
+  in.split = plant::TorqueSplitRequest{engine_on, t_eng, t_bsg};
   return plant_.step(in);
 }
 

@@ -12,7 +12,9 @@
 //    is above closed throttle). This is what the baseline's engine does too ("the engine makes up the
 //    rest"), so the two differ only in the speed they drove and in the electric part of the split: the
 //    DP's torques were computed for its own 10 m steps, and applied unchanged they would let SUMO move
-//    the car with work the plant never paid for, or brake away work it did pay for.
+//    the car with work the plant never paid for, or brake away work it did pay for. Where the brakes
+//    still work with the engine at closed throttle, the BSG regenerates that work instead, up to its
+//    generating and SoC limits (brake blending, as the baseline's energy management does in overrun).
 //  - Start-stop: the baseline's rule (plant::baselineEngineOn) for every controller.
 #include <optional>
 
