@@ -27,9 +27,10 @@ namespace {
 
 constexpr double kOpenEnd_s = 1.0e9;
 // The terminal's extra where the corridor DP finds no way on (a red ahead that the speed cannot stop for, or
-// beyond its time axis): large but finite, so that the horizon avoids such an end where it can, and is not
-// made infeasible where the car, held back by traffic or a grid rounding, cannot (measured: 58 infeasible
-// horizons on urban with light traffic, coarse grid, when it was kInfeasibleCost). ~ 5000 s at gamma 0.8.
+// beyond its time axis), above the largest extra of an end with a way on: large but finite, so that the
+// horizon avoids such an end where it can, and is not made infeasible where the car, held back by traffic
+// or a grid rounding, cannot (measured: 58 infeasible horizons on urban with light traffic, coarse grid,
+// when it was kInfeasibleCost). ~ 5000 s at gamma 0.8.
 constexpr float kCorridorInfeasibleCost = 1000.0f;
 
 using WindowList = std::vector<route::GreenWindow>;  // relative to the time origin, sorted [start, end)
@@ -325,21 +326,36 @@ void CorridorDp::addToTerminal(HorizonProblem* h) const {
     throw std::invalid_argument("corridor DP: terminal station " + std::to_string(s_end) + " is not in the solved range");
   }
   const GridSpec& hg = h->grid;
+  // J - V_open per (v, t) node of the horizon's end (kFeasibleLimit where J has no way on, kInfeasibleCost
+  // where V_open has none either), and the largest with a way on: an end with no way on must cost more than
+  // every end with one, however late (a trip-time budget's lateness grows with the arrival time).
+  std::vector<float> extra(static_cast<size_t>(hg.n_v) * hg.n_t);
+  float worst_feasible = 0.0f;
   for (int iv = 0; iv < hg.n_v; ++iv) {
     const float v = hg.v(iv);
     const float open = openValue(s_end, v);
-    if (!(open < kFeasibleLimit)) {
-      for (int isoc = 0; isoc < hg.n_soc; ++isoc) {
-        for (int it = 0; it < hg.n_t; ++it) h->terminal_cost[hg.stateIndex(iv, isoc, it)] = kInfeasibleCost;
-      }
-      continue;
-    }
     for (int it = 0; it < hg.n_t; ++it) {
+      float& e = extra[static_cast<size_t>(iv) * hg.n_t + it];
+      if (!(open < kFeasibleLimit)) {
+        e = kInfeasibleCost;
+        continue;
+      }
       const float j = value(s_end, v, h->t_start_s + hg.t(it));
-      const float extra = j < kFeasibleLimit ? j - open : kCorridorInfeasibleCost;
+      e = j < kFeasibleLimit ? j - open : kFeasibleLimit;
+      if (e < kFeasibleLimit) worst_feasible = std::max(worst_feasible, e);
+    }
+  }
+  const float no_way_on = worst_feasible + kCorridorInfeasibleCost;
+  for (int iv = 0; iv < hg.n_v; ++iv) {
+    for (int it = 0; it < hg.n_t; ++it) {
+      const float e = extra[static_cast<size_t>(iv) * hg.n_t + it];
       for (int isoc = 0; isoc < hg.n_soc; ++isoc) {
         float& c = h->terminal_cost[hg.stateIndex(iv, isoc, it)];
-        if (c < kFeasibleLimit) c += extra;
+        if (e >= kInfeasibleCost) {
+          c = kInfeasibleCost;
+        } else if (c < kFeasibleLimit) {
+          c += e < kFeasibleLimit ? e : no_way_on;
+        }
       }
     }
   }

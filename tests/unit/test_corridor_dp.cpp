@@ -123,6 +123,43 @@ TEST(CorridorDp, ArrivalDeadlineHurriesThePlan) {
   std::printf("corridor plan: %.1f s free, %.1f s with a deadline at %.1f s\n", t_free, hurried.back().t_s, deadline);
 }
 
+// With a deadline every arrival is late and the value at the horizon's end grows with the arrival time
+// without bound; an end from which the corridor has no way on (a red it cannot stop for) must still cost more
+// than every end with one, or the horizon would aim at it (as it did on urban with a budget, session 6).
+TEST(CorridorDp, AnEndWithNoWayOnCostsMoreThanAnyLateEnd) {
+  const GridSpec g = coarseGrid();
+  const BenchScenario sc = makeBenchScenario(g, vehicle());
+  const DpSettings st;
+  const RouteValue rv = benchRouteValue(sc, g, st);
+  CorridorDp c = benchCorridor(sc, g, 400.0f);
+  c.solve(0, 0.0, windowsOf(sc, st, 2000.0), 0.0);
+  int with_way = 0, without = 0;
+  const HorizonProblem first = makeBenchProblems(sc, rv, g, st, 1).front();
+  for (int s_sig = 1; s_sig < sc.route.stations(); ++s_sig) {
+    if (sc.route.feature[s_sig] != route::Feature::kSignal) continue;
+    // A horizon that ends 10 m before the line (too short to stop from speed in a red); its time axis (t_f)
+    // spans most of a cycle.
+    HorizonProblem h = first;
+    h.start_station = s_sig - 1 - h.n_steps;
+    h.t_start_s = 2.0 * h.start_station;
+    if (h.start_station < 0) continue;
+    const std::vector<float> before = h.terminal_cost;
+    c.addToTerminal(&h);
+    float worst_with_way = 0.0f, least_without = kInfeasibleCost;
+    for (int s = 0; s < g.nStates(); ++s) {
+      if (!(before[s] < kFeasibleLimit) || !(h.terminal_cost[s] < kFeasibleLimit)) continue;
+      const int iv = s / (g.n_soc * g.n_t), it = s % g.n_t;
+      const bool way_on = c.value(h.start_station + h.n_steps, g.v(iv), h.t_start_s + g.t(it)) < kFeasibleLimit;
+      float& bound = way_on ? worst_with_way : least_without;
+      bound = way_on ? std::max(bound, h.terminal_cost[s]) : std::min(bound, h.terminal_cost[s]);
+      ++(way_on ? with_way : without);
+    }
+    EXPECT_GT(least_without, worst_with_way) << "horizon from station " << h.start_station;
+  }
+  EXPECT_GT(with_way, 0);
+  EXPECT_GT(without, 0) << "no end without a way on: the test shows nothing";
+}
+
 // In the receding horizon: every horizon's terminal cost gets the corridor DP's time-dependent part, and the
 // full-route run keeps every signal and limit.
 TEST(CorridorDp, RecedingHorizonRunWithTheCorridorTerminal) {
