@@ -125,7 +125,7 @@ TEST(CorridorDp, ArrivalDeadlineHurriesThePlan) {
 
 // With a deadline every arrival is late and the value at the horizon's end grows with the arrival time
 // without bound; an end from which the corridor has no way on (a red it cannot stop for) must still cost more
-// than every end with one, or the horizon would aim at it (as it did on urban with a budget, session 6).
+// than every end with one, or the horizon would aim at it.
 TEST(CorridorDp, AnEndWithNoWayOnCostsMoreThanAnyLateEnd) {
   const GridSpec g = coarseGrid();
   const BenchScenario sc = makeBenchScenario(g, vehicle());
@@ -141,7 +141,7 @@ TEST(CorridorDp, AnEndWithNoWayOnCostsMoreThanAnyLateEnd) {
     // spans most of a cycle.
     HorizonProblem h = first;
     h.start_station = s_sig - 1 - h.n_steps;
-    h.t_start_s = 2.0 * h.start_station;
+    h.t_start_s = 2.0 * h.start_station;  // about when a car at 5 m/s on average gets there
     if (h.start_station < 0) continue;
     const std::vector<float> before = h.terminal_cost;
     c.addToTerminal(&h);
