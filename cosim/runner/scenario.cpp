@@ -183,15 +183,22 @@ double corridorForecast_s(const RouteGeometry& geom) {
   return dp::CorridorOptions{}.span_s + geom.length_m / kCorridorSlowest_mps;
 }
 
+// The SPaT forecast of the signals `ahead` of the ego at dist_m, each matched to its route signal.
+std::vector<SignalWindows> routeForecast(const std::vector<SignalAhead>& ahead, const RouteGeometry& geom,
+                                         double dist_m, double t_s, double speed_mps, const SpatOptions& spat) {
+  std::vector<SignalWindows> out = forecastSignals(ahead, t_s, speed_mps, spat);
+  for (auto& w : out) w.route_signal_id = geom.matchSignal(w.tls_id, dist_m + w.distance_m);
+  return out;
+}
+
 // Adds to `signals` (SUMO's, matched to the route) the route signals at least kBeyondSumo_m ahead that SUMO
 // did not report or placed wrongly, read from their programs, and keeps the list nearest first.
 void addSignalsBeyondSumo(TrafficSim& sim, const RouteGeometry& geom, double dist_m, double speed_mps,
                           const SpatOptions& spat, std::vector<SignalWindows>* signals) {
   std::vector<int> known;
   for (const auto& w : *signals) known.push_back(w.route_signal_id);
-  for (auto& w : forecastSignals(routeSignalsBeyond(sim, geom, dist_m, known, kBeyondSumo_m), sim.time_s(), speed_mps,
-                                 spat)) {
-    w.route_signal_id = geom.matchSignal(w.tls_id, dist_m + w.distance_m);
+  for (auto& w : routeForecast(routeSignalsBeyond(sim, geom, dist_m, known, kBeyondSumo_m), geom, dist_m, sim.time_s(),
+                               speed_mps, spat)) {
     signals->push_back(std::move(w));
   }
   std::stable_sort(signals->begin(), signals->end(),
@@ -458,8 +465,7 @@ RunSummary runScenario(const ScenarioConfig& c) {
       in.distance_m = dist;
       in.ego = s;
       in.leader = sim->leader(c.leader_range_m);
-      in.signals = forecastSignals(sim->signalsAhead(signal_range), in.t_s, s.speed_mps, spat);
-      for (auto& w : in.signals) w.route_signal_id = geom.matchSignal(w.tls_id, dist + w.distance_m);
+      in.signals = routeForecast(sim->signalsAhead(signal_range), geom, dist, in.t_s, s.speed_mps, spat);
       signal_log.observe(in.t_s, dt, in.signals, geom);  // what SUMO reported: the plots' "in range"
       if (corridor_dp) addSignalsBeyondSumo(*sim, geom, dist, s.speed_mps, spat, &in.signals);
       in.soc = plant.soc();
