@@ -559,13 +559,6 @@ class CudaDpSolver final : public dp::DpSolver {
     solvePacked(problems.data(), static_cast<int>(problems.size()), out->data());
   }
 
-  void setKeepTables(bool keep) override { keep_tables_ = keep; }
-
-  void setHostLayer(int k) override {
-    checkHostLayer(k);
-    host_layer_ = k;
-  }
-
  private:
   void reserve(int batch) {
     if (batch <= capacity_) return;
@@ -583,7 +576,7 @@ class CudaDpSolver final : public dp::DpSolver {
   // The J layer of problem p that the host receives: none with full tables (it gets them all), else the
   // requested position, the problem's last one when its horizon is shorter.
   int hostLayerFor(const dp::HorizonProblem& p) const {
-    return keep_tables_ || host_layer_ < 0 ? -1 : std::min(host_layer_, p.n_steps);
+    return keepTables() || hostLayer() < 0 ? -1 : std::min(hostLayer(), p.n_steps);
   }
 
   void pack(const dp::HorizonProblem& p, unsigned char* block) const {
@@ -663,8 +656,8 @@ class CudaDpSolver final : public dp::DpSolver {
     ECO_CUDA_CHECK(cudaEventRecord(stop_, stream_));
     const OutLayout& ol = out_layout_;
     const size_t records_end = ol.records + static_cast<size_t>(batch) * sizeof(ForwardRecord);
-    const size_t from = keep_tables_ || host_layer_ < 0 ? ol.records : ol.records - batch * ol.layer_bytes;
-    const size_t to = keep_tables_ ? ol.tables + ol.stride * batch : records_end;
+    const size_t from = keepTables() || hostLayer() < 0 ? ol.records : ol.records - batch * ol.layer_bytes;
+    const size_t to = keepTables() ? ol.tables + ol.stride * batch : records_end;
     ECO_CUDA_CHECK(cudaMemcpyAsync(out_host_.get() + from, out_dev_.get() + from, to - from, cudaMemcpyDeviceToHost,
                                    stream_));
     const auto t1 = Clock::now();
@@ -678,7 +671,7 @@ class CudaDpSolver final : public dp::DpSolver {
       const dp::HorizonProblem& p = problems[i];
       dp::Policy& pol = out[i];
       unsigned char* host = out_host_.get();
-      if (keep_tables_) {
+      if (keepTables()) {
         pol.resize(p.grid, p.n_steps);
         parallelCopy(pol.cost_to_go.data(), jOf(host, ol, i, 0, ns), (p.n_steps + 1) * ns * sizeof(float));
         parallelCopy(pol.control.data(), muOf(host, ol, i, 0, ns), p.n_steps * ns * sizeof(std::int16_t));
@@ -730,8 +723,6 @@ class CudaDpSolver final : public dp::DpSolver {
   OutLayout out_layout_;
   int groups_ = 1;
   size_t smem_bytes_ = 0;
-  bool keep_tables_ = true;  // setKeepTables
-  int host_layer_ = -1;      // setHostLayer
   cudaStream_t stream_ = nullptr;
   int capacity_ = 0;
   DeviceBuffer<model::VehicleParams> vp_dev_;

@@ -11,26 +11,27 @@
 // bilerp at a node is the same expression whether computed once (here) or twice (interpNext).
 #include <omp.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "dp/cpu_backends.hpp"
+#include "dp/reach.hpp"
 #include "dp/solver_common.hpp"
 
 namespace eco::dp {
 
 namespace {
 
-// Time-axis stencil of one (v, xi, control): the inner loop that vectorizes. best/best_c hold the running
-// minimum per time node.
+// Time-axis stencil of one (v, xi, control) over the time nodes l_begin .. l_end - 1: the inner loop that
+// vectorizes. best/best_c hold the running minimum per time node.
 // Compiled for AVX-512, AVX2 and the baseline; the loader picks one at run time (same IEEE results: no FMA).
 __attribute__((target_clones("avx512f", "avx2", "default"))) void relaxTimeAxis(
-    const float* __restrict j_next, const CellRows& rows, float stage, int shift, int d1, float ft, int n_out,
-    int control, float* __restrict b, float* __restrict best, int* __restrict best_c) {
-  const int n_b = n_out + d1;
-  for (int l = 0; l < n_b; ++l) b[l] = bilerp(j_next, rows, shift + l);
+    const float* __restrict j_next, const CellRows& rows, float stage, int shift, int d1, float ft, int l_begin,
+    int l_end, int control, float* __restrict b, float* __restrict best, int* __restrict best_c) {
+  for (int l = l_begin; l < l_end + d1; ++l) b[l] = bilerp(j_next, rows, shift + l);
   // Branch-free argmin (if-converted by the vectorizer): strict <, so an equal cost keeps the lower index.
   const float* __restrict bn = b + d1;
-  for (int l = 0; l < n_out; ++l) {
+  for (int l = l_begin; l < l_end; ++l) {
     const float f = stage + tlerp(b[l], bn[l], ft);
     const float old = best[l];
     const int mask = -static_cast<int>(f < old);
@@ -69,6 +70,7 @@ class CpuParallelSolver final : public DpSolver {
     initTerminal(p, out);
     const GridSpec& g = grid_;
     for (int k = 0; k < p.n_steps; ++k) lims_[k] = stepLimits(p, k);
+    reachBoxes(p, vp_, reachableOnly(), &reach_);
     problem_ = &p;
     const int n_last = p.n_steps - 1;
 #pragma omp parallel num_threads(n_threads_) if (parallel_)
@@ -125,7 +127,9 @@ class CpuParallelSolver final : public DpSolver {
     std::int16_t* slot = t->slot.data() + base;
     float* power = t->power.data() + base;
     int n = 0, n_slots = 0;
-    for (int c = 0; c < nc; ++c) {
+    const ReachBox& box = reach_[k];
+    const bool solved = iv >= box.iv_lo && iv <= box.iv_hi;
+    for (int c = 0; c < nc && solved; ++c) {
       row[c] = evalTransition(vp_, g, lims_[k], g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
       if (!row[c].feasible) continue;
       int sl = 0;
@@ -155,17 +159,21 @@ class CpuParallelSolver final : public DpSolver {
 
     const int iv = pair / g.n_soc, isoc = pair % g.n_soc;
     const float soc = g.soc(isoc);
+    const ReachBox& box = reach_[k];
     for (int it = 0; it < g.n_t; ++it) {
       best[it] = kInfeasibleCost;
       best_c[it] = kNoControl;
     }
     const size_t base = static_cast<size_t>(iv) * nc;
+    const int n_listed = isoc >= box.is_lo && isoc <= box.is_hi ? t.n_listed[iv] : 0;
     const Transition* row = t.table.data() + base;
     const std::int16_t* list = t.list.data() + base;
     const std::int16_t* slot = t.slot.data() + base;
     const float* power = t.power.data() + base;
-    for (int sl = 0; sl < t.n_slots[iv]; ++sl) cur_ok[sl] = socCurrent(vp_, soc, power[sl], &cur[sl]) ? 1 : 0;
-    for (int i = 0; i < t.n_listed[iv]; ++i) {
+    for (int sl = 0; sl < t.n_slots[iv] && n_listed > 0; ++sl) {
+      cur_ok[sl] = socCurrent(vp_, soc, power[sl], &cur[sl]) ? 1 : 0;
+    }
+    for (int i = 0; i < n_listed; ++i) {
       const int c = list[i];
       const Transition& tr = row[c];
       if (!cur_ok[slot[i]]) continue;
@@ -176,7 +184,7 @@ class CpuParallelSolver final : public DpSolver {
         float i_aux = 0.0f;
         if (tr.stops && !auxCurrent(vp_, soc_next, &i_aux)) continue;
         const CellRows rows = cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
-        for (int it = 0; it < g.n_t; ++it) {
+        for (int it = box.it_lo; it <= box.it_hi; ++it) {
           const float f = tr.stops ? signalStopCandidate(j_next, vp_, g, lim, windows, tr, soc_next, i_aux, it)
                                    : moveCandidate(j_next, g, tr, rows, it, windows);
           if (f < best[it]) {
@@ -187,10 +195,11 @@ class CpuParallelSolver final : public DpSolver {
         continue;
       }
       const int d1 = tr.ft_shift > 0.0f ? 1 : 0;
-      const int n_out = g.n_t - tr.it_shift - d1;
-      if (n_out <= 0) continue;
+      const int l_end = std::min(g.n_t - tr.it_shift - d1, box.it_hi + 1);  // arrivals within t_f
+      if (l_end <= box.it_lo) continue;
       const CellRows rows = cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
-      relaxTimeAxis(j_next, rows, tr.stage_cost, tr.it_shift, d1, tr.ft_shift, n_out, c, b, best, best_c);
+      relaxTimeAxis(j_next, rows, tr.stage_cost, tr.it_shift, d1, tr.ft_shift, box.it_lo, l_end, c, b, best,
+                    best_c);
     }
     float* j = out->cost_to_go.data() + static_cast<size_t>(k) * ns + g.stateIndex(iv, isoc, 0);
     std::int16_t* mu = out->control.data() + static_cast<size_t>(k) * ns + g.stateIndex(iv, isoc, 0);
@@ -204,6 +213,7 @@ class CpuParallelSolver final : public DpSolver {
   model::VehicleParams vp_;
   StepTable tables_[2];                   // steps of even / odd index
   std::vector<StepLimits> lims_;          // per step
+  std::vector<ReachBox> reach_;           // per step: the nodes solved (reach.hpp)
   const HorizonProblem* problem_ = nullptr;  // the problem being solved (its green windows)
   int n_threads_;
   bool parallel_;               // grids too small to pay for a barrier per step run on one thread

@@ -44,11 +44,15 @@ class DpSolver {
   // What the caller reads of later solves (Policy's "tables held"). true (the default): every layer of the
   // cost-to-go and control tables. false: the status, first command and violation only, plus the
   // cost-to-go of one position (setHostLayer): the cuda backend then downloads a few bytes instead of the
-  // whole tables (4.4 MB on the paper grid). The CPU backends fill the tables in place anyway and ignore it.
-  virtual void setKeepTables(bool /*keep*/) {}
+  // whole tables (4.4 MB on the paper grid); the CPU backends, where no layer is kept either, solve only
+  // the nodes the measured state can reach (reach.hpp), and the rest of their tables is not meaningful.
+  void setKeepTables(bool keep) { keep_tables_ = keep; }
   // With the tables off: also keep J_k of position k (the problem's last position when its horizon is
   // shorter; -1: none). Throws std::invalid_argument below -1.
-  virtual void setHostLayer(int k) { checkHostLayer(k); }
+  void setHostLayer(int k) {
+    checkHostLayer(k);
+    host_layer_ = k;
+  }
 
   Policy solve(const HorizonProblem& p) {
     Policy out;
@@ -58,6 +62,14 @@ class DpSolver {
 
  protected:
   static void checkHostLayer(int k);
+  bool keepTables() const { return keep_tables_; }
+  int hostLayer() const { return host_layer_; }
+  // The caller reads the first command and status only: no table, no layer.
+  bool reachableOnly() const { return !keep_tables_ && host_layer_ < 0; }
+
+ private:
+  bool keep_tables_ = true;
+  int host_layer_ = -1;
 };
 
 // Builds a solver. kCuda throws std::runtime_error when not built with CUDA or when no usable device
