@@ -19,6 +19,10 @@
 //     drives the car to the next position (dp::advanceCar). It writes the ForwardSummary (status, first
 //     command, violation) that the host turns into the Policy's fields, and copies the J layer the host
 //     asked for (tables off).
+// Without tables (DpSolver::setKeepTables(false), no host layer) every kernel solves only the nodes the
+// measured state can reach (dp/reach.hpp, the boxes computed on the host and packed with the problem): a
+// (v, xi) block outside its step's box writes J = kInfeasibleCost and returns, and inside it only the
+// threads of the box's time nodes try controls, as cpu-parallel and cpu-serial do.
 // Every value comes from the same ECO_HD functions of dp/transition.hpp and dp/forward_step.hpp that the
 // CPU backends call, in the same order, compiled without FMA contraction (-fmad=false; the host uses
 // -ffp-contract=off).
@@ -45,6 +49,7 @@
 #include "cuda_check.hpp"
 #include "dp/cuda_hook.hpp"
 #include "dp/forward_step.hpp"
+#include "dp/reach.hpp"
 #include "dp/solver_common.hpp"
 #include "dp/transition.hpp"
 
@@ -76,7 +81,7 @@ struct ProblemHeader {
 
 // Byte offsets of the arrays inside one packed problem block (sized for the solver's grid.n_steps).
 struct PackedLayout {
-  size_t v_max, v_min, grade, terminal, end_feature, windows, stride;
+  size_t v_max, v_min, grade, terminal, end_feature, windows, reach, stride;
 };
 
 size_t align16(size_t x) { return (x + 15) & ~static_cast<size_t>(15); }
@@ -97,6 +102,8 @@ PackedLayout packedLayout(const GridSpec& g) {
   at = align16(at + s);
   l.windows = at;
   at = align16(at + s * dp::kGreenWindowFloats * sizeof(float));
+  l.reach = at;
+  at = align16(at + s * sizeof(dp::ReachBox));
   l.stride = at;
   return l;
 }
@@ -110,6 +117,7 @@ struct ProblemView {
   const float* terminal;
   const std::uint8_t* end_feature;
   const float* windows;
+  const dp::ReachBox* reach;  // per step: the nodes solved
 };
 
 __device__ ProblemView viewOf(const unsigned char* packed, const PackedLayout& l, int problem) {
@@ -122,6 +130,7 @@ __device__ ProblemView viewOf(const unsigned char* packed, const PackedLayout& l
   v.terminal = reinterpret_cast<const float*>(b + l.terminal);
   v.end_feature = b + l.end_feature;
   v.windows = reinterpret_cast<const float*>(b + l.windows);
+  v.reach = reinterpret_cast<const dp::ReachBox*>(b + l.reach);
   return v;
 }
 
@@ -227,8 +236,9 @@ __global__ void transitionKernel(const model::VehicleParams* __restrict__ vp, Gr
   if (e >= g.n_v * nc) return;
   const ProblemView pv = viewOf(packed, pl, problem);
   if (k >= pv.header->n_steps) return;
-  const dp::StepLimits lim = stepLimitsOf(pv, k);
   const int iv = e / nc, c = e % nc;
+  if (iv < pv.reach[k].iv_lo || iv > pv.reach[k].iv_hi) return;  // no block of step k reads this row
+  const dp::StepLimits lim = stepLimitsOf(pv, k);
   tables[stepTableOffset(g, problem, k) + e] =
       dp::evalTransition(*vp, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
 }
@@ -257,6 +267,15 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   const int ns = g.nStates();
   const int pair = blockIdx.x;
   const int iv = pair / g.n_soc, isoc = pair % g.n_soc;
+  const dp::ReachBox box = pv.reach[k];
+  if (iv < box.iv_lo || iv > box.iv_hi || isoc < box.is_lo || isoc > box.is_hi) {  // the whole block alike
+    for (int it = threadIdx.x; it < g.n_t; it += blockDim.x) {
+      const int s = g.stateIndex(iv, isoc, it);
+      jOf(out, ol, problem, k, ns)[s] = dp::kInfeasibleCost;
+      muOf(out, ol, problem, k, ns)[s] = dp::kNoControl;
+    }
+    return;
+  }
   const float soc = g.soc(isoc);
   const dp::StepLimits lim = stepLimitsOf(pv, k);
   const float* windows = signalWindowsOf(pv, k);
@@ -315,7 +334,8 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   float best = dp::kInfeasibleCost;
   int best_c = dp::kNoControl;
   if (group < groups) {
-    for (int i = group; i < n_candidates; i += groups) {
+    const int n_tried = it >= box.it_lo && it <= box.it_hi ? n_candidates : 0;
+    for (int i = group; i < n_tried; i += groups) {
       const int c = candidates[i];
       const ControlRecord& r = rec[c];
       Transition tr;
@@ -579,7 +599,7 @@ class CudaDpSolver final : public dp::DpSolver {
     return keepTables() || hostLayer() < 0 ? -1 : std::min(hostLayer(), p.n_steps);
   }
 
-  void pack(const dp::HorizonProblem& p, unsigned char* block) const {
+  void pack(const dp::HorizonProblem& p, unsigned char* block) {
     std::memset(block, 0, packed_layout_.stride);
     ProblemHeader h{p.n_steps,         p.gamma,   p.accel_min_mps2, p.accel_max_mps2,
                     p.snap_fraction, p.initial, hostLayerFor(p)};
@@ -590,6 +610,8 @@ class CudaDpSolver final : public dp::DpSolver {
     std::memcpy(block + packed_layout_.terminal, p.terminal_cost.data(), p.terminal_cost.size() * sizeof(float));
     std::memcpy(block + packed_layout_.end_feature, p.end_feature.data(), p.end_feature.size());
     std::memcpy(block + packed_layout_.windows, p.green_windows.data(), p.green_windows.size() * sizeof(float));
+    dp::reachBoxes(p, vp_, reachableOnly(), &boxes_);
+    std::memcpy(block + packed_layout_.reach, boxes_.data(), boxes_.size() * sizeof(dp::ReachBox));
   }
 
   // The backward recursion of `batch` problems and their forward simulations, as launches on stream_
@@ -732,6 +754,7 @@ class CudaDpSolver final : public dp::DpSolver {
   PinnedBuffer packed_host_;
   PinnedBuffer out_host_;
   std::map<int, cudaGraphExec_t> graphs_;  // by batch size
+  std::vector<dp::ReachBox> boxes_;        // pack's scratch
 };
 
 }  // namespace
