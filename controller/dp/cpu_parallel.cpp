@@ -4,7 +4,8 @@
 //     the feasible controls of each v (typically 15 % of them: the rest is pruned before any SoC work);
 //  2. one work item per (v, xi) pair; each pair computes the battery current once per distinct battery
 //     power, tries the feasible controls in ascending index order and, per control, computes the SoC
-//     transition once, then the whole time axis as a shifted stencil:
+//     transition once, then the time axis (all of it, or the nodes of the step's reach box when the caller
+//     keeps no tables: dp/reach.hpp) as a shifted stencil:
 //     B[l'] = bilerp(J_{k+1}, rows, l') for the nodes the axis reaches, then
 //     F[l] = stage + tlerp(B[l + shift], B[l + shift + 1], ft) and a branch-free argmin update.
 // The values are bit-for-bit those of cpu-serial (same ECO_HD functions, same order, no contraction):
@@ -128,8 +129,12 @@ class CpuParallelSolver final : public DpSolver {
     float* power = t->power.data() + base;
     int n = 0, n_slots = 0;
     const ReachBox& box = reach_[k];
-    const bool solved = iv >= box.iv_lo && iv <= box.iv_hi;
-    for (int c = 0; c < nc && solved; ++c) {
+    if (iv < box.iv_lo || iv > box.iv_hi) {  // a speed the car cannot have there: no pair of it is solved
+      t->n_listed[iv] = 0;
+      t->n_slots[iv] = 0;
+      return;
+    }
+    for (int c = 0; c < nc; ++c) {
       row[c] = evalTransition(vp_, g, lims_[k], g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
       if (!row[c].feasible) continue;
       int sl = 0;
@@ -142,7 +147,7 @@ class CpuParallelSolver final : public DpSolver {
     t->n_slots[iv] = n_slots;
   }
 
-  // J_k and mu_k of one (v, xi) pair over the whole time axis.
+  // J_k and mu_k of one (v, xi) pair over the time nodes of the step's box (kInfeasibleCost elsewhere).
   void relaxPair(int k, int pair, const StepTable& t, Policy* out) {
     const GridSpec& g = grid_;
     const int ns = g.nStates();
@@ -165,14 +170,14 @@ class CpuParallelSolver final : public DpSolver {
       best_c[it] = kNoControl;
     }
     const size_t base = static_cast<size_t>(iv) * nc;
-    const int n_listed = isoc >= box.is_lo && isoc <= box.is_hi ? t.n_listed[iv] : 0;
+    const bool solved = isoc >= box.is_lo && isoc <= box.is_hi;  // and iv: the row lists nothing otherwise
+    const int n_listed = solved ? t.n_listed[iv] : 0;
+    const int n_slots = solved ? t.n_slots[iv] : 0;
     const Transition* row = t.table.data() + base;
     const std::int16_t* list = t.list.data() + base;
     const std::int16_t* slot = t.slot.data() + base;
     const float* power = t.power.data() + base;
-    for (int sl = 0; sl < t.n_slots[iv] && n_listed > 0; ++sl) {
-      cur_ok[sl] = socCurrent(vp_, soc, power[sl], &cur[sl]) ? 1 : 0;
-    }
+    for (int sl = 0; sl < n_slots; ++sl) cur_ok[sl] = socCurrent(vp_, soc, power[sl], &cur[sl]) ? 1 : 0;
     for (int i = 0; i < n_listed; ++i) {
       const int c = list[i];
       const Transition& tr = row[c];
