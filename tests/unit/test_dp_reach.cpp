@@ -26,24 +26,12 @@ GridSpec twoSecondGrid() {
 
 // The bench sequence plus random states, stations and times on the bench corridor (four signals, a stop sign).
 std::vector<HorizonProblem> problemsOn(const GridSpec& g, int n_bench, int n_random) {
-  const model::VehicleParams& vp = vehicle();
-  const BenchScenario sc = makeBenchScenario(g, vp);
+  const BenchScenario sc = makeBenchScenario(g, vehicle());
   const DpSettings st;
   const RouteValue rv = benchRouteValue(sc, g, st);
   std::vector<HorizonProblem> out = makeBenchProblems(sc, rv, g, st, n_bench);
   std::mt19937 rng(5);
-  std::uniform_int_distribution<int> station(0, sc.route.stations() - 3);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  for (int i = 0; i < n_random; ++i) {
-    const int s = station(rng);
-    const double t_now = 100.0 * u(rng);
-    const CarState x{u(rng) * sc.route.v_max_mps[s], vp.soc_min + (0.1f + 0.8f * u(rng)) * (vp.soc_max - vp.soc_min),
-                     0.0f};
-    HorizonProblem p;
-    buildHorizonProblem(sc.route, s, t_now, forecastFixedTime(sc.route, sc.signals, s, t_now, x.v_mps, g.tf_s(), st),
-                        rv, g, st, x, &p);
-    out.push_back(std::move(p));
-  }
+  for (int i = 0; i < n_random; ++i) out.push_back(randomBenchProblem(sc, rv, g, st, &rng));
   return out;
 }
 

@@ -156,20 +156,13 @@ TEST(DpSolver, LimitsHoldOnRandomInitialStates) {
   const RouteValue rv = loadOrSolveRouteDp(sc.route, g, vp, st, sc.soc_start, cacheDir());
   auto solver = makeSolver(Backend::kCpuParallel, g, vp);
   std::mt19937 rng(11);
-  std::uniform_int_distribution<int> station(0, sc.route.stations() - 3);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
   int feasible = 0;
   const int n = 120;
   for (int trial = 0; trial < n; ++trial) {
-    const int s = station(rng);
-    const double t_now = 100.0 * u(rng);
-    const CarState x{u(rng) * sc.route.v_max_mps[s], vp.soc_min + (0.1f + 0.8f * u(rng)) * (vp.soc_max - vp.soc_min),
-                     0.0f};
-    HorizonProblem p;
-    buildHorizonProblem(sc.route, s, t_now, forecastFixedTime(sc.route, sc.signals, s, t_now, x.v_mps, g.tf_s(), st),
-                        rv, g, st, x, &p);
+    const HorizonProblem p = randomBenchProblem(sc, rv, g, st, &rng);
+    const int s = p.start_station;
     const Policy pol = solver->solve(p);
-    const HorizonTrajectory tr = simulateHorizon(p, pol, vp, x);
+    const HorizonTrajectory tr = simulateHorizon(p, pol, vp, p.initial);
     EXPECT_EQ(pol.feasible, tr.feasible);
     if (!tr.feasible) continue;
     ++feasible;
