@@ -7,7 +7,9 @@
 #include <fstream>
 #include <numeric>
 #include <thread>
+#include <vector>
 
+#include "dp/reach.hpp"
 #include "dp/solver_common.hpp"
 
 namespace eco::dp {
@@ -72,33 +74,41 @@ BatchStats benchBatch(DpSolver& solver, const std::vector<HorizonProblem>& probl
   return st;
 }
 
-WorkCount countWork(const HorizonProblem& p, const model::VehicleParams& vp) {
+WorkCount countWork(const HorizonProblem& p, const model::VehicleParams& vp, bool reachable_only) {
   const GridSpec& g = p.grid;
+  std::vector<ReachBox> boxes;
+  reachBoxes(p, vp, reachable_only, &boxes);
   WorkCount w;
+  double nodes = 0;
   for (int k = 0; k < p.n_steps; ++k) {
     const StepLimits lim = stepLimits(p, k);
-    for (int iv = 0; iv < g.n_v; ++iv) {
+    const ReachBox& box = boxes[k];
+    nodes += static_cast<double>(std::max(0, box.iv_hi - box.iv_lo + 1)) * std::max(0, box.is_hi - box.is_lo + 1) *
+             std::max(0, box.it_hi - box.it_lo + 1);
+    for (int iv = box.iv_lo; iv <= box.iv_hi; ++iv) {
       for (int c = 0; c < g.nControls(); ++c) {
         const Transition tr = evalTransition(vp, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
         w.transitions += 1;
         if (!tr.feasible) continue;
         w.feasible_transitions += 1;
-        for (int isoc = 0; isoc < g.n_soc; ++isoc) {
+        for (int isoc = box.is_lo; isoc <= box.is_hi; ++isoc) {
           w.soc_evals += 1;
           float sn;
           AxisPos ps;
           if (!socTransition(vp, g, g.soc(isoc), tr.bat_power_w, tr.dt_s, lim.snap, &sn, &ps)) continue;
           w.feasible_soc += 1;
-          const int n_out = (lim.end_feature == kEndSignal && tr.stops)
-                                ? g.n_t
-                                : std::max(0, g.n_t - tr.it_shift - (tr.ft_shift > 0.0f ? 1 : 0));
-          w.cell_updates += n_out;
-          w.bytes_read += 4.0 * 4.0 * (n_out + 1);
+          const int it_end = (lim.end_feature == kEndSignal && tr.stops)
+                                 ? g.n_t
+                                 : g.n_t - tr.it_shift - (tr.ft_shift > 0.0f ? 1 : 0);
+          const int cells = std::max(0, std::min(it_end, box.it_hi + 1) - box.it_lo);
+          w.cell_updates += cells;
+          w.bytes_read += 4.0 * 4.0 * (cells + 1);
         }
       }
     }
     w.bytes_written += static_cast<double>(g.nStates()) * (sizeof(float) + sizeof(std::int16_t));
   }
+  w.nodes_solved_fraction = nodes / (static_cast<double>(p.n_steps) * g.nStates());
   return w;
 }
 

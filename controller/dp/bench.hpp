@@ -36,14 +36,16 @@ struct BatchStats {
 };
 BatchStats benchBatch(DpSolver& solver, const std::vector<HorizonProblem>& problems, int batch, int calls);
 
-// Work one solve really does on a problem (pruned by feasibility), for the bench's account of what
-// limits a backend: feasible (v, u) transitions, SoC evaluations, time-cell updates, bytes of J_{k+1}
-// read by the stencils (4 rows per (v, xi, u) of the n_t - shift cells + 1) and of J_k, mu_k written.
+// Work one solve really does on a problem (pruned by feasibility and, with reachable_only, to the nodes of
+// reach.hpp's boxes: the MPC's solves), for the bench's account of what limits a backend: feasible (v, u)
+// transitions, SoC evaluations, time-cell updates, bytes of J_{k+1} read by the stencils (4 rows per
+// (v, xi, u) of the cells + 1) and of J_k, mu_k written, and the share of the grid's nodes solved.
 struct WorkCount {
   double transitions = 0, feasible_transitions = 0, soc_evals = 0, feasible_soc = 0, cell_updates = 0;
   double bytes_read = 0, bytes_written = 0;
+  double nodes_solved_fraction = 0;
 };
-WorkCount countWork(const HorizonProblem& p, const model::VehicleParams& vp);
+WorkCount countWork(const HorizonProblem& p, const model::VehicleParams& vp, bool reachable_only);
 
 // "cpu model, N cores, host" from /proc/cpuinfo and the host name.
 std::string machineDescription();

@@ -65,18 +65,21 @@ int runBench(const Args& args) {
   const dp::BenchScenario sc = dp::makeBenchScenario(grid, vp);
   const dp::RouteValue rv = dp::loadOrSolveRouteDp(sc.route, grid, vp, settings, sc.soc_start, cache_dir);
   const std::vector<dp::HorizonProblem> problems = dp::makeBenchProblems(sc, rv, grid, settings, n_problems);
-  const dp::WorkCount w = dp::countWork(problems[problems.size() / 2], vp);
+  const dp::WorkCount w = dp::countWork(problems[problems.size() / 2], vp, !full_tables);
   const std::string machine = dp::machineDescription();
   std::printf("grid %s\nmachine %s\n%d problems on route '%s' (%d stations, %zu signals, 1 stop sign)\n",
               dp::describe(grid).c_str(), machine.c_str(), n_problems, sc.route.name.c_str(), sc.route.stations(),
               sc.signals.size());
   std::printf(
-      "work of one solve (middle problem): %.3g (v,u) transitions (%.0f%% feasible), %.3g SoC evals (%.0f%% "
-      "feasible), %.3g time-cell updates, %.3g MB J read, %.3g MB J/mu written\n",
-      w.transitions, 100.0 * w.feasible_transitions / w.transitions, w.soc_evals,
-      100.0 * w.feasible_soc / std::max(w.soc_evals, 1.0), w.cell_updates, w.bytes_read / 1e6, w.bytes_written / 1e6);
+      "work of one solve (middle problem): %.0f%% of the grid's nodes solved, %.3g (v,u) transitions (%.0f%% "
+      "feasible), %.3g SoC evals (%.0f%% feasible), %.3g time-cell updates, %.3g MB J read, %.3g MB J/mu written\n",
+      100.0 * w.nodes_solved_fraction, w.transitions, 100.0 * w.feasible_transitions / std::max(w.transitions, 1.0),
+      w.soc_evals, 100.0 * w.feasible_soc / std::max(w.soc_evals, 1.0), w.cell_updates, w.bytes_read / 1e6,
+      w.bytes_written / 1e6);
   std::printf("tables returned: %s\n",
-              full_tables ? "all (--full-tables)" : "status and first command only (the MPC's use; --full-tables: all)");
+              full_tables ? "all (--full-tables): every node solved"
+                          : "status and first command only (the MPC's use: only the nodes the measured state can "
+                            "reach are solved; --full-tables: all)");
   std::printf("%-13s %7s %8s %10s %10s %12s %10s %10s %11s\n", "backend", "solves", "feasible", "mean_ms", "median_ms",
               "var_ms2", "max_ms", "min_ms", "ns/eval");
   const double load_before = dp::loadAverage1();
