@@ -129,7 +129,7 @@ class CpuParallelSolver final : public DpSolver {
     float* power = t->power.data() + base;
     int n = 0, n_slots = 0;
     const ReachBox& box = reach_[k];
-    if (iv < box.iv_lo || iv > box.iv_hi) {  // a speed the car cannot have there: no pair of it is solved
+    if (!box.hasSpeed(iv)) {  // a speed the car cannot have there: no pair of it is solved
       t->n_listed[iv] = 0;
       t->n_slots[iv] = 0;
       return;
@@ -170,7 +170,7 @@ class CpuParallelSolver final : public DpSolver {
       best_c[it] = kNoControl;
     }
     const size_t base = static_cast<size_t>(iv) * nc;
-    const bool solved = isoc >= box.is_lo && isoc <= box.is_hi;  // and iv: the row lists nothing otherwise
+    const bool solved = box.hasPair(iv, isoc);
     const int n_listed = solved ? t.n_listed[iv] : 0;
     const int n_slots = solved ? t.n_slots[iv] : 0;
     const Transition* row = t.table.data() + base;

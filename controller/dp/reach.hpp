@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "dp/horizon_problem.hpp"
+#include "model/hd.hpp"
 #include "model/vehicle_params.hpp"
 
 namespace eco::dp {
@@ -25,9 +26,9 @@ namespace eco::dp {
 // it_hi, inclusive (empty where lo > hi). Plain ints, so a backend can copy the boxes to the device as bytes.
 struct ReachBox {
   int iv_lo, iv_hi, is_lo, is_hi, it_lo, it_hi;
-  bool contains(int iv, int isoc, int it) const {
-    return iv >= iv_lo && iv <= iv_hi && isoc >= is_lo && isoc <= is_hi && it >= it_lo && it <= it_hi;
-  }
+  ECO_HD bool hasSpeed(int iv) const { return iv >= iv_lo && iv <= iv_hi; }
+  ECO_HD bool hasPair(int iv, int isoc) const { return hasSpeed(iv) && isoc >= is_lo && isoc <= is_hi; }
+  ECO_HD bool contains(int iv, int isoc, int it) const { return hasPair(iv, isoc) && it >= it_lo && it <= it_hi; }
 };
 
 // The box of every position k = 0 .. p.n_steps - 1 (out is resized); the whole grid at each unless
