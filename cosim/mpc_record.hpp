@@ -37,7 +37,7 @@ struct Header {
   std::string grid = "paper";
   int horizon_steps = 20;
   float dd_m = 10.0f, tf_s = 80.0f, v_max_mps = 20.0f, yellow_decel_mps2 = 3.0f, soc_start = 0.5f, gamma = 0.8f;
-  float accel_max_mps2 = 1.5f;
+  float accel_max_mps2 = dp::DpSettings{}.accel_max_mps2;
   int lookahead_steps = 0;  // 0: no look-ahead DP
   float lookahead_tf_s = 0.0f;
   float v_min_moving_mps = 4.0f;

@@ -267,38 +267,65 @@ float CorridorDp::waitAt(float wait_s) const {
   return waitCost(vp_, settings_.gamma, wait_s) + aux;
 }
 
+CorridorDp::Move CorridorDp::moveFrom(int s, float v_mps, double t_go_s, int c) const {
+  Move m;
+  const Step st = stepFrom(s, false, v_mps, c);
+  if (!st.feasible) return m;
+  const bool signal = route_.feature[s + 1] == route::Feature::kSignal;
+  const WindowList& win = windows_[s - first_station_];
+  m.arrival_s = t_go_s + st.dt_s;
+  if (signal && st.stops) {
+    const double dep = departureIn(win, m.arrival_s - t_origin_s_);
+    if (dep < 0.0) return m;
+    m.wait_s = dep + t_origin_s_ - m.arrival_s;
+    m.v_next_mps = 0.0f;
+    m.next_value = value(s + 1, 0.0f, m.arrival_s + m.wait_s);
+    m.inside = insideFeasibleNodes(s + 1, 0.0f, m.arrival_s + m.wait_s);
+    m.cost = st.cost + waitAt(static_cast<float>(m.wait_s)) + m.next_value;
+  } else {
+    if (signal && !greenIn(win, m.arrival_s - t_origin_s_)) return m;
+    m.v_next_mps = st.v_next_mps;
+    m.next_value = value(s + 1, st.v_next_mps, m.arrival_s);
+    m.inside = insideFeasibleNodes(s + 1, st.v_next_mps, m.arrival_s);
+    m.cost = st.cost + m.next_value;
+  }
+  m.feasible = m.cost < kFeasibleLimit;
+  return m;
+}
+
+bool CorridorDp::insideFeasibleNodes(int station, float v_mps, double t_s) const {
+  const AxisPos pv = clampedPos(v_mps, grid_.dv_mps, grid_.n_v);
+  const AxisPos pt = axisPos(static_cast<float>(t_s - t_origin_s_), 0.0f, grid_.dt_grid_s, grid_.n_t, kSnapFraction);
+  if (!pt.inside) return false;
+  const float* j = value_.data() + static_cast<size_t>(station - first_station_) * grid_.n_v * grid_.n_t;
+  for (int iv = pv.i; iv <= pv.i + (pv.f > 0.0f ? 1 : 0); ++iv) {
+    for (int it = pt.i; it <= pt.i + (pt.f > 0.0f ? 1 : 0); ++it) {
+      if (!(j[static_cast<size_t>(iv) * grid_.n_t + it] < kFeasibleLimit)) return false;
+    }
+  }
+  return true;
+}
+
 std::vector<CorridorDp::PlanPoint> CorridorDp::plan(int station, float v_mps, double t_s) const {
   std::vector<PlanPoint> out;
   if (!solved() || station < first_station_ || station >= route_.stations()) return out;
   PlanPoint p{station, t_s, v_mps, 0.0f, 0.0};
   out.push_back(p);
   for (int s = station; s + 1 < route_.stations(); ++s) {
-    const bool signal = route_.feature[s + 1] == route::Feature::kSignal;
-    const WindowList& win = windows_[s - first_station_];
     const double t_go = p.t_s + p.wait_s;
-    double best = kFeasibleLimit;
-    PlanPoint next{};
+    // The cheapest move whose next state lies among feasible nodes only, else the cheapest: the value rounds
+    // the feasible set's boundary to the nearest node (lerpFeasible), so a state just outside it can look
+    // feasible (a speed 10 m before a stop sign that a_min cannot stop from), and the plan would end there.
+    Move best, best_inside;
     for (int c = 0; c < grid_.nControls(); ++c) {
-      const Step st = stepFrom(s, false, p.v_mps, c);
-      if (!st.feasible) continue;
-      const double a = t_go + st.dt_s;
-      double f = 0.0, wait = 0.0;
-      if (signal && st.stops) {
-        const double dep = departureIn(win, a - t_origin_s_);
-        if (dep < 0.0) continue;
-        wait = dep + t_origin_s_ - a;
-        f = st.cost + waitAt(static_cast<float>(wait)) + value(s + 1, 0.0f, a + wait);
-      } else {
-        if (signal && !greenIn(win, a - t_origin_s_)) continue;
-        f = st.cost + value(s + 1, st.v_next_mps, a);
-      }
-      if (f < best) {
-        best = f;
-        next = PlanPoint{s + 1, a, st.v_next_mps, wait, p.cost + f - value(s + 1, st.v_next_mps, a + wait)};
-      }
+      const Move m = moveFrom(s, p.v_mps, t_go, c);
+      if (!m.feasible) continue;
+      if (!best.feasible || m.cost < best.cost) best = m;
+      if (m.inside && (!best_inside.feasible || m.cost < best_inside.cost)) best_inside = m;
     }
-    if (best >= kFeasibleLimit) break;  // no feasible control: the plan ends here
-    p = next;
+    const Move& next = best_inside.feasible ? best_inside : best;
+    if (!next.feasible) break;  // no feasible control: the plan ends here
+    p = PlanPoint{s + 1, next.arrival_s, next.v_next_mps, next.wait_s, p.cost + next.cost - next.next_value};
     out.push_back(p);
   }
   return out;

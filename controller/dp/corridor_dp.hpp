@@ -98,6 +98,17 @@ class CorridorDp {
 
  private:
   struct Step;  // one transition of the coarse grid with its cost
+  // The plan's move from station s at (v, leaving at t_go_s) under control c, on the continuous state.
+  struct Move {
+    bool feasible = false;
+    bool inside = false;  // the next state lies among feasible nodes only (insideFeasibleNodes)
+    double arrival_s = 0.0, wait_s = 0.0;
+    float v_next_mps = 0.0f;
+    double next_value = 0.0, cost = 0.0;  // J at the next state; stage (and wait) cost plus it
+  };
+  Move moveFrom(int s, float v_mps, double t_go_s, int c) const;
+  // Every node that value() would read at (station, v, t) is feasible.
+  bool insideFeasibleNodes(int station, float v_mps, double t_s) const;
   // The transition of step s -> s+1 from speed v with control c (timed: signals as stop lines).
   Step stepFrom(int s, bool open, float v_mps, int c) const;
   void buildSteps(int s, bool open, std::vector<Step>* out) const;

@@ -38,7 +38,9 @@ constexpr int kGreenWindowFloats = 2 * kMaxGreenWindows;
 struct DpSettings {
   float gamma = 0.8f;              // stage cost (gamma * mdot_f + (1 - gamma)) * dt; mdot_f in g/s, dt in s
   float accel_min_mps2 = -2.5f;    // a_min (comfort), eq. 8d
-  float accel_max_mps2 = 1.5f;     // a_max (comfort)
+  // a_max (comfort): the baseline's driver (SUMO's default passenger car) accelerates at up to 2.6 m/s^2; at
+  // 1.5 the DP could not keep the baseline's schedule through mixed's signals (docs/TUNING.md, session 9).
+  float accel_max_mps2 = 2.5f;
   float yellow_decel_mps2 = 3.0f;  // deceleration of the yellow rule (critical braking distance)
   // Lowest speed at a station without a stop line: waiting belongs at the line. Below ~4 m/s the DP's
   // cheapest way to lose time is a crawl or a pulse-and-glide between 1.5 and 5.5 m/s in first gear, which
@@ -59,9 +61,9 @@ struct HorizonProblem {
   int start_station = 0;   // route station of position 0 (for messages and the MPC)
   double t_start_s = 0.0;  // absolute time t_s of position 0
 
-  float gamma = 0.8f;
-  float accel_min_mps2 = -2.5f;
-  float accel_max_mps2 = 1.5f;
+  float gamma = DpSettings{}.gamma;
+  float accel_min_mps2 = DpSettings{}.accel_min_mps2;
+  float accel_max_mps2 = DpSettings{}.accel_max_mps2;
   float snap_fraction = 1.0e-4f;  // = kSnapFraction; 0.5: nearest-neighbour next states (tests only)
 
   std::vector<float> v_max_mps;           // n_steps + 1

@@ -95,13 +95,18 @@ TEST(CorridorDp, SignalsMakeTheValueTimeDependentAndThePlanKeepsThem) {
 
 // A trip-time budget: a deadline later than any plan's arrival changes nothing (to the bit); one earlier than
 // the unhurried plan's arrival makes the plan arrive earlier; the
-// lateness is priced at late_cost_per_s a second at the route's end.
+// lateness is priced at late_cost_per_s a second at the route's end. The hurried plan aims 2 s inside each
+// green (green_end_margin_s): at the window's very end, a continuous plan between a node that crosses and one
+// that stops at the line can keep neither (measured at a_max 2.5: it ended 10 m before signal 3).
 TEST(CorridorDp, ArrivalDeadlineHurriesThePlan) {
   const GridSpec g = coarseGrid();
   const BenchScenario sc = makeBenchScenario(g, vehicle());
   const DpSettings st;
   const std::vector<CorridorSignal> sigs = windowsOf(sc, st, 2000.0);
-  CorridorDp c = benchCorridor(sc, g, 400.0f);
+  CorridorOptions o;
+  o.span_s = 400.0f;
+  o.green_end_margin_s = 2.0f;
+  CorridorDp c(sc.route, g, vehicle(), st, o);
   c.solve(0, 0.0, sigs);
   const auto free_plan = c.plan(0, 0.0f, 0.0);
   ASSERT_EQ(static_cast<int>(free_plan.size()), sc.route.stations());

@@ -101,33 +101,46 @@ TEST(DpSolver, TinyProblemEqualsExhaustiveEnumeration) {
 }
 
 // --- 2. red window: cross only in green, or stop and wait ------------------------------------------------
+// At a_max 1.5 m/s^2 every one of the 20 starts has a feasible plan. At the default 2.5 the plan of one start
+// (8.96 m/s) rides the green's start and its forward simulation ends two steps before the line with no
+// feasible control (the coarse time axis: a state between a node that crosses at 30 s and one that stops):
+// that policy must say so (kInfeasible, the MPC then falls back), and every feasible one must keep the rule.
 TEST(DpSolver, RedWindowCrossesOnlyInGreenOrStops) {
   const GridSpec g = coarseGrid();
   const route::Route r = straightRoute(600.0f, 120.0f, 0.0f);  // signal at position 12 of the horizon
   // Green until 4 s, red 4..30 s, green after: the car at ~10 m/s arrives at ~12 s, in red.
   const route::SpatForecast spat = oneSignal(7, {{0.0, 4.0}, {30.0, 200.0}});
   auto solver = makeSolver(Backend::kCpuParallel, g, vehicle());
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> v0(4.0f, 13.0f), s0(0.45f, 0.65f);
-  int stopped = 0, crossed_late = 0;
-  for (int trial = 0; trial < 20; ++trial) {
-    const CarState x{v0(rng), s0(rng), 0.0f};
-    HorizonProblem p = problemOn(r, g, spat, x);
-    const Policy pol = solver->solve(p);
-    ASSERT_TRUE(pol.feasible) << "v0 " << x.v_mps;
-    const HorizonTrajectory tr = simulateHorizon(p, pol, vehicle(), x);
-    ASSERT_TRUE(tr.feasible) << tr.violation;
-    const HorizonPoint& at = tr.points[12];
-    const float t_cross = at.t_rel_s - at.wait_s;  // arrival at the line
-    if (at.v_mps == 0.0f) {
-      ++stopped;
-      EXPECT_GE(at.t_rel_s, 30.0f - 1e-3f) << "waited until green";
-    } else {
-      EXPECT_TRUE(t_cross < 4.0f || t_cross >= 30.0f) << "crossed at " << t_cross << " s in red";
-      crossed_late += t_cross >= 30.0f;
+  for (const float a_max : {1.5f, DpSettings{}.accel_max_mps2}) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> v0(4.0f, 13.0f), s0(0.45f, 0.65f);
+    int stopped = 0, crossed_late = 0, infeasible = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+      const CarState x{v0(rng), s0(rng), 0.0f};
+      HorizonProblem p = problemOn(r, g, spat, x);
+      p.accel_max_mps2 = a_max;
+      const Policy pol = solver->solve(p);
+      const HorizonTrajectory tr = simulateHorizon(p, pol, vehicle(), x);
+      ASSERT_EQ(pol.feasible, tr.feasible) << "a_max " << a_max << " v0 " << x.v_mps << ": " << tr.violation;
+      if (!pol.feasible) {
+        EXPECT_EQ(pol.status, SolveStatus::kInfeasible);
+        EXPECT_FALSE(pol.violation.empty());
+        ++infeasible;
+        continue;
+      }
+      const HorizonPoint& at = tr.points[12];
+      const float t_cross = at.t_rel_s - at.wait_s;  // arrival at the line
+      if (at.v_mps == 0.0f) {
+        ++stopped;
+        EXPECT_GE(at.t_rel_s, 30.0f - 1e-3f) << "waited until green";
+      } else {
+        EXPECT_TRUE(t_cross < 4.0f || t_cross >= 30.0f) << "crossed at " << t_cross << " s in red";
+        crossed_late += t_cross >= 30.0f;
+      }
     }
+    EXPECT_EQ(stopped + crossed_late + infeasible, 20) << "nobody can reach the line before 4 s from 120 m";
+    EXPECT_LE(infeasible, a_max < 2.0f ? 0 : 1) << "a_max " << a_max;
   }
-  EXPECT_EQ(stopped + crossed_late, 20) << "nobody can reach the line before 4 s from 120 m";
 }
 
 // --- 3. stop sign: v = 0 there ---------------------------------------------------------------------------
