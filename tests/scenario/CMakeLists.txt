@@ -4,8 +4,11 @@
 #
 # Runs: smoke at densities none and medium for baseline, glosa and dp-mpc; urban at light density for baseline
 # and dp-mpc. All in strict mode (SUMO's safe-speed and red-light checks off for the commanded ego, so the
-# controller alone keeps it legal and safe) with the coarse DP grid, so the label stays well inside 15 minutes on
-# the 2-core machine (measured: smoke runs 1-2 s, urban dp-mpc ~5 s). Seed 42 (the run's default).
+# controller alone keeps it legal and safe). dp-mpc's SoC must also end within 0.02 of its start (issue 6): on
+# smoke it runs on the paper grid, the default (on the coarse grid's SoC axis smoke at medium density ends 0.036
+# low, measured in session 9); urban runs on the coarse grid, so the label stays well inside 15 minutes on the
+# 2-core machine (measured: smoke runs 1-2 s, 20-40 s for dp-mpc on the paper grid, urban dp-mpc ~5 s). Seed 42
+# (the run's default).
 #
 # Added from tests/CMakeLists.txt only with ECO_HAS_SUMO; they also need the co-simulation (eco_cosim, which
 # gives `ecodrive run`) and the built corridors (target `corridors`, part of ALL).
@@ -21,15 +24,18 @@ endif()
 
 set(check ${CMAKE_CURRENT_SOURCE_DIR}/check_scenario.py)
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
-set(run_options --grid coarse)
-
-# One run: test scenario.<corridor>.<density>.<controller>, also the fixture of the same name.
+# One run: test scenario.<corridor>.<density>.<controller>, also the fixture of the same name; further
+# arguments go to `ecodrive run`.
 function(eco_scenario_run corridor density controller)
   set(name scenario.${corridor}.${density}.${controller})
+  set(checks)
+  if(controller STREQUAL "dp-mpc")
+    set(checks --soc-end-within 0.02)
+  endif()
   add_test(NAME ${name}
            COMMAND ${ECO_SYSTEM_PYTHON} ${check} run --ecodrive $<TARGET_FILE:ecodrive> --work ${work}
                    --corridor ${corridor} --density ${density} --controller ${controller} --seed 42 --strict
-                   --ini ${CMAKE_SOURCE_DIR}/config/vehicle.ini -- ${run_options})
+                   --ini ${CMAKE_SOURCE_DIR}/config/vehicle.ini ${checks} -- ${ARGN})
   set_tests_properties(${name} PROPERTIES LABELS scenario TIMEOUT 600 FIXTURES_SETUP ${name}
                        ENVIRONMENT SUMO_HOME=/usr/share/sumo)
 endfunction()
@@ -44,12 +50,13 @@ function(eco_scenario_saving corridor density)
 endfunction()
 
 foreach(density none medium)
-  foreach(controller baseline glosa dp-mpc)
-    eco_scenario_run(smoke ${density} ${controller})
+  foreach(controller baseline glosa)
+    eco_scenario_run(smoke ${density} ${controller} --grid coarse)
   endforeach()
+  eco_scenario_run(smoke ${density} dp-mpc)
   eco_scenario_saving(smoke ${density})
 endforeach()
 foreach(controller baseline dp-mpc)
-  eco_scenario_run(urban light ${controller})
+  eco_scenario_run(urban light ${controller} --grid coarse)
 endforeach()
 eco_scenario_saving(urban light)

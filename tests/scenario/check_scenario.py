@@ -3,11 +3,12 @@
 
 usage:
   check_scenario.py run --ecodrive EXE --work DIR --corridor C --density D --controller X [--seed N] [--strict]
-                        [--ini INI] [-- more `ecodrive run` options]
+                        [--ini INI] [--soc-end-within D] [-- more `ecodrive run` options]
       runs `EXE run ... --out DIR/C/D` and asserts from DIR/C/D/X/summary.json: exit 0, complete, zero
       collisions, zero teleports, zero red-light violations (with --strict: SUMO's checks are off for the
       commanded ego, so the controller alone must stop at red), SoC within [battery.soc_min, battery.soc_max]
-      of INI all along (soc_min, soc_max, soc_in_window; soc_start and soc_end when the run writes only those).
+      of INI all along (soc_min, soc_max, soc_in_window; soc_start and soc_end when the run writes only those)
+      and, with --soc-end-within D, soc_end within D (absolute) of soc_start.
   check_scenario.py saving --dir DIR/C/D [--controller dp-mpc] [--baseline baseline]
       asserts that both runs are complete and the controller's SoC-corrected fuel (fuel_corrected_g) is below
       the baseline's.
@@ -85,6 +86,10 @@ def check_run(a, extra):
             v = key(s, name, path, problems)
             if v is not None and not lo - 1e-6 <= v <= hi + 1e-6:
                 problems.append(f"{path}: {name} = {v}, expected within the SoC window [{lo}, {hi}] of {a.ini}")
+        if a.soc_end_within is not None:
+            start, end = key(s, "soc_start", path, problems), key(s, "soc_end", path, problems)
+            if start is not None and end is not None and not abs(end - start) <= a.soc_end_within:
+                problems.append(f"{path}: soc_end = {end}, expected within {a.soc_end_within} of soc_start = {start}")
     return problems
 
 
@@ -126,6 +131,7 @@ def main():
     r.add_argument("--controller", required=True)
     r.add_argument("--seed", type=int, default=42)
     r.add_argument("--strict", action="store_true")
+    r.add_argument("--soc-end-within", type=float, default=None)
     r.add_argument("--ini", default=os.path.join(os.path.dirname(__file__), "..", "..", "config", "vehicle.ini"))
     v = sub.add_parser("saving")
     v.add_argument("--dir", required=True)
