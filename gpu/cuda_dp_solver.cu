@@ -237,7 +237,7 @@ __global__ void transitionKernel(const model::VehicleParams* __restrict__ vp, Gr
   const ProblemView pv = viewOf(packed, pl, problem);
   if (k >= pv.header->n_steps) return;
   const int iv = e / nc, c = e % nc;
-  if (iv < pv.reach[k].iv_lo || iv > pv.reach[k].iv_hi) return;  // no block of step k reads this row
+  if (!pv.reach[k].hasSpeed(iv)) return;  // no block of step k reads this row
   const dp::StepLimits lim = stepLimitsOf(pv, k);
   tables[stepTableOffset(g, problem, k) + e] =
       dp::evalTransition(*vp, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
@@ -268,7 +268,7 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   const int pair = blockIdx.x;
   const int iv = pair / g.n_soc, isoc = pair % g.n_soc;
   const dp::ReachBox box = pv.reach[k];
-  if (iv < box.iv_lo || iv > box.iv_hi || isoc < box.is_lo || isoc > box.is_hi) {  // the whole block alike
+  if (!box.hasPair(iv, isoc)) {  // the whole block alike
     for (int it = threadIdx.x; it < g.n_t; it += blockDim.x) {
       const int s = g.stateIndex(iv, isoc, it);
       jOf(out, ol, problem, k, ns)[s] = dp::kInfeasibleCost;
@@ -334,7 +334,7 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   float best = dp::kInfeasibleCost;
   int best_c = dp::kNoControl;
   if (group < groups) {
-    const int n_tried = it >= box.it_lo && it <= box.it_hi ? n_candidates : 0;
+    const int n_tried = box.contains(iv, isoc, it) ? n_candidates : 0;
     for (int i = group; i < n_tried; i += groups) {
       const int c = candidates[i];
       const ControlRecord& r = rec[c];
