@@ -294,13 +294,11 @@ CorridorDp::Move CorridorDp::moveFrom(int s, float v_mps, double t_go_s, int c) 
 }
 
 bool CorridorDp::insideFeasibleNodes(int station, float v_mps, double t_s) const {
-  const AxisPos pv = clampedPos(v_mps, grid_.dv_mps, grid_.n_v);
-  const AxisPos pt = axisPos(static_cast<float>(t_s - t_origin_s_), 0.0f, grid_.dt_grid_s, grid_.n_t, kSnapFraction);
-  if (!pt.inside) return false;
-  const float* j = value_.data() + static_cast<size_t>(station - first_station_) * grid_.n_v * grid_.n_t;
-  for (int iv = pv.i; iv <= pv.i + (pv.f > 0.0f ? 1 : 0); ++iv) {
-    for (int it = pt.i; it <= pt.i + (pt.f > 0.0f ? 1 : 0); ++it) {
-      if (!(j[static_cast<size_t>(iv) * grid_.n_t + it] < kFeasibleLimit)) return false;
+  const Cell cell = cellAt(station, v_mps, t_s);
+  if (cell.j == nullptr) return false;
+  for (int iv = cell.v.i; iv <= cell.v.i + (cell.v.f > 0.0f ? 1 : 0); ++iv) {
+    for (int it = cell.t.i; it <= cell.t.i + (cell.t.f > 0.0f ? 1 : 0); ++it) {
+      if (!(cell.j[static_cast<size_t>(iv) * grid_.n_t + it] < kFeasibleLimit)) return false;
     }
   }
   return true;
@@ -331,13 +329,19 @@ std::vector<CorridorDp::PlanPoint> CorridorDp::plan(int station, float v_mps, do
   return out;
 }
 
+CorridorDp::Cell CorridorDp::cellAt(int station, float v_mps, double t_s) const {
+  Cell cell{nullptr, clampedPos(v_mps, grid_.dv_mps, grid_.n_v),
+            axisPos(static_cast<float>(t_s - t_origin_s_), 0.0f, grid_.dt_grid_s, grid_.n_t, kSnapFraction)};
+  if (solved() && station >= first_station_ && station < route_.stations() && cell.t.inside) {
+    cell.j = value_.data() + static_cast<size_t>(station - first_station_) * grid_.n_v * grid_.n_t;
+  }
+  return cell;
+}
+
 float CorridorDp::value(int station, float v_mps, double t_s) const {
-  if (!solved() || station < first_station_ || station >= route_.stations()) return kInfeasibleCost;
-  const AxisPos pv = clampedPos(v_mps, grid_.dv_mps, grid_.n_v);
-  const AxisPos pt = axisPos(static_cast<float>(t_s - t_origin_s_), 0.0f, grid_.dt_grid_s, grid_.n_t, kSnapFraction);
-  if (!pt.inside) return kInfeasibleCost;
-  const float* j = value_.data() + static_cast<size_t>(station - first_station_) * grid_.n_v * grid_.n_t;
-  return interpNext(j, cellRows(grid_, pv.i, pv.f, 0, 0.0f), pt.i, pt.f);
+  const Cell cell = cellAt(station, v_mps, t_s);
+  if (cell.j == nullptr) return kInfeasibleCost;
+  return interpNext(cell.j, cellRows(grid_, cell.v.i, cell.v.f, 0, 0.0f), cell.t.i, cell.t.f);
 }
 
 float CorridorDp::openValue(int station, float v_mps) const {

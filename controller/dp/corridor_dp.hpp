@@ -109,6 +109,13 @@ class CorridorDp {
   Move moveFrom(int s, float v_mps, double t_go_s, int c) const;
   // Every node that value() would read at (station, v, t) is feasible.
   bool insideFeasibleNodes(int station, float v_mps, double t_s) const;
+  // Where value() reads at (station, v, t): J's layer of the station (nullptr outside the solved stations or
+  // the time axis) and the speed and time positions on it.
+  struct Cell {
+    const float* j;
+    AxisPos v, t;
+  };
+  Cell cellAt(int station, float v_mps, double t_s) const;
   // The transition of step s -> s+1 from speed v with control c (timed: signals as stop lines).
   Step stepFrom(int s, bool open, float v_mps, int c) const;
   void buildSteps(int s, bool open, std::vector<Step>* out) const;
