@@ -334,7 +334,7 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   float best = dp::kInfeasibleCost;
   int best_c = dp::kNoControl;
   if (group < groups) {
-    const int n_tried = box.contains(iv, isoc, it) ? n_candidates : 0;
+    const int n_tried = box.hasTime(it) ? n_candidates : 0;  // the pair is in the box (checked above)
     for (int i = group; i < n_tried; i += groups) {
       const int c = candidates[i];
       const ControlRecord& r = rec[c];

@@ -279,22 +279,21 @@ CorridorDp::Move CorridorDp::moveFrom(int s, float v_mps, double t_go_s, int c) 
     if (dep < 0.0) return m;
     m.wait_s = dep + t_origin_s_ - m.arrival_s;
     m.v_next_mps = 0.0f;
-    m.next_value = value(s + 1, 0.0f, m.arrival_s + m.wait_s);
-    m.inside = insideFeasibleNodes(s + 1, 0.0f, m.arrival_s + m.wait_s);
-    m.cost = st.cost + waitAt(static_cast<float>(m.wait_s)) + m.next_value;
+    m.cost = st.cost + waitAt(static_cast<float>(m.wait_s));
   } else {
     if (signal && !greenIn(win, m.arrival_s - t_origin_s_)) return m;
     m.v_next_mps = st.v_next_mps;
-    m.next_value = value(s + 1, st.v_next_mps, m.arrival_s);
-    m.inside = insideFeasibleNodes(s + 1, st.v_next_mps, m.arrival_s);
-    m.cost = st.cost + m.next_value;
+    m.cost = st.cost;
   }
+  const Cell next = cellAt(s + 1, m.v_next_mps, m.arrival_s + m.wait_s);
+  m.next_value = valueIn(next);
+  m.inside = insideFeasibleNodes(next);
+  m.cost += m.next_value;
   m.feasible = m.cost < kFeasibleLimit;
   return m;
 }
 
-bool CorridorDp::insideFeasibleNodes(int station, float v_mps, double t_s) const {
-  const Cell cell = cellAt(station, v_mps, t_s);
+bool CorridorDp::insideFeasibleNodes(const Cell& cell) const {
   if (cell.j == nullptr) return false;
   for (int iv = cell.v.i; iv <= cell.v.i + (cell.v.f > 0.0f ? 1 : 0); ++iv) {
     for (int it = cell.t.i; it <= cell.t.i + (cell.t.f > 0.0f ? 1 : 0); ++it) {
@@ -338,11 +337,12 @@ CorridorDp::Cell CorridorDp::cellAt(int station, float v_mps, double t_s) const 
   return cell;
 }
 
-float CorridorDp::value(int station, float v_mps, double t_s) const {
-  const Cell cell = cellAt(station, v_mps, t_s);
+float CorridorDp::valueIn(const Cell& cell) const {
   if (cell.j == nullptr) return kInfeasibleCost;
   return interpNext(cell.j, cellRows(grid_, cell.v.i, cell.v.f, 0, 0.0f), cell.t.i, cell.t.f);
 }
+
+float CorridorDp::value(int station, float v_mps, double t_s) const { return valueIn(cellAt(station, v_mps, t_s)); }
 
 float CorridorDp::openValue(int station, float v_mps) const {
   if (station < 0 || station >= route_.stations()) return kInfeasibleCost;

@@ -101,14 +101,12 @@ class CorridorDp {
   // The plan's move from station s at (v, leaving at t_go_s) under control c, on the continuous state.
   struct Move {
     bool feasible = false;
-    bool inside = false;  // the next state lies among feasible nodes only (insideFeasibleNodes)
+    bool inside = false;  // every node the next state's value reads is feasible (insideFeasibleNodes)
     double arrival_s = 0.0, wait_s = 0.0;
     float v_next_mps = 0.0f;
     double next_value = 0.0, cost = 0.0;  // J at the next state; stage (and wait) cost plus it
   };
   Move moveFrom(int s, float v_mps, double t_go_s, int c) const;
-  // Every node that value() would read at (station, v, t) is feasible.
-  bool insideFeasibleNodes(int station, float v_mps, double t_s) const;
   // Where value() reads at (station, v, t): J's layer of the station (nullptr outside the solved stations or
   // the time axis) and the speed and time positions on it.
   struct Cell {
@@ -116,6 +114,8 @@ class CorridorDp {
     AxisPos v, t;
   };
   Cell cellAt(int station, float v_mps, double t_s) const;
+  float valueIn(const Cell& cell) const;             // value() at that cell
+  bool insideFeasibleNodes(const Cell& cell) const;  // every node value() reads there is feasible
   // The transition of step s -> s+1 from speed v with control c (timed: signals as stop lines).
   Step stepFrom(int s, bool open, float v_mps, int c) const;
   void buildSteps(int s, bool open, std::vector<Step>* out) const;

@@ -28,7 +28,8 @@ struct ReachBox {
   int iv_lo, iv_hi, is_lo, is_hi, it_lo, it_hi;
   ECO_HD bool hasSpeed(int iv) const { return iv >= iv_lo && iv <= iv_hi; }
   ECO_HD bool hasPair(int iv, int isoc) const { return hasSpeed(iv) && isoc >= is_lo && isoc <= is_hi; }
-  ECO_HD bool contains(int iv, int isoc, int it) const { return hasPair(iv, isoc) && it >= it_lo && it <= it_hi; }
+  ECO_HD bool hasTime(int it) const { return it >= it_lo && it <= it_hi; }
+  ECO_HD bool contains(int iv, int isoc, int it) const { return hasPair(iv, isoc) && hasTime(it); }
 };
 
 // The box of every position k = 0 .. p.n_steps - 1 (out is resized); the whole grid at each unless
