@@ -7,21 +7,10 @@
 #include <string>
 
 #include "dp/route_dp.hpp"
+#include "dp/time_stencil.hpp"
 #include "dp/transition.hpp"
 
 namespace eco::dp {
-
-struct CorridorDp::Step {
-  float cost;  // gamma * fuel + (1 - gamma) * dt + the SoC price of the battery energy used
-  float dt_s;
-  float v_next_mps;
-  int iv_next;
-  float fv_next;
-  int it_shift;
-  float ft_shift;
-  bool feasible;
-  bool stops;
-};
 
 namespace {
 
@@ -120,21 +109,35 @@ CorridorDp::CorridorDp(const route::Route& route, const GridSpec& h, const model
   soc_price_ = socPrice(vp, settings, opt.soc_nominal, opt.soc_correction_efficiency);
   model::batteryCurrent_a(vp, opt.soc_nominal, vp.aux_power_w, &i_aux_a_);
 
-  // V_open: every signal open, no time state (the route DP's reading), J = 0 at the route's end.
-  const int n_st = route.stations(), nv = grid_.n_v, nc = grid_.nControls();
+  buildOpenValue();
+}
+
+// The timed steps of every station, and V_open: every signal open, no time state (the route DP's reading),
+// J = 0 at the route's end.
+void CorridorDp::buildOpenValue() {
+  const int n_st = route_.stations(), nv = grid_.n_v;
   open_.assign(static_cast<size_t>(n_st) * nv, kInfeasibleCost);
   std::fill_n(open_.begin() + static_cast<std::ptrdiff_t>(n_st - 1) * nv, nv, 0.0f);
   const GridSpec g1 = openGrid(grid_);
-  std::vector<Step> steps;
+  std::vector<Step> all;
+  timed_steps_.resize(n_st - 1);
   for (int s = n_st - 2; s >= 0; --s) {
-    buildSteps(s, true, &steps);
+    buildSteps(s, false, &all);
+    timed_steps_[s] = feasibleSteps(all);
+    // Open and timed steps differ only where a signal ends the step (a stop line or not).
+    const bool signal = route_.feature[s + 1] == route::Feature::kSignal;
+    StationSteps open_signal;
+    if (signal) {
+      buildSteps(s, true, &all);
+      open_signal = feasibleSteps(all);
+    }
+    const StationSteps& steps = signal ? open_signal : timed_steps_[s];
     const float* jn = open_.data() + static_cast<size_t>(s + 1) * nv;
     float* jh = open_.data() + static_cast<size_t>(s) * nv;
     for (int iv = 0; iv < nv; ++iv) {
       float best = kInfeasibleCost;
-      for (int c = 0; c < nc; ++c) {
-        const Step& st = steps[static_cast<size_t>(iv) * nc + c];
-        if (!st.feasible) continue;
+      for (int i = steps.begin[iv]; i < steps.begin[iv + 1]; ++i) {
+        const Step& st = steps.steps[i];
         best = std::min(best, st.cost + bilerp(jn, cellRows(g1, st.iv_next, st.fv_next, 0, 0.0f), 0));
       }
       jh[iv] = best;
@@ -142,10 +145,30 @@ CorridorDp::CorridorDp(const route::Route& route, const GridSpec& h, const model
   }
 }
 
+CorridorDp::StationSteps CorridorDp::feasibleSteps(const std::vector<Step>& all) const {
+  const int nv = grid_.n_v, nc = grid_.nControls();
+  StationSteps out;
+  out.begin.resize(nv + 1);
+  for (int iv = 0; iv < nv; ++iv) {
+    out.begin[iv] = static_cast<int>(out.steps.size());
+    for (int c = 0; c < nc; ++c) {
+      const Step& st = all[static_cast<size_t>(iv) * nc + c];
+      if (st.feasible) out.steps.push_back(st);
+    }
+  }
+  out.begin[nv] = static_cast<int>(out.steps.size());
+  return out;
+}
+
+bool CorridorDp::insideTimeAxis(const Step& st) const {
+  return st.it_shift >= 0 &&
+         (st.it_shift < grid_.n_t - 1 || (st.it_shift == grid_.n_t - 1 && st.ft_shift == 0.0f));
+}
+
 CorridorDp::Step CorridorDp::stepFrom(int s, bool open, float v_mps, int c) const {
   Step out{};
   GridSpec g = grid_;
-  if (open) g.n_t = 1 << 24;  // no time axis: any step time is inside
+  g.n_t = 1 << 24;  // no end of the time axis: any step time is inside
   const route::Feature f = route_.feature[s + 1];
   StepLimits lim;
   lim.grade_rad = route_.grade_rad[s];
@@ -199,7 +222,7 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
   }
   const float dt = grid_.dt_grid_s;
   grid_.n_t = static_cast<int>(std::ceil((earliest_end_s + opt_.span_s) / dt)) + 1;
-  const int nt = grid_.n_t, nv = grid_.n_v, nc = grid_.nControls();
+  const int nt = grid_.n_t, nv = grid_.n_v;
   first_station_ = station;
   t_origin_s_ = t_s;
   const size_t per_station = static_cast<size_t>(nv) * nt;
@@ -211,7 +234,6 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
   }
   windows_.assign(n_st, {});
 
-  std::vector<Step> steps;
   for (int s = last - 1; s >= station; --s) {
     const int k = s - station;
     WindowList win;
@@ -227,15 +249,15 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
       win = relativeWindows(*it, t_s, opt_.green_end_margin_s);
     }
     windows_[k] = win;
-    buildSteps(s, false, &steps);
+    const StationSteps& steps = timed_steps_[s];
     const float* jn = value_.data() + per_station * (k + 1);
     float* jh = value_.data() + per_station * k;
 #pragma omp parallel for schedule(dynamic, 1)
     for (int iv = 0; iv < nv; ++iv) {
       float* row = jh + static_cast<size_t>(iv) * nt;
-      for (int c = 0; c < nc; ++c) {
-        const Step& st = steps[static_cast<size_t>(iv) * nc + c];
-        if (!st.feasible) continue;
+      for (int i = steps.begin[iv]; i < steps.begin[iv + 1]; ++i) {
+        const Step& st = steps.steps[i];
+        if (!insideTimeAxis(st)) continue;
         if (signal && st.stops) {  // stop at the line, leave at the next green
           for (int it = 0; it < nt; ++it) {
             const float a = dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift;
@@ -250,8 +272,12 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
         }
         const CellRows rows = cellRows(grid_, st.iv_next, st.fv_next, 0, 0.0f);
         const int end = nt - st.it_shift - (st.ft_shift > 0.0f ? 1 : 0);  // arrival inside the time axis
+        if (!signal) {
+          relaxTimeRow(jn, rows, st.it_shift, st.ft_shift, st.cost, end, row);
+          continue;
+        }
         for (int it = 0; it < end; ++it) {
-          if (signal && !greenIn(win, dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift)) continue;
+          if (!greenIn(win, dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift)) continue;
           const float f = st.cost + interpNext(jn, rows, it + st.it_shift, st.ft_shift);
           row[it] = std::min(row[it], f);
         }
@@ -270,7 +296,7 @@ float CorridorDp::waitAt(float wait_s) const {
 CorridorDp::Move CorridorDp::moveFrom(int s, float v_mps, double t_go_s, int c) const {
   Move m;
   const Step st = stepFrom(s, false, v_mps, c);
-  if (!st.feasible) return m;
+  if (!st.feasible || !insideTimeAxis(st)) return m;
   const bool signal = route_.feature[s + 1] == route::Feature::kSignal;
   const WindowList& win = windows_[s - first_station_];
   m.arrival_s = t_go_s + st.dt_s;

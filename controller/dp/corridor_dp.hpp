@@ -97,7 +97,24 @@ class CorridorDp {
   const GridSpec& grid() const { return grid_; }
 
  private:
-  struct Step;  // one transition of the coarse grid with its cost
+  // One transition of the coarse grid with its cost.
+  struct Step {
+    float cost;  // gamma * fuel + (1 - gamma) * dt + the SoC price of the battery energy used
+    float dt_s;
+    float v_next_mps;
+    int iv_next;
+    float fv_next;
+    int it_shift;
+    float ft_shift;
+    bool feasible;
+    bool stops;
+  };
+  // The feasible transitions of one station's step, speed node by speed node (controls ascending): they do
+  // not depend on the time or the signals' windows, so they are built once, not at every solve.
+  struct StationSteps {
+    std::vector<int> begin;  // per speed node iv, the first of its steps; begin[n_v] = steps.size()
+    std::vector<Step> steps;
+  };
   // The plan's move from station s at (v, leaving at t_go_s) under control c, on the continuous state.
   struct Move {
     bool feasible = false;
@@ -116,9 +133,13 @@ class CorridorDp {
   Cell cellAt(int station, float v_mps, double t_s) const;
   float valueIn(const Cell& cell) const;             // value() at that cell
   bool insideFeasibleNodes(const Cell& cell) const;  // every node value() reads there is feasible
-  // The transition of step s -> s+1 from speed v with control c (timed: signals as stop lines).
+  // The transition of step s -> s+1 from speed v with control c (timed: signals as stop lines), on a time
+  // axis without end (insideTimeAxis bounds it).
   Step stepFrom(int s, bool open, float v_mps, int c) const;
   void buildSteps(int s, bool open, std::vector<Step>* out) const;
+  StationSteps feasibleSteps(const std::vector<Step>& all) const;
+  void buildOpenValue();  // timed_steps_ and open_ (the constructor's work)
+  bool insideTimeAxis(const Step& st) const;  // its arrival on this solve's time axis (axisPos' `inside`)
   float waitAt(float wait_s) const;  // cost of standing wait_s at a line (time, restart, auxiliary load)
 
   const route::Route& route_;
@@ -133,6 +154,7 @@ class CorridorDp {
   double solve_ms_ = 0.0;
   std::vector<float> value_;     // J (layout above)
   std::vector<float> open_;      // V_open: value_ layout without t, for every station of the route
+  std::vector<StationSteps> timed_steps_;  // per station 0 .. last - 1: the timed steps to the next
   std::vector<std::vector<route::GreenWindow>> windows_;  // per station from first_station_: relative, as solved
 };
 

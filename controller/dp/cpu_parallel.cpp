@@ -85,7 +85,7 @@ class CpuParallelSolver final : public DpSolver {
         const int n_box = std::max(0, box.iv_hi - box.iv_lo + 1) * n_is;
 #pragma omp for schedule(static) nowait
         for (int pair = 0; pair < g.nVSoc(); ++pair) {
-          if (!box.hasPair(pair / g.n_soc, pair % g.n_soc)) relaxPair(k, pair, step_table_[k], out);
+          if (!box.hasPair(pair / g.n_soc, pair % g.n_soc)) clearPair(k, pair, out);
         }
         const int n_rows = k > 0 ? g.n_v : 0;
 #pragma omp for schedule(dynamic, 1)
@@ -243,7 +243,19 @@ class CpuParallelSolver final : public DpSolver {
     rowBits(j, n_t, row_feasible_[k % 2].data() + 2 * static_cast<size_t>(pair));
   }
 
-  // J_k and mu_k of one (v, xi) pair over the time nodes of the step's box (kInfeasibleCost elsewhere).
+  // J_k and mu_k of a pair outside the step's box: kInfeasibleCost and kNoControl (relaxPair's values there,
+  // without its per-node work: most pairs of a step are outside).
+  void clearPair(int k, int pair, Policy* out) {
+    const GridSpec& g = grid_;
+    const size_t at = static_cast<size_t>(k) * g.nStates() + static_cast<size_t>(pair) * g.n_t;
+    std::fill_n(out->cost_to_go.data() + at, g.n_t, kInfeasibleCost);
+    std::fill_n(out->control.data() + at, g.n_t, static_cast<std::int16_t>(kNoControl));
+    std::fill_n(j_copy_[k % 2].data() + static_cast<size_t>(pair) * g.n_t, g.n_t, kInfeasibleCost);
+    row_feasible_[k % 2][2 * static_cast<size_t>(pair)] = 0;  // rowBits of kInfeasibleCost: neither
+    row_feasible_[k % 2][2 * static_cast<size_t>(pair) + 1] = 0;
+  }
+
+  // J_k and mu_k of one (v, xi) pair of the step's box over its time nodes (kInfeasibleCost elsewhere).
   void relaxPair(int k, int pair, CachedTable* c, Policy* out) {
     const GridSpec& g = grid_;
     const int ns = g.nStates();
@@ -263,22 +275,20 @@ class CpuParallelSolver final : public DpSolver {
       best[it] = kInfeasibleCost;
       best_c[it] = kNoControl;
     }
-    if (box.hasPair(iv, isoc)) {
-      const int n_slots = t.n_slots[iv];
-      float* cur = c->cur[iv].data() + static_cast<size_t>(isoc) * n_slots;
-      std::int32_t* cur_ok = c->ok[iv].data() + static_cast<size_t>(isoc) * n_slots;
-      if (!c->cur_done[pair]) {  // one work item per pair and step: no other thread writes these
-        const float* power = t.power.data() + static_cast<size_t>(iv) * nc;
-        for (int sl = 0; sl < n_slots; ++sl) cur_ok[sl] = socCurrent(vp_, soc, power[sl], &cur[sl]) ? 1 : 0;
-        c->cur_done[pair] = 1;
-      }
-      const ControlList list = t.controls(g, iv);
-      socCells(vp_, g, soc, lims_[k].snap, cur, cur_ok, list, cells);
-      const float* windows = problem_->signalWindows(k);
-      relaxStencils(j_copy_[(k + 1) % 2].data(), row_feasible_[(k + 1) % 2].data(), g, windows, list, cells,
-                    box.it_lo, box.it_hi + 1, best, best_c);
-      if (windows) relaxStops(k, t, iv, cells, out, best, best_c);
+    const int n_slots = t.n_slots[iv];
+    float* cur = c->cur[iv].data() + static_cast<size_t>(isoc) * n_slots;
+    std::int32_t* cur_ok = c->ok[iv].data() + static_cast<size_t>(isoc) * n_slots;
+    if (!c->cur_done[pair]) {  // one work item per pair and step: no other thread writes these
+      const float* power = t.power.data() + static_cast<size_t>(iv) * nc;
+      for (int sl = 0; sl < n_slots; ++sl) cur_ok[sl] = socCurrent(vp_, soc, power[sl], &cur[sl]) ? 1 : 0;
+      c->cur_done[pair] = 1;
     }
+    const ControlList list = t.controls(g, iv);
+    socCells(vp_, g, soc, lims_[k].snap, cur, cur_ok, list, cells);
+    const float* windows = problem_->signalWindows(k);
+    relaxStencils(j_copy_[(k + 1) % 2].data(), row_feasible_[(k + 1) % 2].data(), g, windows, list, cells,
+                  box.it_lo, box.it_hi + 1, best, best_c);
+    if (windows) relaxStops(k, t, iv, cells, out, best, best_c);
     float* j = out->cost_to_go.data() + static_cast<size_t>(k) * ns + g.stateIndex(iv, isoc, 0);
     std::int16_t* mu = out->control.data() + static_cast<size_t>(k) * ns + g.stateIndex(iv, isoc, 0);
     for (int it = 0; it < g.n_t; ++it) {

@@ -303,6 +303,29 @@ void RelaxSignalStops(const float* HWY_RESTRICT j_next, const model::VehiclePara
   }
 }
 
+// The corridor DP's moving candidates of one (speed, control) over its time axis (relaxTimeRow): whole
+// vectors where every read lies before the end, the rest with the scalar expression.
+void RelaxTimeRow(const float* HWY_RESTRICT j_next, const CellRows& rows, int shift, float ft, float stage, int end,
+                  float* HWY_RESTRICT row) {
+  const D d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const int d1 = ft > 0.0f ? 1 : 0;
+  const float* p00 = j_next + rows.r00 + shift;
+  const float* p01 = j_next + rows.r01 + shift;
+  const float* p10 = j_next + rows.r10 + shift;
+  const float* p11 = j_next + rows.r11 + shift;
+  const V vstage = hn::Set(d, stage);
+  int it = 0;
+  for (; it + lanes <= end; it += lanes) {
+    const V b0 = Bilerp(d, p00 + it, p01 + it, p10 + it, p11 + it, rows.fs, rows.fv);
+    const V b1 = d1 ? Bilerp(d, p00 + it + 1, p01 + it + 1, p10 + it + 1, p11 + it + 1, rows.fs, rows.fv) : b0;
+    const V f = hn::Add(vstage, LerpFeasible(d, b0, b1, ft));
+    const V old = hn::LoadU(d, row + it);
+    hn::StoreU(hn::IfThenElse(f < old, f, old), d, row + it);
+  }
+  for (; it < end; ++it) row[it] = std::min(row[it], stage + interpNext(j_next, rows, it + shift, ft));
+}
+
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace HWY_NAMESPACE
@@ -315,6 +338,7 @@ namespace eco::dp {
 HWY_EXPORT(SocCellsImpl);
 HWY_EXPORT(RelaxStencils);
 HWY_EXPORT(RelaxSignalStops);
+HWY_EXPORT(RelaxTimeRow);
 HWY_EXPORT(TargetName);
 
 void socCells(const model::VehicleParams& vp, const GridSpec& g, float soc, float snap, const float* cur,
@@ -332,6 +356,10 @@ void relaxSignalStops(const float* j_next, const model::VehicleParams& vp, const
                       const float* windows, const SignalStop* stops, int n, int it_lo, int it_end, float* best,
                       std::int32_t* best_c) {
   HWY_DYNAMIC_DISPATCH(RelaxSignalStops)(j_next, vp, g, gamma, snap, windows, stops, n, it_lo, it_end, best, best_c);
+}
+
+void relaxTimeRow(const float* j_next, const CellRows& rows, int shift, float ft, float stage, int end, float* row) {
+  HWY_DYNAMIC_DISPATCH(RelaxTimeRow)(j_next, rows, shift, ft, stage, end, row);
 }
 
 const char* stencilTarget() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }

@@ -1,6 +1,7 @@
 #pragma once
-// The inner work of cpu-parallel for one (v, xi) pair, vectorized with Google Highway: one binary holds
-// AVX-512, AVX2, SSE4 and baseline versions and picks the best the CPU has at run time.
+// The inner work of cpu-parallel for one (v, xi) pair, and the corridor DP's over one time axis, vectorized
+// with Google Highway: one binary holds AVX-512, AVX2, SSE4 and baseline versions and picks the best the CPU
+// has at run time.
 //
 //  1. socCells: for every listed control of the pair's speed, the SoC after the step and its cell on the
 //     SoC axis (transition.hpp's socFromCurrent, the same ECO_HD function, compiled per instruction set so
@@ -101,6 +102,12 @@ struct SignalStop {
 void relaxSignalStops(const float* j_next, const model::VehicleParams& vp, const GridSpec& g, float gamma, float snap,
                       const float* windows, const SignalStop* stops, int n, int it_lo, int it_end, float* best,
                       std::int32_t* best_c);
+
+// The corridor DP's recursion over one time axis (dp/corridor_dp.hpp), no signal at the step's end:
+//   row[it] = min(row[it], stage + interpNext(j_next, rows, it + shift, ft))   for it in [0, end),
+// transition.hpp's expression op for op (the same values as the scalar loop, to the bit). end must keep
+// every read inside the rows: end <= n_t - shift - (ft > 0).
+void relaxTimeRow(const float* j_next, const CellRows& rows, int shift, float ft, float stage, int end, float* row);
 
 // Name of the instruction set the dispatcher chose on this CPU ("AVX3", "AVX2", ...), for the bench.
 const char* stencilTarget();

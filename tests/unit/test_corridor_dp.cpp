@@ -4,10 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <random>
 
 #include "dp/corridor_dp.hpp"
 #include "dp/problem_builder.hpp"
 #include "dp/route_dp.hpp"
+#include "dp/time_stencil.hpp"
 #include "dp/transition.hpp"
 #include "dp_test_fixtures.hpp"
 #include "mpc/dp_mpc.hpp"
@@ -183,6 +186,39 @@ TEST(CorridorDp, RecedingHorizonRunWithTheCorridorTerminal) {
   EXPECT_NEAR(a.soc_end, sc.soc_start, 0.05f);
   std::printf("route run with the corridor DP: fuel %.1f g, %.1f s, %d stops, %d infeasible\n", a.fuel_g,
               a.travel_time_s, a.stops, a.infeasible_steps);
+}
+
+// The vectorized time row (dp/time_stencil.hpp) against transition.hpp's scalar expression, to the bit: rows
+// with infeasible stretches, values just past kFeasibleLimit, every fraction class (0, below, at and above
+// one half) and lengths that leave a vector tail.
+TEST(CorridorDp, TheVectorTimeRowIsTheScalarRecursionToTheBit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> cost(0.0f, 500.0f), frac(0.0f, 1.0f);
+  GridSpec g;
+  g.n_v = 4;
+  g.n_soc = 1;
+  g.n_t = 203;
+  std::vector<float> j(static_cast<size_t>(g.n_v) * g.n_t);
+  for (size_t i = 0; i < j.size(); ++i) {
+    const int r = static_cast<int>(rng() % 10);
+    j[i] = r == 0 ? kInfeasibleCost : (r == 1 ? kFeasibleLimit * 1.5f : cost(rng));
+  }
+  for (int i = 200; i < 260; ++i) j[i] = kInfeasibleCost;  // a stretch that no lane may read as feasible
+  for (int trial = 0; trial < 400; ++trial) {
+    const float fractions[] = {0.0f, 0.25f, 0.5f, 0.75f, frac(rng)};
+    const float fv = fractions[trial % 5], ft = fractions[(trial / 5) % 5];
+    const int iv = static_cast<int>(rng() % 3), shift = static_cast<int>(rng() % 40);
+    const CellRows rows = cellRows(g, iv, fv, 0, 0.0f);
+    const int end = g.n_t - shift - (ft > 0.0f ? 1 : 0) - static_cast<int>(rng() % 17);
+    std::vector<float> want(g.n_t), got;
+    for (float& w : want) w = cost(rng) + (rng() % 4 == 0 ? kInfeasibleCost : 0.0f);
+    got = want;
+    const float stage = cost(rng);
+    for (int it = 0; it < end; ++it) want[it] = std::min(want[it], stage + interpNext(j.data(), rows, it + shift, ft));
+    relaxTimeRow(j.data(), rows, shift, ft, stage, end, got.data());
+    ASSERT_EQ(0, std::memcmp(want.data(), got.data(), want.size() * sizeof(float)))
+        << "trial " << trial << " iv " << iv << " fv " << fv << " shift " << shift << " ft " << ft << " end " << end;
+  }
 }
 
 TEST(CorridorDp, RejectsAMissingSignalAndBadOptions) {
