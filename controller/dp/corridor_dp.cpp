@@ -40,7 +40,32 @@ double departureIn(const WindowList& w, double a) {
   return -1.0;
 }
 
-// A signal's windows relative to t0, ends moved earlier by the margin, open from known_until on.
+// greenIn and departureIn along times that never decrease, each window passed once (the windows sorted and
+// disjoint, as relativeWindows makes them).
+class WindowCursor {
+ public:
+  explicit WindowCursor(const WindowList& w) : w_(w) {}
+  bool green(double t) {
+    const route::GreenWindow* g = firstEndingAfter(t);
+    return g != nullptr && g->start_s <= t;
+  }
+  double departure(double a) {
+    const route::GreenWindow* g = firstEndingAfter(a);
+    if (g == nullptr) return -1.0;
+    return g->start_s <= a ? a : g->start_s;
+  }
+
+ private:
+  const route::GreenWindow* firstEndingAfter(double t) {
+    while (i_ < w_.size() && w_[i_].end_s <= t) ++i_;
+    return i_ < w_.size() ? &w_[i_] : nullptr;
+  }
+  const WindowList& w_;
+  size_t i_ = 0;
+};
+
+// A signal's windows relative to t0, ends moved earlier by the margin, open from known_until on; sorted, and
+// overlapping windows merged (the same green times and departures).
 WindowList relativeWindows(const CorridorSignal& sig, double t0, float margin_s) {
   WindowList w;
   const double open_from = sig.known_until_s;
@@ -50,7 +75,12 @@ WindowList relativeWindows(const CorridorSignal& sig, double t0, float margin_s)
     // A window running into the unknown part is not cut short by the margin: it stays open.
     const double end_m = end >= open_from ? end : end - margin_s;
     if (end_m <= g.start_s || end_m <= t0) continue;
-    w.push_back({std::max(g.start_s, t0) - t0, end_m - t0});
+    const route::GreenWindow rel{std::max(g.start_s, t0) - t0, end_m - t0};
+    if (!w.empty() && rel.start_s <= w.back().end_s) {
+      w.back().end_s = std::max(w.back().end_s, rel.end_s);
+    } else {
+      w.push_back(rel);
+    }
   }
   const double open_rel = std::max(open_from, t0) - t0;
   if (!w.empty() && w.back().end_s >= open_rel) {
@@ -249,42 +279,49 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
       win = relativeWindows(*it, t_s, opt_.green_end_margin_s);
     }
     windows_[k] = win;
-    const StationSteps& steps = timed_steps_[s];
-    const float* jn = value_.data() + per_station * (k + 1);
-    float* jh = value_.data() + per_station * k;
+    relaxStation(s, win, value_.data() + per_station * (k + 1), value_.data() + per_station * k);
+  }
+  solve_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
+}
+
+// J at station s from J at s + 1 (jn), every speed and time node: the time rows of the moving steps, and at a
+// signal only the arrivals in green, and the stops at its line with the wait for the next green.
+void CorridorDp::relaxStation(int s, const WindowList& win, const float* jn, float* jh) const {
+  const int nt = grid_.n_t, nv = grid_.n_v;
+  const float dt = grid_.dt_grid_s;
+  const bool signal = route_.feature[s + 1] == route::Feature::kSignal;
+  const StationSteps& steps = timed_steps_[s];
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int iv = 0; iv < nv; ++iv) {
-      float* row = jh + static_cast<size_t>(iv) * nt;
-      for (int i = steps.begin[iv]; i < steps.begin[iv + 1]; ++i) {
-        const Step& st = steps.steps[i];
-        if (!insideTimeAxis(st)) continue;
-        if (signal && st.stops) {  // stop at the line, leave at the next green
-          for (int it = 0; it < nt; ++it) {
-            const float a = dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift;
-            const float dep = static_cast<float>(departureIn(win, a));
-            if (dep < 0.0f) continue;
-            const AxisPos p = axisPos(dep, 0.0f, dt, nt, kSnapFraction);
-            if (!p.inside) continue;
-            const float f = st.cost + waitAt(dep - a) + interpNext(jn, cellRows(grid_, 0, 0.0f, 0, 0.0f), p.i, p.f);
-            row[it] = std::min(row[it], f);
-          }
-          continue;
-        }
-        const CellRows rows = cellRows(grid_, st.iv_next, st.fv_next, 0, 0.0f);
-        const int end = nt - st.it_shift - (st.ft_shift > 0.0f ? 1 : 0);  // arrival inside the time axis
-        if (!signal) {
-          relaxTimeRow(jn, rows, st.it_shift, st.ft_shift, st.cost, end, row);
-          continue;
-        }
-        for (int it = 0; it < end; ++it) {
-          if (!greenIn(win, dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift)) continue;
-          const float f = st.cost + interpNext(jn, rows, it + st.it_shift, st.ft_shift);
+  for (int iv = 0; iv < nv; ++iv) {
+    float* row = jh + static_cast<size_t>(iv) * nt;
+    for (int i = steps.begin[iv]; i < steps.begin[iv + 1]; ++i) {
+      const Step& st = steps.steps[i];
+      if (!insideTimeAxis(st)) continue;
+      WindowCursor cursor(win);  // the arrival time grows with it
+      if (signal && st.stops) {  // stop at the line, leave at the next green
+        for (int it = 0; it < nt; ++it) {
+          const float a = dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift;
+          const float dep = static_cast<float>(cursor.departure(a));
+          if (dep < 0.0f) continue;
+          const AxisPos p = axisPos(dep, 0.0f, dt, nt, kSnapFraction);
+          if (!p.inside) continue;
+          const float f = st.cost + waitAt(dep - a) + interpNext(jn, cellRows(grid_, 0, 0.0f, 0, 0.0f), p.i, p.f);
           row[it] = std::min(row[it], f);
         }
+        continue;
+      }
+      const CellRows rows = cellRows(grid_, st.iv_next, st.fv_next, 0, 0.0f);
+      const int end = nt - st.it_shift - (st.ft_shift > 0.0f ? 1 : 0);  // arrival inside the time axis
+      if (!signal) {
+        relaxTimeRow(jn, rows, st.it_shift, st.ft_shift, st.cost, end, row);
+        continue;
+      }
+      for (int it = 0; it < end; ++it) {
+        if (!cursor.green(dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift)) continue;
+        row[it] = std::min(row[it], st.cost + interpNext(jn, rows, it + st.it_shift, st.ft_shift));
       }
     }
   }
-  solve_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
 }
 
 float CorridorDp::waitAt(float wait_s) const {

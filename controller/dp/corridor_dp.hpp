@@ -139,6 +139,7 @@ class CorridorDp {
   void buildSteps(int s, bool open, std::vector<Step>* out) const;
   StationSteps feasibleSteps(const std::vector<Step>& all) const;
   void buildOpenValue();  // timed_steps_ and open_ (the constructor's work)
+  void relaxStation(int s, const std::vector<route::GreenWindow>& win, const float* jn, float* jh) const;
   bool insideTimeAxis(const Step& st) const;  // its arrival on this solve's time axis (axisPos' `inside`)
   float waitAt(float wait_s) const;  // cost of standing wait_s at a line (time, restart, auxiliary load)
 
