@@ -46,6 +46,9 @@ else()
     ${CMAKE_CURRENT_SOURCE_DIR}/runner/sumo_start.cpp)
   target_link_libraries(eco_cosim PUBLIC eco_cosim_core SUMO::libtracicpp)
 endif()
+# nlohmann-json (nlohmann-json3-dev) writes summary.json.
+find_package(nlohmann_json 3.10 REQUIRED)
+target_link_libraries(eco_cosim PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(eco_cosim PUBLIC ECO_SUMO_HOME="${ECO_SUMO_HOME}"
   PRIVATE ECO_CORRIDORS_DIR="${CMAKE_BINARY_DIR}/sumo_networks" ECO_SUMO_SERVER="${ECO_SUMO_SERVER}")
 

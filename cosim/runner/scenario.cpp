@@ -12,6 +12,8 @@
 #include <optional>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "cosim/libsumo_sim.hpp"
 #include "cosim/route_geometry.hpp"
 #include "cosim/runner/controllers.hpp"
@@ -61,23 +63,6 @@ constexpr double kYellowEntryDecel_mps2 = 4.5;
 // A signal (interrupt.hpp) ends the run at the step it is noticed.
 void throwIfInterrupted() {
   if (const int sig = interruptSignal()) throw ScenarioError(interruptReason(sig));
-}
-
-std::string jsonString(const std::string& v) {
-  std::string out = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += ' ';
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
 }
 
 std::string num(double v) {
@@ -446,78 +431,33 @@ std::string resolveSumocfg(const ScenarioConfig& c) {
 }
 
 std::string summaryJson(const RunSummary& s) {
-  std::ostringstream o;
-  o << "{\n"
-    << "  \"controller\": " << jsonString(s.controller) << ",\n"
-    << "  \"complete\": " << (s.complete ? "true" : "false") << ",\n"
-    << "  \"error\": " << jsonString(s.error) << ",\n"
-    << "  \"reason\": " << jsonString(s.complete ? "" : s.error) << ",\n"
-    << "  \"corridor\": " << jsonString(s.corridor) << ",\n"
-    << "  \"sumocfg\": " << jsonString(s.sumocfg) << ",\n"
-    << "  \"ego_type\": " << jsonString(s.ego_type) << ",\n"
-    << "  \"step_length_s\": " << num(s.step_length_s) << ",\n"
-    << "  \"depart_s\": " << num(s.depart_s) << ",\n"
-    << "  \"density\": " << jsonString(s.density) << ",\n"
-    << "  \"seed\": " << s.seed << ",\n"
-    << "  \"strict\": " << (s.strict ? "true" : "false") << ",\n"
-    << "  \"backend\": " << jsonString(s.backend) << ",\n"
-    << "  \"distance_m\": " << num(s.distance_m) << ",\n"
-    << "  \"fuel_g\": " << num(s.fuel_g) << ",\n"
-    << "  \"fuel_l_per_100km\": " << num(s.fuel_l_per_100km) << ",\n"
-    << "  \"mpg\": " << num(s.mpg) << ",\n"
-    << "  \"fuel_corrected_g\": " << num(s.fuel_corrected_g) << ",\n"
-    << "  \"fuel_corrected_l_per_100km\": " << num(s.fuel_corrected_l_per_100km) << ",\n"
-    << "  \"travel_time_s\": " << num(s.travel_time_s) << ",\n"
-    << "  \"trip_time_budget_s\": " << num(s.trip_time_budget_s) << ",\n"
-    << "  \"late_cost_per_s\": " << num(s.late_cost_per_s) << ",\n"
-    << "  \"stops\": " << s.stops << ",\n"
-    << "  \"soc_start\": " << num(s.soc_start) << ",\n"
-    << "  \"soc_end\": " << num(s.soc_end) << ",\n"
-    << "  \"soc_min\": " << num(s.soc_min) << ",\n"
-    << "  \"soc_max\": " << num(s.soc_max) << ",\n"
-    << "  \"soc_in_window\": " << (s.soc_in_window ? "true" : "false") << ",\n"
-    << "  \"red_light_violations\": " << s.red_light_violations << ",\n"
-    << "  \"yellow_entries\": " << s.yellow_entries << ",\n"
-    << "  \"collisions\": " << s.collisions << ",\n"
-    << "  \"teleports\": " << s.teleports << ",\n"
-    << "  \"collisions_all\": " << s.collisions_all << ",\n"
-    << "  \"teleports_all\": " << s.teleports_all << ",\n"
-    << "  \"overrides\": " << s.overrides << ",\n"
-    << "  \"override_causes\": {";
-  bool first = true;
-  for (const auto& [k, v] : s.override_causes) {
-    o << (first ? "" : ", ") << jsonString(k) << ": " << v;
-    first = false;
-  }
-  o << "},\n"
-    << "  \"filter_steps\": " << s.filter_steps << ",\n"
-    << "  \"infeasible_horizons\": " << s.infeasible_horizons << ",\n"
-    << "  \"infeasible_causes\": {";
-  first = true;
-  for (const auto& [k, v] : s.infeasible_causes) {
-    o << (first ? "" : ", ") << jsonString(k) << ": " << v;
-    first = false;
-  }
-  o << "},\n"
-    << "  \"incomplete_plans\": " << s.incomplete_plans << ",\n"
-    << "  \"solves\": " << s.solves << ",\n"
-    << "  \"solver_ms_mean\": " << num(s.solver_ms_mean) << ",\n"
-    << "  \"solver_ms_var\": " << num(s.solver_ms_var) << ",\n"
-    << "  \"solver_ms_max\": " << num(s.solver_ms_max) << ",\n"
-    << "  \"engine_correction_max_nm\": " << num(s.engine_correction_max_nm) << ",\n"
-    << "  \"time_demand_not_met_s\": " << num(s.time_demand_not_met_s) << ",\n"
-    << "  \"energy_balance\": {";
-  first = true;
-  for (const plant::BalanceRow& r : plant::balanceRows(s.balance)) {
-    o << (first ? "" : ", ") << jsonString(r.key) << ": " << num(r.value_j);
-    first = false;
-  }
-  o << "},\n"
-    << "  \"sim_end_s\": " << num(s.sim_end_s) << ",\n"
-    << "  \"wall_s\": " << num(s.wall_s) << ",\n"
-    << "  \"real_time_factor\": " << num(s.real_time_factor) << "\n"
-    << "}\n";
-  return o.str();
+  using nlohmann::ordered_json;
+  ordered_json j = {
+      {"controller", s.controller}, {"complete", s.complete}, {"error", s.error},
+      {"reason", s.complete ? "" : s.error}, {"corridor", s.corridor}, {"sumocfg", s.sumocfg},
+      {"ego_type", s.ego_type}, {"step_length_s", s.step_length_s}, {"depart_s", s.depart_s},
+      {"density", s.density}, {"seed", s.seed}, {"strict", s.strict}, {"backend", s.backend},
+      // the trip
+      {"distance_m", s.distance_m}, {"fuel_g", s.fuel_g}, {"fuel_l_per_100km", s.fuel_l_per_100km}, {"mpg", s.mpg},
+      {"fuel_corrected_g", s.fuel_corrected_g}, {"fuel_corrected_l_per_100km", s.fuel_corrected_l_per_100km},
+      {"travel_time_s", s.travel_time_s}, {"trip_time_budget_s", s.trip_time_budget_s},
+      {"late_cost_per_s", s.late_cost_per_s}, {"stops", s.stops}, {"soc_start", s.soc_start},
+      {"soc_end", s.soc_end}, {"soc_min", s.soc_min}, {"soc_max", s.soc_max}, {"soc_in_window", s.soc_in_window},
+      // safety and what the controller and SUMO did
+      {"red_light_violations", s.red_light_violations}, {"yellow_entries", s.yellow_entries},
+      {"collisions", s.collisions}, {"teleports", s.teleports}, {"collisions_all", s.collisions_all},
+      {"teleports_all", s.teleports_all}, {"overrides", s.overrides}, {"override_causes", s.override_causes},
+      {"filter_steps", s.filter_steps}, {"infeasible_horizons", s.infeasible_horizons},
+      {"infeasible_causes", s.infeasible_causes}, {"incomplete_plans", s.incomplete_plans}, {"solves", s.solves},
+      {"solver_ms_mean", s.solver_ms_mean}, {"solver_ms_var", s.solver_ms_var}, {"solver_ms_max", s.solver_ms_max},
+      {"engine_correction_max_nm", s.engine_correction_max_nm}, {"time_demand_not_met_s", s.time_demand_not_met_s}};
+  ordered_json& balance = j["energy_balance"] = ordered_json::object();
+  for (const plant::BalanceRow& r : plant::balanceRows(s.balance)) balance[r.key] = r.value_j;
+  j["sim_end_s"] = s.sim_end_s;
+  j["wall_s"] = s.wall_s;
+  j["real_time_factor"] = s.real_time_factor;
+  // A non-finite number is written null; bytes that are not UTF-8 (a message quoting a file) become U+FFFD.
+  return j.dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
 }
 
 namespace {

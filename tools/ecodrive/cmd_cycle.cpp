@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -88,48 +89,24 @@ plant::ThermalStart thermalStart(const std::string& soak, const std::string& cyc
 
 void writeSummaryJson(const std::string& path, const plant::CycleSummary& s, const std::string& cycle,
                       const std::string& cycle_path, const std::string& ini, double eta, bool rotating_mass) {
+  nlohmann::ordered_json j = {
+      {"cycle", cycle}, {"cycle_file", cycle_path}, {"vehicle_ini", ini}, {"rotating_mass", rotating_mass},
+      {"duration_s", s.duration_s}, {"distance_m", s.distance_m}, {"fuel_g", s.fuel_g},
+      {"fuel_l_per_100km", s.fuel_l_per_100km}, {"mpg", s.mpg}, {"soc_start", s.soc_start}, {"soc_end", s.soc_end},
+      {"battery_energy_change_j", s.battery_energy_change_j}, {"soc_correction_efficiency", eta},
+      {"fuel_corrected_g", s.fuel_corrected_g}, {"fuel_corrected_l_per_100km", s.fuel_corrected_l_per_100km},
+      {"positive_wheel_work_mj", s.positive_wheel_work_j / 1e6}, {"max_speed_error_mps", s.max_speed_error_mps},
+      {"max_speed_error_deliverable_mps", s.max_speed_error_tracked_mps},
+      {"time_demand_not_met_s", s.time_demand_not_met_s}, {"engine_restarts", s.engine_restarts},
+      {"engine_off_s", s.engine_off_time_s}, {"fuel_cut_s", s.fuel_cut_time_s}, {"bsg_regenerated_j", s.regen_energy_j},
+      {"engine_temp_start_c", s.engine_temp_start_c}, {"engine_temp_end_c", s.engine_temp_end_c},
+      {"warm_up_s", s.warm_up_s}, {"engine_on_cold_s", s.stop_inhibited_cold_s}, {"soak_s", s.soak_s}};
+  nlohmann::ordered_json& balance = j["energy_balance"] = nlohmann::ordered_json::object();
+  for (const plant::BalanceRow& r : plant::balanceRows(s.balance)) balance[r.key] = r.value_j;
   std::ofstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot write");
-  f.precision(10);
-  auto str = [](const std::string& v) {
-    std::string out = "\"";
-    for (char c : v) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-    return out + "\"";
-  };
-  f << "{\n"
-    << "  \"cycle\": " << str(cycle) << ",\n"
-    << "  \"cycle_file\": " << str(cycle_path) << ",\n"
-    << "  \"vehicle_ini\": " << str(ini) << ",\n"
-    << "  \"rotating_mass\": " << (rotating_mass ? "true" : "false") << ",\n"
-    << "  \"duration_s\": " << s.duration_s << ",\n"
-    << "  \"distance_m\": " << s.distance_m << ",\n"
-    << "  \"fuel_g\": " << s.fuel_g << ",\n"
-    << "  \"fuel_l_per_100km\": " << s.fuel_l_per_100km << ",\n"
-    << "  \"mpg\": " << s.mpg << ",\n"
-    << "  \"soc_start\": " << s.soc_start << ",\n"
-    << "  \"soc_end\": " << s.soc_end << ",\n"
-    << "  \"battery_energy_change_j\": " << s.battery_energy_change_j << ",\n"
-    << "  \"soc_correction_efficiency\": " << eta << ",\n"
-    << "  \"fuel_corrected_g\": " << s.fuel_corrected_g << ",\n"
-    << "  \"fuel_corrected_l_per_100km\": " << s.fuel_corrected_l_per_100km << ",\n"
-    << "  \"positive_wheel_work_mj\": " << s.positive_wheel_work_j / 1e6 << ",\n"
-    << "  \"max_speed_error_mps\": " << s.max_speed_error_mps << ",\n"
-    << "  \"max_speed_error_deliverable_mps\": " << s.max_speed_error_tracked_mps << ",\n"
-    << "  \"time_demand_not_met_s\": " << s.time_demand_not_met_s << ",\n"
-    << "  \"engine_restarts\": " << s.engine_restarts << ",\n"
-    << "  \"engine_off_s\": " << s.engine_off_time_s << ",\n"
-    << "  \"fuel_cut_s\": " << s.fuel_cut_time_s << ",\n"
-    << "  \"bsg_regenerated_j\": " << s.regen_energy_j << ",\n"
-    << "  \"engine_temp_start_c\": " << s.engine_temp_start_c << ",\n"
-    << "  \"engine_temp_end_c\": " << s.engine_temp_end_c << ",\n"
-    << "  \"warm_up_s\": " << s.warm_up_s << ",\n"
-    << "  \"engine_on_cold_s\": " << s.stop_inhibited_cold_s << ",\n"
-    << "  \"soak_s\": " << s.soak_s << ",\n"
-    << "  \"energy_balance\": {";
-  const auto rows = plant::balanceRows(s.balance);
-  for (std::size_t i = 0; i < rows.size(); ++i) f << (i ? ", " : "") << str(rows[i].key) << ": " << rows[i].value_j;
-  f << "}\n"
-    << "}\n";
+  // Bytes that are not UTF-8 (in a file name) become U+FFFD rather than failing the write.
+  f << j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
   if (!f) throw std::runtime_error(path + ": write failed");
 }
 

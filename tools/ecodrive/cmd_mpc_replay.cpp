@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,119 +25,192 @@
 
 namespace eco::cli {
 
-int runMpcReplay(const Args& args) {
-  namespace po = boost::program_options;
+namespace {
+
+struct ReplayOptions {
   std::string record, backend, ini = params::defaultVehicleIni(), cache_dir, json;
   int limit = 0;
+};
+
+// The options; nothing when --help was asked for (and printed).
+std::optional<ReplayOptions> parseReplayOptions(const Args& args) {
+  namespace po = boost::program_options;
+  ReplayOptions o;
   po::options_description desc("ecodrive mpc-replay options");
-  desc.add_options()("help,h", "this help")("record", po::value(&record)->required(), "the file --record-mpc wrote")(
-      "backend", po::value(&backend)->default_value("auto"), "cpu-serial | cpu-parallel | cuda | auto")(
-      "config", po::value(&ini), "vehicle parameter file (default config/vehicle.ini; must be the recorded run's)")(
-      "cache-dir", po::value(&cache_dir), "route-DP cache directory")("limit", po::value(&limit)->default_value(0),
-                                                                      "replay only the first N solves (0: all)")(
-      "json", po::value(&json), "write the results here");
+  desc.add_options()("help,h", "this help")("record", po::value(&o.record)->required(),
+                                            "the file --record-mpc wrote")(
+      "backend", po::value(&o.backend)->default_value("auto"), "cpu-serial | cpu-parallel | cuda | auto")(
+      "config", po::value(&o.ini), "vehicle parameter file (default config/vehicle.ini; must be the recorded run's)")(
+      "cache-dir", po::value(&o.cache_dir), "route-DP cache directory")(
+      "limit", po::value(&o.limit)->default_value(0), "replay only the first N solves (0: all)")(
+      "json", po::value(&o.json), "write the results here");
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).run(), vm);
   if (vm.count("help")) {
     std::cout << "usage: ecodrive mpc-replay --record FILE [--backend B]\n" << desc << "\n";
-    return 0;
+    return std::nullopt;
   }
   po::notify(vm);
-  mpcrec::Header h;
-  std::vector<mpcrec::Solve> solves;
-  mpcrec::read(record, &h, &solves);
-  if (solves.empty()) throw std::runtime_error(record + ": no solves recorded");
-  if (limit < 0) throw std::invalid_argument("--limit: expected >= 0");
-  if (limit > 0 && static_cast<size_t>(limit) < solves.size()) solves.resize(limit);
-  const model::VehicleParams vp = params::loadVehicle(ini);
-  const route::Route route = route::buildRoute(h.route);
+  return o;
+}
+
+dp::GridSpec recordedGrid(const mpcrec::Header& h, const model::VehicleParams& vp) {
   dp::GridOptions go;
   go.sizes = dp::parseGridSizes(h.grid);
   go.n_steps = h.horizon_steps;
   go.dd_m = h.dd_m;
   go.tf_s = h.tf_s;
   go.v_max_mps = h.v_max_mps;
-  const dp::GridSpec grid = dp::makeGrid(go, vp);
+  return dp::makeGrid(go, vp);
+}
+
+dp::DpSettings recordedSettings(const mpcrec::Header& h) {
   dp::DpSettings settings;
   settings.yellow_decel_mps2 = h.yellow_decel_mps2;
   settings.gamma = h.gamma;
   settings.accel_max_mps2 = h.accel_max_mps2;
   settings.v_min_moving_mps = h.v_min_moving_mps;
-  const auto t0 = std::chrono::steady_clock::now();
-  dp::RouteValue terminal = dp::loadOrSolveRouteDp(route, grid, vp, settings, h.soc_start, cache_dir);
-  const double route_dp_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return settings;
+}
+
+mpc::LookaheadOptions recordedLookahead(const mpcrec::Header& h, const ReplayOptions& o) {
   mpc::LookaheadOptions la;
   la.n_steps = h.lookahead_steps;
   la.tf_s = h.lookahead_tf_s;
   la.soc_target = h.soc_start;
-  la.soc_correction_efficiency = params::loadConfig(ini).plant.soc_correction_efficiency;
-  la.cache_dir = cache_dir;
+  la.soc_correction_efficiency = params::loadConfig(o.ini).plant.soc_correction_efficiency;
+  la.cache_dir = o.cache_dir;
+  return la;
+}
+
+dp::CorridorOptions recordedCorridor(const mpcrec::Header& h) {
   dp::CorridorOptions co;
   co.green_end_margin_s = h.corridor_margin_s;
   co.soc_nominal = h.soc_start;
   co.soc_correction_efficiency = h.soc_correction_efficiency;
   co.late_cost_per_s = h.late_cost_per_s;
-  mpc::DpMpc mpc(route, grid, vp, settings, std::move(terminal), dp::parseBackend(backend),
-                 h.lookahead_steps > 0 ? &la : nullptr, h.corridor_dp ? &co : nullptr);
+  return co;
+}
+
+// What the replay measured against the record.
+struct ReplayTally {
   double corridor_ms = 0.0;
   int corridor_solves = 0;
-  std::vector<double> ms;
+  std::vector<double> solve_ms;
   int mismatches = 0;
-  double rec_sum = 0.0, max_dt = 0.0;
+  double recorded_ms_sum = 0.0, max_dv_target_mps = 0.0;
+};
+
+bool sameCommand(const mpc::MpcOutput& o, const mpcrec::Solve& s) {
+  return static_cast<int>(o.status) == s.status && o.cmd.feasible == s.feasible && o.cmd.t_eng_nm == s.t_eng_nm &&
+         o.cmd.t_bsg_nm == s.t_bsg_nm && o.v_target_mps == s.v_target_mps;
+}
+
+// Every recorded solve again, the corridor-DP solves before it first; the first five mismatches on stderr.
+ReplayTally replaySolves(mpc::DpMpc& mpc, const std::vector<mpcrec::Solve>& solves, const mpcrec::Header& h,
+                         const std::string& record) {
+  ReplayTally t;
   for (const auto& s : solves) {
     for (const auto& c : s.corridor_before) {  // on the CPU, as in the co-simulation
       if (!h.corridor_dp) throw std::runtime_error(record + ": corridor lines in a record without the corridor DP");
-      corridor_ms += mpc.solveCorridor(c.station, c.t_s, c.signals, c.arrival_deadline_s);
-      ++corridor_solves;
+      t.corridor_ms += mpc.solveCorridor(c.station, c.t_s, c.signals, c.arrival_deadline_s);
+      ++t.corridor_solves;
     }
     const mpc::MpcOutput o = mpc.step(s.in);
-    ms.push_back(o.solve_ms);
-    rec_sum += s.solve_ms;
-    const bool same = static_cast<int>(o.status) == s.status && o.cmd.feasible == s.feasible &&
-                      o.cmd.t_eng_nm == s.t_eng_nm && o.cmd.t_bsg_nm == s.t_bsg_nm && o.v_target_mps == s.v_target_mps;
-    if (!same) {
-      if (mismatches < 5) {
+    t.solve_ms.push_back(o.solve_ms);
+    t.recorded_ms_sum += s.solve_ms;
+    if (!sameCommand(o, s)) {
+      if (t.mismatches < 5) {
         std::fprintf(stderr,
                      "mismatch at station %d t=%.2f: status %d/%d T_eng %.3f/%.3f T_bsg %.3f/%.3f v %.4f/%.4f\n",
                      s.in.station, s.in.t_s, static_cast<int>(o.status), s.status, o.cmd.t_eng_nm, s.t_eng_nm,
                      o.cmd.t_bsg_nm, s.t_bsg_nm, o.v_target_mps, s.v_target_mps);
       }
-      ++mismatches;
+      ++t.mismatches;
     }
-    max_dt = std::max(max_dt, static_cast<double>(std::fabs(o.v_target_mps - s.v_target_mps)));
+    const double dv_target_mps = std::fabs(o.v_target_mps - s.v_target_mps);
+    t.max_dv_target_mps = std::max(t.max_dv_target_mps, dv_target_mps);
   }
-  auto stats = [](const std::vector<double>& v, size_t from, double* mean, double* var, double* mx) {
-    double s = 0, q = 0;
-    *mx = 0;
-    for (size_t i = from; i < v.size(); ++i) {
-      s += v[i];
-      q += v[i] * v[i];
-      *mx = std::max(*mx, v[i]);
-    }
-    const double n = static_cast<double>(v.size() - from);
-    *mean = n > 0 ? s / n : 0;
-    *var = n > 0 ? std::max(0.0, q / n - *mean * *mean) : 0;
-  };
-  double mean, var, mx, mean1, var1, mx1;
-  stats(ms, 0, &mean, &var, &mx);
-  stats(ms, 1, &mean1, &var1, &mx1);
-  std::printf("ecodrive mpc-replay: %s, %zu solves, grid %s, backend %s\n", record.c_str(), solves.size(),
-              h.grid.c_str(), dp::toString(mpc.backend()));
+  return t;
+}
+
+struct SolveStats {
+  double mean = 0.0, var = 0.0, max = 0.0;
+};
+
+// Mean, variance and maximum of v[from..].
+SolveStats solveStats(const std::vector<double>& v, size_t from) {
+  SolveStats st;
+  double s = 0, q = 0;
+  for (size_t i = from; i < v.size(); ++i) {
+    s += v[i];
+    q += v[i] * v[i];
+    st.max = std::max(st.max, v[i]);
+  }
+  const double n = static_cast<double>(v.size() - from);
+  st.mean = n > 0 ? s / n : 0;
+  st.var = n > 0 ? std::max(0.0, q / n - st.mean * st.mean) : 0;
+  return st;
+}
+
+void printReport(const std::string& record, const mpcrec::Header& h, const char* backend, double route_dp_s,
+                 const ReplayTally& t) {
+  const size_t n = t.solve_ms.size();
+  const SolveStats all = solveStats(t.solve_ms, 0), warm = solveStats(t.solve_ms, 1);
+  std::printf("ecodrive mpc-replay: %s, %zu solves, grid %s, backend %s\n", record.c_str(), n, h.grid.c_str(),
+              backend);
   std::printf("  route DP (terminal cost): %.1f s (cache or solve)\n", route_dp_s);
-  if (h.corridor_dp) std::printf("  corridor DP: %d solves, %.1f s (CPU, not in the solve times)\n", corridor_solves, corridor_ms / 1000.0);
-  std::printf("  solve ms: mean %.2f  variance %.2f  max %.2f   (without the first: mean %.2f var %.2f max %.2f)\n",
-              mean, var, mx, mean1, var1, mx1);
-  std::printf("  recorded solve ms mean %.2f; total solve time here %.1f s vs recorded %.1f s\n",
-              rec_sum / solves.size(), mean * solves.size() / 1000.0, rec_sum / 1000.0);
-  std::printf("  commands identical to the record: %zu of %zu (max |dv_target| %.3g m/s)\n", solves.size() - mismatches,
-              solves.size(), max_dt);
-  if (!json.empty()) {
-    std::ofstream f(json);
-    f << "{\"record\": \"" << record << "\", \"backend\": \"" << dp::toString(mpc.backend())
-      << "\", \"solves\": " << solves.size() << ", \"solver_ms_mean\": " << mean << ", \"solver_ms_var\": " << var
-      << ", \"solver_ms_max\": " << mx << ", \"solver_ms_mean_warm\": " << mean1 << ", \"solver_ms_max_warm\": " << mx1
-      << ", \"recorded_ms_mean\": " << rec_sum / solves.size() << ", \"mismatches\": " << mismatches << "}\n";
+  if (h.corridor_dp) {
+    std::printf("  corridor DP: %d solves, %.1f s (CPU, not in the solve times)\n", t.corridor_solves,
+                t.corridor_ms / 1000.0);
   }
+  std::printf("  solve ms: mean %.2f  variance %.2f  max %.2f   (without the first: mean %.2f var %.2f max %.2f)\n",
+              all.mean, all.var, all.max, warm.mean, warm.var, warm.max);
+  std::printf("  recorded solve ms mean %.2f; total solve time here %.1f s vs recorded %.1f s\n",
+              t.recorded_ms_sum / n, all.mean * n / 1000.0, t.recorded_ms_sum / 1000.0);
+  std::printf("  commands identical to the record: %zu of %zu (max |dv_target| %.3g m/s)\n", n - t.mismatches, n,
+              t.max_dv_target_mps);
+}
+
+void writeReplayJson(const std::string& path, const std::string& record, const char* backend, const ReplayTally& t) {
+  const size_t n = t.solve_ms.size();
+  const SolveStats all = solveStats(t.solve_ms, 0), warm = solveStats(t.solve_ms, 1);
+  const nlohmann::ordered_json j = {
+      {"record", record}, {"backend", backend}, {"solves", n}, {"solver_ms_mean", all.mean},
+      {"solver_ms_var", all.var}, {"solver_ms_max", all.max}, {"solver_ms_mean_warm", warm.mean},
+      {"solver_ms_max_warm", warm.max}, {"recorded_ms_mean", t.recorded_ms_sum / n}, {"mismatches", t.mismatches}};
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("--json " + path + ": cannot open for writing");
+  f << j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
+  f.close();
+  if (!f) throw std::runtime_error("--json " + path + ": write failed (disk full?)");
+}
+
+}  // namespace
+
+int runMpcReplay(const Args& args) {
+  const std::optional<ReplayOptions> o = parseReplayOptions(args);
+  if (!o) return 0;
+  mpcrec::Header h;
+  std::vector<mpcrec::Solve> solves;
+  mpcrec::read(o->record, &h, &solves);
+  if (solves.empty()) throw std::runtime_error(o->record + ": no solves recorded");
+  if (o->limit < 0) throw std::invalid_argument("--limit: expected >= 0");
+  if (o->limit > 0 && static_cast<size_t>(o->limit) < solves.size()) solves.resize(o->limit);
+  const model::VehicleParams vp = params::loadVehicle(o->ini);
+  const route::Route route = route::buildRoute(h.route);
+  const dp::GridSpec grid = recordedGrid(h, vp);
+  const dp::DpSettings settings = recordedSettings(h);
+  const auto t0 = std::chrono::steady_clock::now();
+  dp::RouteValue terminal = dp::loadOrSolveRouteDp(route, grid, vp, settings, h.soc_start, o->cache_dir);
+  const double route_dp_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const mpc::LookaheadOptions la = recordedLookahead(h, *o);
+  const dp::CorridorOptions co = recordedCorridor(h);
+  mpc::DpMpc mpc(route, grid, vp, settings, std::move(terminal), dp::parseBackend(o->backend),
+                 h.lookahead_steps > 0 ? &la : nullptr, h.corridor_dp ? &co : nullptr);
+  const ReplayTally t = replaySolves(mpc, solves, h, o->record);
+  printReport(o->record, h, dp::toString(mpc.backend()), route_dp_s, t);
+  if (!o->json.empty()) writeReplayJson(o->json, o->record, dp::toString(mpc.backend()), t);
   return 0;
 }
 

@@ -57,7 +57,8 @@ std::string resultsCsv(const std::vector<pareto::Point>& points, const pareto::P
        "red_light_violations,collisions\n";
   char b[256];
   for (const auto& p : points) {
-    o << p.variant.controller << "," << p.variant.label << ",\"" << p.variant.param << "\","
+    o << sweep::csvCell(p.variant.controller) << "," << sweep::csvCell(p.variant.label) << ","
+      << sweep::csvCell(p.variant.param) << ","
       << (p.complete ? "true" : "false");
     if (p.complete) {
       std::snprintf(b, sizeof b, ",%.3f,%.2f,%.2f,%+.2f,%d,%d,%d", p.fuel_g, p.time_s,

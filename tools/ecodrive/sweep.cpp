@@ -124,13 +124,6 @@ class FlatHandler : public nlohmann::json_sax<nlohmann::json> {
   std::string prefix_, key_;
 };
 
-std::string csvCell(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 std::string fmt(const char* format, double v) {
   char b[64];
   std::snprintf(b, sizeof b, format, v);
@@ -149,6 +142,13 @@ std::string spreadCell(const Spread& s, const char* f) {
 }
 
 }  // namespace
+
+std::string csvCell(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
 
 std::vector<std::string> splitList(const std::string& text, const std::string& option) {
   std::vector<std::string> out;

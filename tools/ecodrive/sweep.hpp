@@ -124,6 +124,8 @@ const std::vector<std::string>& summaryKeys();
 // scalar key of the summaries in the order first seen. One row per run; a run without summary has
 // complete = false and empty cells. Strings are quoted when they hold a comma, quote or line break.
 void writeResultsCsv(std::ostream& os, const std::vector<RunResult>& results);
+// One CSV cell: the text, quoted (its quotes doubled) when it holds a comma, quote or line break.
+std::string csvCell(const std::string& s);
 
 // Mean and spread of a sample. std is the sample standard deviation (n - 1); NaN when n < 2. All NaN for n = 0.
 struct Spread {

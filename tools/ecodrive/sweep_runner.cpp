@@ -137,10 +137,132 @@ FolderLock::~FolderLock() {
   for (int fd : fds_) close(fd);
 }
 
+namespace {
+
+// One pool's state: the runs waiting, the children running, and the tally so far.
+class Pool {
+ public:
+  Pool(const PoolOptions& o, std::FILE* progress, PoolOutcome* out) : o_(o), progress_(progress), out_(*out) {}
+
+  void add(const RunKey& k) { pending_.push_back(&k); }
+
+  // Keeps `jobs` children running until every run finished or a stop signal came (PoolOutcome::interrupted_by).
+  void run() {
+    t0_ = Clock::now();
+    while (!pending_.empty() || !running_.empty()) {
+      while (!pending_.empty() && static_cast<int>(running_.size()) < o_.jobs) {
+        launch(*pending_.front());
+        pending_.pop_front();
+      }
+      siginfo_t info;
+      const int sig = sigwaitinfo(&signals_.set(), &info);
+      if (sig < 0) {
+        if (errno == EINTR) continue;
+        throw std::runtime_error(std::string("sigwaitinfo: ") + std::strerror(errno));
+      }
+      if (sig == SIGCHLD) {
+        reapAll();
+        continue;
+      }
+      out_.interrupted_by = sig;
+      break;
+    }
+    if (out_.interrupted_by) stopRunning();
+  }
+
+ private:
+  void launch(const RunKey& k) {
+    const fs::path folder = controllerFolder(o_.out_dir, k);
+    fs::create_directories(folder);
+    // A leftover incomplete summary must not be read as this attempt's result.
+    fs::remove(summaryPath(o_.out_dir, k));
+    eco::cli::ChildSpec spec;
+    spec.exe = o_.runner_exe;
+    spec.argv = childArgv(o_.out_dir, k, o_.extra_args);
+    if (o_.run_args) {
+      const std::vector<std::string> own = o_.run_args(k);
+      spec.argv.insert(spec.argv.end(), own.begin(), own.end());
+    }
+    spec.log_path = logPath(o_.out_dir, k).string();
+    for (const auto& a : spec.argv) spec.log_header += (spec.log_header.empty() ? "# " : " ") + a;
+    spec.log_header += "\n";
+    spec.env = o_.child_env;
+    spec.die_with_parent = true;
+    const pid_t pid = eco::cli::startChild(spec, &signals_.childMask());
+    running_[pid] = {&k, Clock::now()};
+  }
+
+  // Books a finished child and prints its progress line.
+  void finish(pid_t pid, int status) {
+    const auto it = running_.find(pid);
+    if (it == running_.end()) return;  // not ours
+    const RunKey& k = *it->second.first;
+    const double run_s = std::chrono::duration<double>(Clock::now() - it->second.second).count();
+    running_.erase(it);
+    const bool ok = eco::cli::exitedCleanly(status) && runState(o_.out_dir, k) == RunState::kComplete;
+    std::string line;
+    if (ok) {
+      ++out_.succeeded;
+    } else {
+      ++out_.failed;
+      const std::string reason = failureReason(status, o_.out_dir, k);
+      out_.failures.push_back(describe(k) + ": " + reason + "  (log: " + logPath(o_.out_dir, k).string() + ")");
+      line = "  " + reason;
+    }
+    const int finished = out_.succeeded + out_.failed;
+    const int left = static_cast<int>(pending_.size() + running_.size());
+    const double elapsed_s = std::chrono::duration<double>(Clock::now() - t0_).count();
+    // Throughput so far (it already reflects the parallelism) times what is left.
+    const double eta_s = elapsed_s / finished * left;
+    std::fprintf(progress_, "sweep [%*d/%d] %-6s %-36s %7.1f s | %d failed, %d running | elapsed %s, ETA %s%s\n",
+                 static_cast<int>(std::to_string(out_.total).size()), out_.skipped + finished, out_.total,
+                 ok ? "ok" : "FAILED", describe(k).c_str(), run_s, out_.failed, static_cast<int>(running_.size()),
+                 minutesSeconds(elapsed_s).c_str(), left ? minutesSeconds(eta_s).c_str() : "0m00s", line.c_str());
+    std::fflush(progress_);
+  }
+
+  void reapAll() {
+    int status = 0;
+    pid_t pid;
+    while ((pid = waitpid(-1, &status, WNOHANG)) > 0) finish(pid, status);
+  }
+
+  // SIGTERM to every child, SIGKILL to those still there after kTermGrace_s; returns when all are reaped.
+  void stopRunning() {
+    std::fprintf(progress_, "ecodrive sweep: %s: stopping %zu running run%s\n", strsignal(out_.interrupted_by),
+                 running_.size(), running_.size() == 1 ? "" : "s");
+    for (const auto& [pid, run] : running_) kill(pid, SIGTERM);
+    const Clock::time_point deadline = Clock::now() + std::chrono::seconds(kTermGrace_s);
+    bool killed = false;
+    while (!running_.empty()) {
+      int status = 0;
+      pid_t pid;
+      while ((pid = waitpid(-1, &status, WNOHANG)) > 0) running_.erase(pid);
+      if (running_.empty()) break;
+      if (!killed && Clock::now() > deadline) {
+        for (const auto& [p, run] : running_) kill(p, SIGKILL);
+        killed = true;
+      }
+      timespec tick{0, 200 * 1000 * 1000};
+      sigtimedwait(&signals_.set(), nullptr, &tick);
+    }
+  }
+
+  const PoolOptions& o_;
+  std::FILE* progress_;
+  PoolOutcome& out_;
+  SignalScope signals_;
+  std::deque<const RunKey*> pending_;
+  std::map<pid_t, std::pair<const RunKey*, Clock::time_point>> running_;
+  Clock::time_point t0_;
+};
+
+}  // namespace
+
 PoolOutcome runPool(const std::vector<RunKey>& runs, const PoolOptions& o, std::FILE* progress) {
   PoolOutcome out;
   out.total = static_cast<int>(runs.size());
-  std::deque<const RunKey*> pending;
+  std::vector<const RunKey*> pending;
   for (const auto& k : runs) {
     if (runState(o.out_dir, k) == RunState::kComplete) {
       ++out.skipped;
@@ -152,100 +274,9 @@ PoolOutcome runPool(const std::vector<RunKey>& runs, const PoolOptions& o, std::
                out.skipped, pending.size(), o.jobs, o.jobs == 1 ? "" : "s", o.out_dir.string().c_str());
   std::fflush(progress);
   if (pending.empty()) return out;
-
-  SignalScope signals;
-  std::map<pid_t, std::pair<const RunKey*, Clock::time_point>> running;
-  const Clock::time_point t0 = Clock::now();
-  auto launch = [&](const RunKey& k) {
-    const fs::path folder = controllerFolder(o.out_dir, k);
-    fs::create_directories(folder);
-    // A leftover incomplete summary must not be read as this attempt's result.
-    fs::remove(summaryPath(o.out_dir, k));
-    eco::cli::ChildSpec spec;
-    spec.exe = o.runner_exe;
-    spec.argv = childArgv(o.out_dir, k, o.extra_args);
-    if (o.run_args) {
-      const std::vector<std::string> own = o.run_args(k);
-      spec.argv.insert(spec.argv.end(), own.begin(), own.end());
-    }
-    spec.log_path = logPath(o.out_dir, k).string();
-    for (const auto& a : spec.argv) spec.log_header += (spec.log_header.empty() ? "# " : " ") + a;
-    spec.log_header += "\n";
-    spec.env = o.child_env;
-    spec.die_with_parent = true;
-    const pid_t pid = eco::cli::startChild(spec, &signals.childMask());
-    running[pid] = {&k, Clock::now()};
-  };
-  auto finish = [&](pid_t pid, int status) {
-    const auto it = running.find(pid);
-    if (it == running.end()) return;  // not ours
-    const RunKey& k = *it->second.first;
-    const double run_s = std::chrono::duration<double>(Clock::now() - it->second.second).count();
-    running.erase(it);
-    const bool ok = eco::cli::exitedCleanly(status) && runState(o.out_dir, k) == RunState::kComplete;
-    std::string line;
-    if (ok) {
-      ++out.succeeded;
-    } else {
-      ++out.failed;
-      const std::string reason = failureReason(status, o.out_dir, k);
-      out.failures.push_back(describe(k) + ": " + reason + "  (log: " + logPath(o.out_dir, k).string() + ")");
-      line = "  " + reason;
-    }
-    const int finished = out.succeeded + out.failed;
-    const int left = static_cast<int>(pending.size() + running.size());
-    const double elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    // Throughput so far (it already reflects the parallelism) times what is left.
-    const double eta_s = elapsed_s / finished * left;
-    std::fprintf(progress, "sweep [%*d/%d] %-6s %-36s %7.1f s | %d failed, %d running | elapsed %s, ETA %s%s\n",
-                 static_cast<int>(std::to_string(out.total).size()), out.skipped + finished, out.total,
-                 ok ? "ok" : "FAILED", describe(k).c_str(), run_s, out.failed, static_cast<int>(running.size()),
-                 minutesSeconds(elapsed_s).c_str(), left ? minutesSeconds(eta_s).c_str() : "0m00s", line.c_str());
-    std::fflush(progress);
-  };
-  auto reapAll = [&]() {
-    int status = 0;
-    pid_t pid;
-    while ((pid = waitpid(-1, &status, WNOHANG)) > 0) finish(pid, status);
-  };
-
-  while (!pending.empty() || !running.empty()) {
-    while (!pending.empty() && static_cast<int>(running.size()) < o.jobs) {
-      launch(*pending.front());
-      pending.pop_front();
-    }
-    siginfo_t info;
-    const int sig = sigwaitinfo(&signals.set(), &info);
-    if (sig < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(std::string("sigwaitinfo: ") + std::strerror(errno));
-    }
-    if (sig == SIGCHLD) {
-      reapAll();
-      continue;
-    }
-    out.interrupted_by = sig;
-    break;
-  }
-  if (out.interrupted_by) {
-    std::fprintf(progress, "ecodrive sweep: %s: stopping %zu running run%s\n", strsignal(out.interrupted_by),
-                 running.size(), running.size() == 1 ? "" : "s");
-    for (const auto& [pid, run] : running) kill(pid, SIGTERM);
-    const Clock::time_point deadline = Clock::now() + std::chrono::seconds(kTermGrace_s);
-    bool killed = false;
-    while (!running.empty()) {
-      int status = 0;
-      pid_t pid;
-      while ((pid = waitpid(-1, &status, WNOHANG)) > 0) running.erase(pid);
-      if (running.empty()) break;
-      if (!killed && Clock::now() > deadline) {
-        for (const auto& [p, run] : running) kill(p, SIGKILL);
-        killed = true;
-      }
-      timespec tick{0, 200 * 1000 * 1000};
-      sigtimedwait(&signals.set(), nullptr, &tick);
-    }
-  }
+  Pool pool(o, progress, &out);  // blocks the pool's signals until it is done
+  for (const RunKey* k : pending) pool.add(*k);
+  pool.run();
   return out;
 }
 
