@@ -53,7 +53,7 @@ endif()
 
 # The scenario runner on the smoke corridor (sumo_networks/, target `corridors`).
 add_executable(test_cosim_runner ${CMAKE_CURRENT_SOURCE_DIR}/test_cosim_runner.cpp)
-target_link_libraries(test_cosim_runner PRIVATE eco_cosim GTest::gtest_main)
+target_link_libraries(test_cosim_runner PRIVATE eco_cosim nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_cosim_runner PRIVATE ECO_BINARY_DIR="${CMAKE_BINARY_DIR}"
                                                    ECO_SUMO_SERVER="${ECO_SUMO_SERVER}")
 if(TARGET corridors)

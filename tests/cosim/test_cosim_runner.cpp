@@ -3,8 +3,10 @@
 // input failing clearly with complete: false written.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 
@@ -43,6 +45,23 @@ std::string withoutTiming(const std::string& json) {
   static const std::regex timing(
       "  \"(solver_ms_mean|solver_ms_var|solver_ms_max|wall_s|real_time_factor)\": [^\n]*\n");
   return std::regex_replace(json, timing, "");
+}
+
+// summary.json is JSON whatever a message holds: quotes, backslashes, control characters and bytes that
+// are not UTF-8 (a file name) survive a parse; a non-finite number is null; the keys keep their order.
+TEST(CosimRunner, SummaryJsonParsesWhateverTheMessageHolds) {
+  RunSummary s;
+  s.controller = "dp-mpc";
+  s.error = "file \"a\\b.sumocfg\"\nline 2\x01 \xff";
+  s.fuel_g = std::nan("");
+  s.override_causes = {{"leader", 3}};
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(summaryJson(s));
+  EXPECT_EQ(j.at("error").get<std::string>(), "file \"a\\b.sumocfg\"\nline 2\x01 \xEF\xBF\xBD");
+  EXPECT_EQ(j.at("reason"), j.at("error"));
+  EXPECT_TRUE(j.at("fuel_g").is_null());
+  EXPECT_EQ(j.at("override_causes").at("leader"), 3);
+  EXPECT_EQ(j.begin().key(), "controller");
+  EXPECT_EQ((--j.end()).key(), "real_time_factor");
 }
 
 TEST(CosimRunner, BaselineOnSmokeCompletesWithEveryOutput) {
