@@ -41,84 +41,108 @@ struct RawConfig {
       th_kv40, th_kv100, th_exponent, th_rubbing_share, th_start_stop_min_c;
 };
 
+// Registers required keys of the INI on one options_description.
+class KeyAdder {
+ public:
+  explicit KeyAdder(po::options_description* d) : d_(d) {}
+  template <class T>
+  void operator()(const char* key, T* v) const {
+    d_->add_options()(key, po::value(v)->required());
+  }
+
+ private:
+  po::options_description* d_;
+};
+
+void describeFilesBodyDriveline(const KeyAdder& key, RawConfig* r) {
+  key("files.engine_fuel_points", &r->engine_fuel_points);
+  key("files.engine_closed_throttle", &r->engine_closed_throttle);
+  key("files.bsg_efficiency", &r->bsg_efficiency);
+  key("files.bsg_torque_limits", &r->bsg_torque_limits);
+  key("files.battery_cell", &r->battery_cell);
+  key("files.battery_capacity", &r->battery_capacity);
+  key("files.torque_converter", &r->torque_converter);
+  key("body.mass_kg", &r->mass_kg);
+  key("body.rotating_mass_factor", &r->rotating_mass_factor);
+  key("body.road_load_a_n", &r->road_load_a_n);
+  key("body.road_load_b_n_per_mps", &r->road_load_b);
+  key("body.road_load_c_n_per_mps2", &r->road_load_c);
+  key("body.wheel_radius_m", &r->wheel_radius_m);
+  key("body.gravity_mps2", &r->gravity_mps2);
+  key("driveline.gear_ratios", &r->gear_ratios);
+  key("driveline.final_drive_ratio", &r->final_drive_ratio);
+  key("driveline.gearbox_efficiency", &r->gearbox_efficiency);
+  key("driveline.gearbox_spin_loss_nm", &r->gearbox_spin_loss_nm);
+  key("driveline.upshift_light_rpm", &r->upshift_light_rpm);
+  key("driveline.upshift_min_after_rpm", &r->upshift_min_after_rpm);
+  key("driveline.upshift_full_rpm", &r->upshift_full_rpm);
+  key("driveline.upshift_load_knee", &r->upshift_load_knee);
+  key("driveline.shift_hysteresis_mps", &r->shift_hysteresis_mps);
+  key("driveline.tc_lockup_speed_mps", &r->tc_lockup_speed_mps);
+}
+
+void describeEngineBsgBattery(const KeyAdder& key, RawConfig* r) {
+  key("engine.source_displacement_l", &r->source_displacement_l);
+  key("engine.closed_throttle_source_displacement_l", &r->ct_source_displacement_l);
+  key("engine.displacement_l", &r->displacement_l);
+  key("engine.map_speed_min_rpm", &r->map_speed_min_rpm);
+  key("engine.map_speed_max_rpm", &r->map_speed_max_rpm);
+  key("engine.idle_speed_rpm", &r->idle_speed_rpm);
+  key("engine.max_speed_rpm", &r->max_speed_rpm);
+  key("engine.min_fire_speed_rpm", &r->min_fire_speed_rpm);
+  key("engine.idle_fuel_gps", &r->idle_fuel_gps);
+  key("engine.restart_fuel_g", &r->restart_fuel_g);
+  key("engine.inertia_kgm2", &r->eng_inertia_kgm2);
+  key("engine.fuel_lhv_mj_per_kg", &r->fuel_lhv_mj_per_kg);
+  key("engine.fuel_density_g_per_l", &r->fuel_density_g_per_l);
+  key("bsg.speed_scale", &r->bsg_speed_scale);
+  key("bsg.torque_scale", &r->bsg_torque_scale);
+  key("bsg.loss_scale", &r->bsg_loss_scale);
+  key("bsg.belt_ratio", &r->bsg_belt_ratio);
+  key("bsg.max_speed_rpm", &r->bsg_max_speed_rpm);
+  key("battery.temperature_c", &r->bat_temperature_c);
+  key("battery.cells_series", &r->cells_series);
+  key("battery.cells_parallel", &r->cells_parallel);
+  key("battery.max_discharge_a", &r->bat_max_discharge_a);
+  key("battery.max_charge_a", &r->bat_max_charge_a);
+  key("battery.soc_min", &r->soc_min);
+  key("battery.soc_max", &r->soc_max);
+  key("electrical.aux_power_w", &r->aux_power_w);
+}
+
+void describeControlThermal(const KeyAdder& key, RawConfig* r) {
+  key("driver.kp_per_s", &r->kp_per_s);
+  key("driver.ki_per_s2", &r->ki_per_s2);
+  key("driver.integral_limit_m", &r->integral_limit_m);
+  key("ems.soc_target", &r->soc_target);
+  key("ems.cs_gain_w_per_soc", &r->cs_gain_w_per_soc);
+  key("ems.cs_max_power_w", &r->cs_max_power_w);
+  key("ems.assist_load_fraction", &r->assist_load_fraction);
+  key("ems.assist_soc_min", &r->assist_soc_min);
+  key("ems.start_stop_speed_mps", &r->start_stop_speed_mps);
+  key("ems.start_stop_soc_min", &r->start_stop_soc_min);
+  key("simulation.step_s", &r->step_s);
+  key("accounting.soc_correction_efficiency", &r->soc_correction_efficiency);
+  key("thermal.thermostat_c", &r->th_thermostat_c);
+  key("thermal.specific_heat_j_per_kg_k", &r->th_specific_heat);
+  key("thermal.mass_per_kw_kg", &r->th_mass_per_kw);
+  key("thermal.exhaust_fraction_low_speed", &r->th_exhaust_low);
+  key("thermal.exhaust_fraction_high_speed", &r->th_exhaust_high);
+  key("thermal.ambient_conductance_w_per_k", &r->th_conductance);
+  key("thermal.oil_kv40_cst", &r->th_kv40);
+  key("thermal.oil_kv100_cst", &r->th_kv100);
+  key("thermal.friction_viscosity_exponent", &r->th_exponent);
+  key("thermal.rubbing_share", &r->th_rubbing_share);
+  key("thermal.start_stop_min_c", &r->th_start_stop_min_c);
+}
+
+// Every key of the INI, each bound to its field of *r.
 po::options_description describe(RawConfig* r) {
   po::options_description d("vehicle parameter file");
-  auto str = [&](const char* key, std::string* v) { d.add_options()(key, po::value(v)->required()); };
-  auto num = [&](const char* key, double* v) { d.add_options()(key, po::value(v)->required()); };
-  auto integer = [&](const char* key, int* v) { d.add_options()(key, po::value(v)->required()); };
-  str("files.engine_fuel_points", &r->engine_fuel_points);
-  str("files.engine_closed_throttle", &r->engine_closed_throttle);
-  str("files.bsg_efficiency", &r->bsg_efficiency);
-  str("files.bsg_torque_limits", &r->bsg_torque_limits);
-  str("files.battery_cell", &r->battery_cell);
-  str("files.battery_capacity", &r->battery_capacity);
-  str("files.torque_converter", &r->torque_converter);
-  num("body.mass_kg", &r->mass_kg);
-  num("body.rotating_mass_factor", &r->rotating_mass_factor);
-  num("body.road_load_a_n", &r->road_load_a_n);
-  num("body.road_load_b_n_per_mps", &r->road_load_b);
-  num("body.road_load_c_n_per_mps2", &r->road_load_c);
-  num("body.wheel_radius_m", &r->wheel_radius_m);
-  num("body.gravity_mps2", &r->gravity_mps2);
-  str("driveline.gear_ratios", &r->gear_ratios);
-  num("driveline.final_drive_ratio", &r->final_drive_ratio);
-  num("driveline.gearbox_efficiency", &r->gearbox_efficiency);
-  num("driveline.gearbox_spin_loss_nm", &r->gearbox_spin_loss_nm);
-  num("driveline.upshift_light_rpm", &r->upshift_light_rpm);
-  num("driveline.upshift_min_after_rpm", &r->upshift_min_after_rpm);
-  num("driveline.upshift_full_rpm", &r->upshift_full_rpm);
-  num("driveline.upshift_load_knee", &r->upshift_load_knee);
-  num("driveline.shift_hysteresis_mps", &r->shift_hysteresis_mps);
-  num("driveline.tc_lockup_speed_mps", &r->tc_lockup_speed_mps);
-  num("engine.source_displacement_l", &r->source_displacement_l);
-  num("engine.closed_throttle_source_displacement_l", &r->ct_source_displacement_l);
-  num("engine.displacement_l", &r->displacement_l);
-  num("engine.map_speed_min_rpm", &r->map_speed_min_rpm);
-  num("engine.map_speed_max_rpm", &r->map_speed_max_rpm);
-  num("engine.idle_speed_rpm", &r->idle_speed_rpm);
-  num("engine.max_speed_rpm", &r->max_speed_rpm);
-  num("engine.min_fire_speed_rpm", &r->min_fire_speed_rpm);
-  num("engine.idle_fuel_gps", &r->idle_fuel_gps);
-  num("engine.restart_fuel_g", &r->restart_fuel_g);
-  num("engine.inertia_kgm2", &r->eng_inertia_kgm2);
-  num("engine.fuel_lhv_mj_per_kg", &r->fuel_lhv_mj_per_kg);
-  num("engine.fuel_density_g_per_l", &r->fuel_density_g_per_l);
-  num("bsg.speed_scale", &r->bsg_speed_scale);
-  num("bsg.torque_scale", &r->bsg_torque_scale);
-  num("bsg.loss_scale", &r->bsg_loss_scale);
-  num("bsg.belt_ratio", &r->bsg_belt_ratio);
-  num("bsg.max_speed_rpm", &r->bsg_max_speed_rpm);
-  num("battery.temperature_c", &r->bat_temperature_c);
-  integer("battery.cells_series", &r->cells_series);
-  integer("battery.cells_parallel", &r->cells_parallel);
-  num("battery.max_discharge_a", &r->bat_max_discharge_a);
-  num("battery.max_charge_a", &r->bat_max_charge_a);
-  num("battery.soc_min", &r->soc_min);
-  num("battery.soc_max", &r->soc_max);
-  num("electrical.aux_power_w", &r->aux_power_w);
-  num("driver.kp_per_s", &r->kp_per_s);
-  num("driver.ki_per_s2", &r->ki_per_s2);
-  num("driver.integral_limit_m", &r->integral_limit_m);
-  num("ems.soc_target", &r->soc_target);
-  num("ems.cs_gain_w_per_soc", &r->cs_gain_w_per_soc);
-  num("ems.cs_max_power_w", &r->cs_max_power_w);
-  num("ems.assist_load_fraction", &r->assist_load_fraction);
-  num("ems.assist_soc_min", &r->assist_soc_min);
-  num("ems.start_stop_speed_mps", &r->start_stop_speed_mps);
-  num("ems.start_stop_soc_min", &r->start_stop_soc_min);
-  num("simulation.step_s", &r->step_s);
-  num("accounting.soc_correction_efficiency", &r->soc_correction_efficiency);
-  num("thermal.thermostat_c", &r->th_thermostat_c);
-  num("thermal.specific_heat_j_per_kg_k", &r->th_specific_heat);
-  num("thermal.mass_per_kw_kg", &r->th_mass_per_kw);
-  num("thermal.exhaust_fraction_low_speed", &r->th_exhaust_low);
-  num("thermal.exhaust_fraction_high_speed", &r->th_exhaust_high);
-  num("thermal.ambient_conductance_w_per_k", &r->th_conductance);
-  num("thermal.oil_kv40_cst", &r->th_kv40);
-  num("thermal.oil_kv100_cst", &r->th_kv100);
-  num("thermal.friction_viscosity_exponent", &r->th_exponent);
-  num("thermal.rubbing_share", &r->th_rubbing_share);
-  num("thermal.start_stop_min_c", &r->th_start_stop_min_c);
+  const KeyAdder key(&d);
+  describeFilesBodyDriveline(key, r);
+  describeEngineBsgBattery(key, r);
+  describeControlThermal(key, r);
   return d;
 }
 
@@ -219,18 +243,7 @@ plant::ThermalParams thermalParams(const RawConfig& r, const Checker& c, const m
   return th;
 }
 
-}  // namespace
-
-std::string defaultVehicleIni() { return shippedPath("config", ECO_CONFIG_DIR) + "/vehicle.ini"; }
-std::string defaultDataDir() { return shippedPath("data", ECO_DATA_DIR); }
-
-VehicleConfig loadConfig(const std::string& ini_path, const std::string& data_dir) {
-  const RawConfig r = readIni(ini_path);
-  const Checker c(ini_path);
-  VehicleConfig cfg{};
-  cfg.ini_path = ini_path;
-  model::VehicleParams& p = cfg.vehicle;
-
+void loadBody(const RawConfig& r, const Checker& c, model::VehicleParams* p) {
   c.range("body.mass_kg", r.mass_kg, 300.0, 10000.0, "kg");
   c.range("body.rotating_mass_factor", r.rotating_mass_factor, 1.0, 1.5, "(1 = rotating mass off)");
   c.range("body.road_load_a_n", r.road_load_a_n, 0.0, 2000.0, "N");
@@ -238,15 +251,17 @@ VehicleConfig loadConfig(const std::string& ini_path, const std::string& data_di
   c.range("body.road_load_c_n_per_mps2", r.road_load_c, 0.0, 5.0, "N/(m/s)^2");
   c.range("body.wheel_radius_m", r.wheel_radius_m, 0.15, 0.6, "m");
   c.range("body.gravity_mps2", r.gravity_mps2, 9.7, 9.9, "m/s^2");
-  p.mass_kg = static_cast<float>(r.mass_kg);
-  p.rotating_mass_factor = static_cast<float>(r.rotating_mass_factor);
-  p.road_load_a_n = static_cast<float>(r.road_load_a_n);
-  p.road_load_b_n_per_mps = static_cast<float>(r.road_load_b);
-  p.road_load_c_n_per_mps2 = static_cast<float>(r.road_load_c);
-  p.wheel_radius_m = static_cast<float>(r.wheel_radius_m);
-  p.gravity_mps2 = static_cast<float>(r.gravity_mps2);
+  p->mass_kg = static_cast<float>(r.mass_kg);
+  p->rotating_mass_factor = static_cast<float>(r.rotating_mass_factor);
+  p->road_load_a_n = static_cast<float>(r.road_load_a_n);
+  p->road_load_b_n_per_mps = static_cast<float>(r.road_load_b);
+  p->road_load_c_n_per_mps2 = static_cast<float>(r.road_load_c);
+  p->wheel_radius_m = static_cast<float>(r.wheel_radius_m);
+  p->gravity_mps2 = static_cast<float>(r.gravity_mps2);
+}
 
-  // --- engine ---
+// The engine: limits, fuel and the maps (fuel, closed throttle, WOT), checked against each other.
+void loadEngine(const RawConfig& r, const Checker& c, const std::string& data_dir, model::VehicleParams* p) {
   c.range("engine.source_displacement_l", r.source_displacement_l, 0.5, 8.0, "L");
   c.range("engine.closed_throttle_source_displacement_l", r.ct_source_displacement_l, 0.5, 8.0, "L");
   c.range("engine.displacement_l", r.displacement_l, 0.5, 8.0, "L");
@@ -265,27 +280,29 @@ VehicleConfig loadConfig(const std::string& ini_path, const std::string& data_di
   c.range("engine.inertia_kgm2", r.eng_inertia_kgm2, 0.01, 2.0, "kg m^2");
   c.range("engine.fuel_lhv_mj_per_kg", r.fuel_lhv_mj_per_kg, 20.0, 60.0, "MJ/kg");
   c.range("engine.fuel_density_g_per_l", r.fuel_density_g_per_l, 600.0, 900.0, "g/L");
-  p.eng_idle_speed_radps = static_cast<float>(r.idle_speed_rpm * kRpmToRadps);
-  p.eng_max_speed_radps = static_cast<float>(r.max_speed_rpm * kRpmToRadps);
-  p.eng_min_fire_speed_radps = static_cast<float>(r.min_fire_speed_rpm * kRpmToRadps);
-  p.eng_idle_fuel_gps = static_cast<float>(r.idle_fuel_gps);
-  p.eng_restart_fuel_g = static_cast<float>(r.restart_fuel_g);
-  p.eng_inertia_kgm2 = static_cast<float>(r.eng_inertia_kgm2);
-  p.fuel_lhv_j_per_g = static_cast<float>(r.fuel_lhv_mj_per_kg * 1e3);
-  p.fuel_density_g_per_l = static_cast<float>(r.fuel_density_g_per_l);
+  p->eng_idle_speed_radps = static_cast<float>(r.idle_speed_rpm * kRpmToRadps);
+  p->eng_max_speed_radps = static_cast<float>(r.max_speed_rpm * kRpmToRadps);
+  p->eng_min_fire_speed_radps = static_cast<float>(r.min_fire_speed_rpm * kRpmToRadps);
+  p->eng_idle_fuel_gps = static_cast<float>(r.idle_fuel_gps);
+  p->eng_restart_fuel_g = static_cast<float>(r.restart_fuel_g);
+  p->eng_inertia_kgm2 = static_cast<float>(r.eng_inertia_kgm2);
+  p->fuel_lhv_j_per_g = static_cast<float>(r.fuel_lhv_mj_per_kg * 1e3);
+  p->fuel_density_g_per_l = static_cast<float>(r.fuel_density_g_per_l);
   fillEngineMaps({data_dir + "/" + r.engine_fuel_points, r.source_displacement_l,
                   data_dir + "/" + r.engine_closed_throttle, r.ct_source_displacement_l, r.displacement_l,
                   r.map_speed_min_rpm * kRpmToRadps, r.map_speed_max_rpm * kRpmToRadps},
-                 &p);
+                 p);
   // The idle fuel is the map's value at idle and no load; a disagreement means the INI and the map drifted.
-  const double map_idle_gps = lookup(p.eng_fuel_rate_gps, p.eng_idle_speed_radps, 0.0f);
+  const double map_idle_gps = lookup(p->eng_fuel_rate_gps, p->eng_idle_speed_radps, 0.0f);
   c.require(std::fabs(r.idle_fuel_gps - map_idle_gps) <= 0.05 * map_idle_gps, "engine.idle_fuel_gps", r.idle_fuel_gps,
             "within 5 % of the gridded fuel map at idle speed and 0 N m (" + std::to_string(map_idle_gps) + " g/s)");
-  const float idle_max_nm = lookup(p.eng_max_torque_nm, p.eng_idle_speed_radps);
+  const float idle_max_nm = lookup(p->eng_max_torque_nm, p->eng_idle_speed_radps);
   c.require(idle_max_nm > 0.0f, "engine.idle_speed_rpm", r.idle_speed_rpm,
             "an idle speed where the engine map has a positive WOT torque");
+}
 
-  // --- driveline ---
+// Gears, final drive, losses and the shift lines derived from the upshift speeds; the torque converter.
+void loadDriveline(const RawConfig& r, const Checker& c, const std::string& data_dir, model::VehicleParams* p) {
   const std::vector<double> ratios = parseList(c, "driveline.gear_ratios", r.gear_ratios);
   c.require(!ratios.empty() && ratios.size() <= static_cast<std::size_t>(model::kMaxGears), "driveline.gear_ratios",
             static_cast<double>(ratios.size()), "1 to " + std::to_string(model::kMaxGears) + " gear ratios");
@@ -306,15 +323,15 @@ VehicleConfig loadConfig(const std::string& ini_path, const std::string& data_di
             "value <= engine.max_speed_rpm");
   c.range("driveline.tc_lockup_speed_mps", r.tc_lockup_speed_mps, 0.0, 30.0, "m/s");
   c.range("driveline.upshift_load_knee", r.upshift_load_knee, 0.0, 0.9, "(load fraction)");
-  p.shift_load_knee = static_cast<float>(r.upshift_load_knee);
-  p.n_gears = static_cast<int>(ratios.size());
-  p.final_drive_ratio = static_cast<float>(r.final_drive_ratio);
-  p.gearbox_efficiency = static_cast<float>(r.gearbox_efficiency);
-  p.gearbox_spin_loss_nm = static_cast<float>(r.gearbox_spin_loss_nm);
+  p->shift_load_knee = static_cast<float>(r.upshift_load_knee);
+  p->n_gears = static_cast<int>(ratios.size());
+  p->final_drive_ratio = static_cast<float>(r.final_drive_ratio);
+  p->gearbox_efficiency = static_cast<float>(r.gearbox_efficiency);
+  p->gearbox_spin_loss_nm = static_cast<float>(r.gearbox_spin_loss_nm);
   for (int g = 0; g < model::kMaxGears; ++g) {
-    p.gear_ratio[g] = g < p.n_gears ? static_cast<float>(ratios[g]) : 0.0f;
-    p.shift_up_light_mps[g] = 0.0f;
-    p.shift_up_full_mps[g] = 0.0f;
+    p->gear_ratio[g] = g < p->n_gears ? static_cast<float>(ratios[g]) : 0.0f;
+    p->shift_up_light_mps[g] = 0.0f;
+    p->shift_up_full_mps[g] = 0.0f;
   }
   // Upshift g -> g+1 at the vehicle speed where the engine in g reaches the upshift speed; at light
   // load not before the engine would run at least upshift_min_after_rpm in g+1 (no lugging).
@@ -322,36 +339,39 @@ VehicleConfig loadConfig(const std::string& ini_path, const std::string& data_di
     return rpm * kRpmToRadps * r.wheel_radius_m / (ratios[g] * r.final_drive_ratio);
   };
   double min_gap_mps = 1e9;
-  for (int g = 0; g + 1 < p.n_gears; ++g) {
+  for (int g = 0; g + 1 < p->n_gears; ++g) {
     const double light = std::max(speedAt(r.upshift_light_rpm, g), speedAt(r.upshift_min_after_rpm, g + 1));
     const double full = speedAt(r.upshift_full_rpm, g);
     c.require(light < full, "driveline.upshift_light_rpm", r.upshift_light_rpm,
               "light-load upshift below the full-load one in every gear (gear " + std::to_string(g + 1) + ")");
-    p.shift_up_light_mps[g] = static_cast<float>(light);
-    p.shift_up_full_mps[g] = static_cast<float>(full);
-    min_gap_mps = std::min(min_gap_mps, g == 0 ? light : light - p.shift_up_light_mps[g - 1]);
+    p->shift_up_light_mps[g] = static_cast<float>(light);
+    p->shift_up_full_mps[g] = static_cast<float>(full);
+    min_gap_mps = std::min(min_gap_mps, g == 0 ? light : light - p->shift_up_light_mps[g - 1]);
   }
   c.require(r.shift_hysteresis_mps > 0.0 && r.shift_hysteresis_mps < min_gap_mps, "driveline.shift_hysteresis_mps",
             r.shift_hysteresis_mps,
             "0 < value < the smallest gap between light-load upshift lines (" + std::to_string(min_gap_mps) + " m/s)");
-  p.shift_hysteresis_mps = static_cast<float>(r.shift_hysteresis_mps);
-  p.tc_lockup_speed_mps = static_cast<float>(r.tc_lockup_speed_mps);
-  fillTorqueConverter(data_dir + "/" + r.torque_converter, &p);
+  p->shift_hysteresis_mps = static_cast<float>(r.shift_hysteresis_mps);
+  p->tc_lockup_speed_mps = static_cast<float>(r.tc_lockup_speed_mps);
+  fillTorqueConverter(data_dir + "/" + r.torque_converter, p);
+}
 
-  // --- BSG ---
+void loadBsg(const RawConfig& r, const Checker& c, const std::string& data_dir, model::VehicleParams* p) {
   c.range("bsg.speed_scale", r.bsg_speed_scale, 0.2, 5.0, "");
   c.range("bsg.torque_scale", r.bsg_torque_scale, 0.05, 5.0, "");
   c.range("bsg.loss_scale", r.bsg_loss_scale, 0.5, 5.0, "(1 = the source map's losses)");
   c.range("bsg.belt_ratio", r.bsg_belt_ratio, 1.0, 5.0, "");
   c.require(r.bsg_max_speed_rpm >= r.bsg_belt_ratio * r.max_speed_rpm && r.bsg_max_speed_rpm <= 30000.0,
             "bsg.max_speed_rpm", r.bsg_max_speed_rpm, "belt_ratio x engine.max_speed_rpm <= value <= 30000 rpm");
-  p.bsg_belt_ratio = static_cast<float>(r.bsg_belt_ratio);
-  p.bsg_max_speed_radps = static_cast<float>(r.bsg_max_speed_rpm * kRpmToRadps);
+  p->bsg_belt_ratio = static_cast<float>(r.bsg_belt_ratio);
+  p->bsg_max_speed_radps = static_cast<float>(r.bsg_max_speed_rpm * kRpmToRadps);
   fillBsgMaps({data_dir + "/" + r.bsg_efficiency, data_dir + "/" + r.bsg_torque_limits, r.bsg_speed_scale,
                r.bsg_torque_scale, r.bsg_loss_scale, r.bsg_max_speed_rpm * kRpmToRadps},
-              &p);
+              p);
+}
 
-  // --- battery ---
+// The pack (its cells from the data maps), its current limits and SoC window; the auxiliary load.
+void loadBattery(const RawConfig& r, const Checker& c, const std::string& data_dir, model::VehicleParams* p) {
   c.range("battery.cells_series", r.cells_series, 1, 100, "cells");
   c.range("battery.cells_parallel", r.cells_parallel, 1, 20, "strings");
   c.require(r.soc_min >= 0.0 && r.soc_min < r.soc_max, "battery.soc_min", r.soc_min,
@@ -365,23 +385,25 @@ VehicleConfig loadConfig(const std::string& ini_path, const std::string& data_di
   double v_max = 0.0, v_min = 0.0;
   fillBattery({data_dir + "/" + r.battery_cell, data_dir + "/" + r.battery_capacity, r.bat_temperature_c,
                r.cells_series, r.cells_parallel},
-              &p, &v_max, &v_min);
+              p, &v_max, &v_min);
   // 48 V class: the bus stays below 60 V (ISO 21780 / VDA 320 upper limit).
   c.require(v_max <= 60.0, "battery.cells_series", r.cells_series,
             "cells_series x cell max voltage <= 60 V (48 V class); it gives " + std::to_string(v_max) + " V");
-  p.bat_max_discharge_a = static_cast<float>(r.bat_max_discharge_a);
-  p.bat_max_charge_a = static_cast<float>(r.bat_max_charge_a);
-  p.soc_min = static_cast<float>(r.soc_min);
-  p.soc_max = static_cast<float>(r.soc_max);
+  p->bat_max_discharge_a = static_cast<float>(r.bat_max_discharge_a);
+  p->bat_max_charge_a = static_cast<float>(r.bat_max_charge_a);
+  p->soc_min = static_cast<float>(r.soc_min);
+  p->soc_max = static_cast<float>(r.soc_max);
   c.range("electrical.aux_power_w", r.aux_power_w, 0.0, 5000.0, "W");
-  p.aux_power_w = static_cast<float>(r.aux_power_w);
+  p->aux_power_w = static_cast<float>(r.aux_power_w);
+}
 
-  // --- driver, EMS, simulation ---
+// The speed-tracking driver, the baseline energy management and the plant's step and accounting.
+void loadDriverEmsPlant(const RawConfig& r, const Checker& c, VehicleConfig* cfg) {
   c.range("driver.kp_per_s", r.kp_per_s, 0.01, 20.0, "1/s");
   c.range("driver.ki_per_s2", r.ki_per_s2, 0.0, 20.0, "1/s^2");
   c.range("driver.integral_limit_m", r.integral_limit_m, 0.0, 100.0, "m");
-  cfg.driver = {static_cast<float>(r.kp_per_s), static_cast<float>(r.ki_per_s2),
-                static_cast<float>(r.integral_limit_m)};
+  cfg->driver = {static_cast<float>(r.kp_per_s), static_cast<float>(r.ki_per_s2),
+                 static_cast<float>(r.integral_limit_m)};
   c.require(r.soc_target > r.soc_min && r.soc_target < r.soc_max, "ems.soc_target", r.soc_target,
             "battery.soc_min < value < battery.soc_max");
   c.range("ems.cs_gain_w_per_soc", r.cs_gain_w_per_soc, 0.0, 1e6, "W per unit SoC");
@@ -392,13 +414,32 @@ VehicleConfig loadConfig(const std::string& ini_path, const std::string& data_di
   c.range("ems.start_stop_speed_mps", r.start_stop_speed_mps, 0.0, 10.0, "m/s");
   c.require(r.start_stop_soc_min >= r.soc_min && r.start_stop_soc_min < r.soc_max, "ems.start_stop_soc_min",
             r.start_stop_soc_min, "battery.soc_min <= value < battery.soc_max");
-  cfg.ems = {static_cast<float>(r.soc_target),        static_cast<float>(r.cs_gain_w_per_soc),
-             static_cast<float>(r.cs_max_power_w),    static_cast<float>(r.assist_load_fraction),
-             static_cast<float>(r.assist_soc_min),    static_cast<float>(r.start_stop_speed_mps),
-             static_cast<float>(r.start_stop_soc_min)};
+  cfg->ems = {static_cast<float>(r.soc_target),        static_cast<float>(r.cs_gain_w_per_soc),
+              static_cast<float>(r.cs_max_power_w),    static_cast<float>(r.assist_load_fraction),
+              static_cast<float>(r.assist_soc_min),    static_cast<float>(r.start_stop_speed_mps),
+              static_cast<float>(r.start_stop_soc_min)};
   c.range("simulation.step_s", r.step_s, 0.001, 1.0, "s");
   c.range("accounting.soc_correction_efficiency", r.soc_correction_efficiency, 0.05, 1.0, "");
-  cfg.plant = {static_cast<float>(r.step_s), static_cast<float>(r.soc_correction_efficiency)};
+  cfg->plant = {static_cast<float>(r.step_s), static_cast<float>(r.soc_correction_efficiency)};
+}
+
+}  // namespace
+
+std::string defaultVehicleIni() { return shippedPath("config", ECO_CONFIG_DIR) + "/vehicle.ini"; }
+std::string defaultDataDir() { return shippedPath("data", ECO_DATA_DIR); }
+
+VehicleConfig loadConfig(const std::string& ini_path, const std::string& data_dir) {
+  const RawConfig r = readIni(ini_path);
+  const Checker c(ini_path);
+  VehicleConfig cfg{};
+  cfg.ini_path = ini_path;
+  model::VehicleParams& p = cfg.vehicle;
+  loadBody(r, c, &p);
+  loadEngine(r, c, data_dir, &p);
+  loadDriveline(r, c, data_dir, &p);
+  loadBsg(r, c, data_dir, &p);
+  loadBattery(r, c, data_dir, &p);
+  loadDriverEmsPlant(r, c, &cfg);
   cfg.thermal = thermalParams(r, c, p, r.map_speed_min_rpm * kRpmToRadps, r.map_speed_max_rpm * kRpmToRadps);
   return cfg;
 }
