@@ -122,92 +122,113 @@ float Plant::limitBsgByBattery(float w_bsg_radps, float bsg_torque_nm, float ext
   return lo * bsg_torque_nm;
 }
 
-PlantStepOutput Plant::step(const PlantStepInput& in) {
-  PlantStepOutput out{};
-  const float v = std::max(in.speed_mps, 0.0f);
-  const float dt = in.dt_s;
-  const float mass = model::effectiveMass_kg(p_);
-  const float r = p_.wheel_radius_m;
-  const float f_road = model::roadLoadForce_n(p_, v, in.grade_rad);
-  const float f_want = mass * in.accel_mps2 + f_road;
-  const bool standing = v < kStandstill_mps;
-  const bool standing_braking = standing && in.accel_mps2 <= 0.0f;
-  const float f_full = fullLoadWheelForce_n(p_, v);
-  out.pedal = f_full > 0.0f ? f_want / f_full : 0.0f;
+// Steps 1-3 of plant.hpp: the wanted force, the gear, engine on or off and a restart's cranking power.
+struct Plant::Demand {
+  float v_mps, dt_s, mass_kg, f_road_n, f_want_n;
+  bool standing, standing_braking;
+  int gear;
+  float w_turb_radps, turbine_want_nm;
+  bool engine_on, restarted;
+  float crank_w;  // cranking energy 1/2 J w_idle^2 over the step of a restart, drawn through the BSG
+};
 
-  const int gear = standing ? 0 : nextGear(p_, state_.gear, v, std::clamp(out.pedal, 0.0f, 1.0f));
-  const float w_turb = model::turbineSpeed_radps(p_, v, gear);
-  const float turbine_want = model::inputTorqueForWheel_nm(p_, f_want * r, gear);
-  const float traction_want_n = standing_braking ? 0.0f : f_want;
-  const bool wants_on =
-      in.split ? in.split->engine_on : baselineEngineOn(ems_, v, traction_want_n, static_cast<float>(state_.soc));
-  out.stop_inhibited_cold = !wants_on && state_.engine_temp_c < th_.start_stop_min_c;
-  const bool engine_on = wants_on || out.stop_inhibited_cold;
-  const bool restarted = engine_on && !state_.engine_on;
-
-  float w_eng = 0.0f, t_eng = 0.0f, t_bsg = 0.0f, w_bsg = 0.0f, bsg_el_w = 0.0f, current_a = 0.0f;
+// Steps 4-5: the crank's operating point and torques, and the battery current they draw.
+struct Plant::Drive {
+  float w_eng_radps = 0.0f, t_eng_nm = 0.0f, t_bsg_nm = 0.0f, w_bsg_radps = 0.0f, bsg_el_w = 0.0f, current_a = 0.0f;
   float turbine_nm = 0.0f, turbine_free_nm = 0.0f;
-  // Cranking energy 1/2 J w_idle^2 drawn by the BSG in the step of a restart (motoring efficiency at idle).
-  float crank_w = 0.0f;
-  if (restarted) {
-    const float w_idle = p_.eng_idle_speed_radps;
-    const float eta = model::lookup(p_.bsg_efficiency, model::bsgSpeed_radps(p_, w_idle), 0.0f);
-    crank_w = 0.5f * p_.eng_inertia_kgm2 * w_idle * w_idle / std::max(eta, 0.05f) / dt;
-  }
   // Crank-side inertia torque per unit vehicle acceleration, with the converter locked (open, the
   // converter decouples the engine and its speed follows the converter's quasi-static balance).
   float inertia_nm_per_mps2 = 0.0f;
-  float crank_del = 0.0f;
-  bool gearbox_idle = standing;  // nothing turns the gearbox: no spin loss, no force
-  if (engine_on) {
-    const CrankPoint cp = crankPoint(v, w_turb, turbine_want, standing_braking);
-    gearbox_idle = cp.neutral;
-    if (cp.locked) inertia_nm_per_mps2 = p_.eng_inertia_kgm2 * model::overallRatio(p_, gear) / r;
-    const float crank_want = cp.crank_wanted_nm + inertia_nm_per_mps2 * in.accel_mps2;
-    w_eng = cp.engine_speed_radps;
-    w_bsg = model::bsgSpeed_radps(p_, w_eng);
-    const float t_ct = model::engineClosedThrottleTorque_nm(p_, w_eng);
-    const float t_max = model::engineMaxTorque_nm(p_, w_eng);
-    const float belt = p_.bsg_belt_ratio;
-    if (in.split) {
-      t_eng = std::clamp(in.split->engine_torque_nm, t_ct, t_max);
-      // The SoC window holds for any controller: no discharge at or below soc_min, no charge at or above soc_max.
-      const float tb_max = state_.soc <= p_.soc_min ? 0.0f : model::bsgMaxTorque_nm(p_, w_bsg);
-      const float tb_min = state_.soc >= p_.soc_max ? 0.0f : model::bsgMinTorque_nm(p_, w_bsg);
-      t_bsg = std::clamp(in.split->bsg_torque_nm, tb_min, tb_max);
-    } else {
-      const EmsSplit s = baselineSplit(p_, ems_, w_eng, crank_want, static_cast<float>(state_.soc));
-      t_eng = s.engine_torque_nm;
-      t_bsg = s.bsg_torque_nm;
-    }
-    t_bsg = limitBsgByBattery(w_bsg, t_bsg, crank_w, &current_a, &bsg_el_w);
-    // The baseline's engine makes up what the battery would not let the BSG give.
-    if (!in.split) t_eng = std::clamp(crank_want - belt * t_bsg, t_ct, t_max);
-    crank_del = t_eng + belt * t_bsg;
-    turbine_free_nm = turbineTorque_nm(cp, w_turb, crank_del);
-    turbine_nm = turbine_free_nm - inertia_nm_per_mps2 * in.accel_mps2;
-    out.tc_locked = cp.locked;
-    out.tc_speed_ratio = cp.locked || cp.coupled ? 1.0f : model::tcSpeedRatio(w_eng, w_turb);
-  } else {
-    limitBsgByBattery(0.0f, 0.0f, crank_w, &current_a, &bsg_el_w);
-    out.tc_speed_ratio = 0.0f;
-  }
+  float crank_del_nm = 0.0f;  // engine + belt x BSG torque delivered at the crank
+  bool gearbox_idle = false;  // nothing turns the gearbox: no spin loss, no force
+};
 
-  // Wheel forces: the friction brakes take whatever the powertrain gives beyond the wanted force.
-  float f_pt = gearbox_idle ? 0.0f : model::wheelTorque_nm(p_, turbine_nm, gear) / r;
+Plant::Demand Plant::demand(const PlantStepInput& in, PlantStepOutput* out) const {
+  Demand d{};
+  d.v_mps = std::max(in.speed_mps, 0.0f);
+  d.dt_s = in.dt_s;
+  d.mass_kg = model::effectiveMass_kg(p_);
+  d.f_road_n = model::roadLoadForce_n(p_, d.v_mps, in.grade_rad);
+  d.f_want_n = d.mass_kg * in.accel_mps2 + d.f_road_n;
+  d.standing = d.v_mps < kStandstill_mps;
+  d.standing_braking = d.standing && in.accel_mps2 <= 0.0f;
+  const float f_full = fullLoadWheelForce_n(p_, d.v_mps);
+  out->pedal = f_full > 0.0f ? d.f_want_n / f_full : 0.0f;
+
+  d.gear = d.standing ? 0 : nextGear(p_, state_.gear, d.v_mps, std::clamp(out->pedal, 0.0f, 1.0f));
+  d.w_turb_radps = model::turbineSpeed_radps(p_, d.v_mps, d.gear);
+  d.turbine_want_nm = model::inputTorqueForWheel_nm(p_, d.f_want_n * p_.wheel_radius_m, d.gear);
+  const float traction_want_n = d.standing_braking ? 0.0f : d.f_want_n;
+  const bool wants_on =
+      in.split ? in.split->engine_on : baselineEngineOn(ems_, d.v_mps, traction_want_n, static_cast<float>(state_.soc));
+  out->stop_inhibited_cold = !wants_on && state_.engine_temp_c < th_.start_stop_min_c;
+  d.engine_on = wants_on || out->stop_inhibited_cold;
+  d.restarted = d.engine_on && !state_.engine_on;
+  if (d.restarted) {
+    const float w_idle = p_.eng_idle_speed_radps;
+    const float eta = model::lookup(p_.bsg_efficiency, model::bsgSpeed_radps(p_, w_idle), 0.0f);
+    d.crank_w = 0.5f * p_.eng_inertia_kgm2 * w_idle * w_idle / std::max(eta, 0.05f) / d.dt_s;
+  }
+  return d;
+}
+
+Plant::Drive Plant::drive(const Demand& d, const PlantStepInput& in, PlantStepOutput* out) const {
+  Drive dr;
+  dr.gearbox_idle = d.standing;
+  if (!d.engine_on) {
+    limitBsgByBattery(0.0f, 0.0f, d.crank_w, &dr.current_a, &dr.bsg_el_w);
+    out->tc_speed_ratio = 0.0f;
+    return dr;
+  }
+  const CrankPoint cp = crankPoint(d.v_mps, d.w_turb_radps, d.turbine_want_nm, d.standing_braking);
+  dr.gearbox_idle = cp.neutral;
+  if (cp.locked) dr.inertia_nm_per_mps2 = p_.eng_inertia_kgm2 * model::overallRatio(p_, d.gear) / p_.wheel_radius_m;
+  const float crank_want = cp.crank_wanted_nm + dr.inertia_nm_per_mps2 * in.accel_mps2;
+  dr.w_eng_radps = cp.engine_speed_radps;
+  dr.w_bsg_radps = model::bsgSpeed_radps(p_, dr.w_eng_radps);
+  const float t_ct = model::engineClosedThrottleTorque_nm(p_, dr.w_eng_radps);
+  const float t_max = model::engineMaxTorque_nm(p_, dr.w_eng_radps);
+  const float belt = p_.bsg_belt_ratio;
+  if (in.split) {
+    dr.t_eng_nm = std::clamp(in.split->engine_torque_nm, t_ct, t_max);
+    // The SoC window holds for any controller: no discharge at or below soc_min, no charge at or above soc_max.
+    const float tb_max = state_.soc <= p_.soc_min ? 0.0f : model::bsgMaxTorque_nm(p_, dr.w_bsg_radps);
+    const float tb_min = state_.soc >= p_.soc_max ? 0.0f : model::bsgMinTorque_nm(p_, dr.w_bsg_radps);
+    dr.t_bsg_nm = std::clamp(in.split->bsg_torque_nm, tb_min, tb_max);
+  } else {
+    const EmsSplit s = baselineSplit(p_, ems_, dr.w_eng_radps, crank_want, static_cast<float>(state_.soc));
+    dr.t_eng_nm = s.engine_torque_nm;
+    dr.t_bsg_nm = s.bsg_torque_nm;
+  }
+  dr.t_bsg_nm = limitBsgByBattery(dr.w_bsg_radps, dr.t_bsg_nm, d.crank_w, &dr.current_a, &dr.bsg_el_w);
+  // The baseline's engine makes up what the battery would not let the BSG give.
+  if (!in.split) dr.t_eng_nm = std::clamp(crank_want - belt * dr.t_bsg_nm, t_ct, t_max);
+  dr.crank_del_nm = dr.t_eng_nm + belt * dr.t_bsg_nm;
+  dr.turbine_free_nm = turbineTorque_nm(cp, d.w_turb_radps, dr.crank_del_nm);
+  dr.turbine_nm = dr.turbine_free_nm - dr.inertia_nm_per_mps2 * in.accel_mps2;
+  out->tc_locked = cp.locked;
+  out->tc_speed_ratio = cp.locked || cp.coupled ? 1.0f : model::tcSpeedRatio(dr.w_eng_radps, d.w_turb_radps);
+  return dr;
+}
+
+void Plant::wheelMotion(const Demand& d, Drive* dr, PlantStepOutput* out) const {
+  const float r = p_.wheel_radius_m;
+  const float mass = d.mass_kg, f_road = d.f_road_n, f_want = d.f_want_n, v = d.v_mps, dt = d.dt_s;
+  // The friction brakes take whatever the powertrain gives beyond the wanted force.
+  float f_pt = dr->gearbox_idle ? 0.0f : model::wheelTorque_nm(p_, dr->turbine_nm, d.gear) / r;
   float f_tr = std::min(f_want, f_pt);
   float accel = (f_tr - f_road) / mass;
-  if (f_pt < f_want && inertia_nm_per_mps2 > 0.0f) {
+  const float inertia = dr->inertia_nm_per_mps2;
+  if (f_pt < f_want && inertia > 0.0f) {
     // Short of the wanted force, the car accelerates less and the crank inertia takes less torque:
     // solve f_pt(a) = M a + F_road with turbine torque = crank_del - inertia a (linear in a).
-    const float net_nm = crank_del - p_.gearbox_spin_loss_nm;
-    const float ratio = model::overallRatio(p_, gear);
+    const float net_nm = dr->crank_del_nm - p_.gearbox_spin_loss_nm;
+    const float ratio = model::overallRatio(p_, d.gear);
     const float k =
-        (net_nm - inertia_nm_per_mps2 * accel >= 0.0f ? ratio * p_.gearbox_efficiency : ratio / p_.gearbox_efficiency) /
-        r;
-    accel = (net_nm * k - f_road) / (mass + inertia_nm_per_mps2 * k);
-    turbine_nm = crank_del - inertia_nm_per_mps2 * accel;
-    f_pt = model::wheelTorque_nm(p_, turbine_nm, gear) / r;
+        (net_nm - inertia * accel >= 0.0f ? ratio * p_.gearbox_efficiency : ratio / p_.gearbox_efficiency) / r;
+    accel = (net_nm * k - f_road) / (mass + inertia * k);
+    dr->turbine_nm = dr->crank_del_nm - inertia * accel;
+    f_pt = model::wheelTorque_nm(p_, dr->turbine_nm, d.gear) / r;
     f_tr = f_pt;
     accel = (f_tr - f_road) / mass;
   }
@@ -218,39 +239,49 @@ PlantStepOutput Plant::step(const PlantStepInput& in) {
     accel = -v / dt;
     v_end = 0.0f;
   }
-  out.speed_end_mps = v_end;
-  out.accel_mps2 = accel;
-  out.wheel_force_n = f_tr;
-  out.powertrain_force_n = f_pt;
-  out.brake_force_n = f_tr - f_pt;
-  out.road_force_n = f_road;
-  out.demand_met = f_tr >= f_want - kForceTolerance_n;
+  out->speed_end_mps = v_end;
+  out->accel_mps2 = accel;
+  out->wheel_force_n = f_tr;
+  out->powertrain_force_n = f_pt;
+  out->brake_force_n = f_tr - f_pt;
+  out->road_force_n = f_road;
+  out->demand_met = f_tr >= f_want - kForceTolerance_n;
+}
 
-  out.gear = gear;
-  out.turbine_speed_radps = w_turb;
-  out.engine_on = engine_on;
-  out.engine_restarted = restarted;
-  out.engine_speed_radps = w_eng;
-  out.engine_torque_nm = t_eng;
-  out.fuel_rate_gps = engine_on ? fuelRate_gps(w_eng, t_eng, &out.cold_friction_nm) : 0.0f;
-  out.fuel_cut = engine_on && out.fuel_rate_gps == 0.0f;
-  out.fuel_g = out.fuel_rate_gps * dt + (restarted ? p_.eng_restart_fuel_g : 0.0f);
-  out.bsg_speed_radps = w_bsg;
-  out.bsg_torque_nm = t_bsg;
-  out.bsg_electrical_w = bsg_el_w;
-  out.battery_power_w = bsg_el_w + p_.aux_power_w + crank_w;
-  out.battery_current_a = current_a;
-  out.battery_chemical_w = model::lookup(p_.bat_ocv_v, static_cast<float>(state_.soc)) * current_a;
-  out.cranking_w = crank_w;
-  out.crank_power_w = crank_del * w_eng;
-  out.turbine_power_w = turbine_free_nm * w_turb;
-  out.gearbox_input_power_w = turbine_nm * w_turb;
-  warmUp(&out, dt);
+void Plant::bookPowertrain(const Demand& d, const Drive& dr, PlantStepOutput* out) const {
+  out->gear = d.gear;
+  out->turbine_speed_radps = d.w_turb_radps;
+  out->engine_on = d.engine_on;
+  out->engine_restarted = d.restarted;
+  out->engine_speed_radps = dr.w_eng_radps;
+  out->engine_torque_nm = dr.t_eng_nm;
+  out->fuel_rate_gps = d.engine_on ? fuelRate_gps(dr.w_eng_radps, dr.t_eng_nm, &out->cold_friction_nm) : 0.0f;
+  out->fuel_cut = d.engine_on && out->fuel_rate_gps == 0.0f;
+  out->fuel_g = out->fuel_rate_gps * d.dt_s + (d.restarted ? p_.eng_restart_fuel_g : 0.0f);
+  out->bsg_speed_radps = dr.w_bsg_radps;
+  out->bsg_torque_nm = dr.t_bsg_nm;
+  out->bsg_electrical_w = dr.bsg_el_w;
+  out->battery_power_w = dr.bsg_el_w + p_.aux_power_w + d.crank_w;
+  out->battery_current_a = dr.current_a;
+  out->battery_chemical_w = model::lookup(p_.bat_ocv_v, static_cast<float>(state_.soc)) * dr.current_a;
+  out->cranking_w = d.crank_w;
+  out->crank_power_w = dr.crank_del_nm * dr.w_eng_radps;
+  out->turbine_power_w = dr.turbine_free_nm * d.w_turb_radps;
+  out->gearbox_input_power_w = dr.turbine_nm * d.w_turb_radps;
+}
+
+PlantStepOutput Plant::step(const PlantStepInput& in) {
+  PlantStepOutput out{};
+  const Demand d = demand(in, &out);
+  Drive dr = drive(d, in, &out);
+  wheelMotion(d, &dr, &out);
+  bookPowertrain(d, dr, &out);
+  warmUp(&out, d.dt_s);
   // model::socAfter's coulomb counting, carried in double precision.
-  state_.soc -= static_cast<double>(current_a) * dt / p_.bat_capacity_as;
+  state_.soc -= static_cast<double>(dr.current_a) * d.dt_s / p_.bat_capacity_as;
   out.soc = static_cast<float>(state_.soc);
-  state_.gear = gear;
-  state_.engine_on = engine_on;
+  state_.gear = d.gear;
+  state_.engine_on = d.engine_on;
   return out;
 }
 

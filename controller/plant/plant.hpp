@@ -43,6 +43,16 @@ class Plant {
   const PlantState& state() const { return state_; }
 
  private:
+  // One step in four parts (the numbers of the list above): what the driver asks (1-3), what the crank
+  // gives (4-5), the wheel's forces and motion (6), the fuel and power flows booked into out (7).
+  struct Demand;
+  struct Drive;
+  Demand demand(const PlantStepInput& in, PlantStepOutput* out) const;
+  Drive drive(const Demand& d, const PlantStepInput& in, PlantStepOutput* out) const;
+  // May lower dr->turbine_nm where the powertrain falls short of the wanted force (crank inertia).
+  void wheelMotion(const Demand& d, Drive* dr, PlantStepOutput* out) const;
+  void bookPowertrain(const Demand& d, const Drive& dr, PlantStepOutput* out) const;
+
   // Crank operating point for the wanted turbine torque with the engine running.
   struct CrankPoint {
     float engine_speed_radps;
