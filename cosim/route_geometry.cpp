@@ -12,9 +12,7 @@ std::string edgeOfLane(const std::string& lane_id) {
   return us == std::string::npos ? lane_id : lane_id.substr(0, us);
 }
 
-}  // namespace
-
-RouteGeometry buildRouteGeometry(TrafficSim& sim, const std::vector<std::string>& edges, double sample_step_m) {
+void checkRouteEdges(TrafficSim& sim, const std::vector<std::string>& edges, double sample_step_m) {
   if (edges.empty()) throw std::invalid_argument("ego route: no edges");
   if (!(sample_step_m > 0.0)) throw std::invalid_argument("route geometry: sample_step_m must be > 0");
   for (const auto& e : edges) {
@@ -22,111 +20,134 @@ RouteGeometry buildRouteGeometry(TrafficSim& sim, const std::vector<std::string>
       throw std::invalid_argument("ego route: edge '" + e + "' is an internal edge; give normal edges only");
     if (!sim.hasEdge(e)) throw std::invalid_argument("ego route: edge '" + e + "' is not in the network");
   }
-  RouteGeometry g;
-  g.edges = edges;
-  double s = 0.0;
-  auto addSpan = [&](const LaneInfo& li, int route_index) {
-    RouteSpan sp;
-    sp.lane_id = li.lane_id;
-    sp.edge_id = li.edge_id;
-    sp.internal = li.internal;
-    sp.route_index = route_index;
-    sp.start_m = s;
-    sp.length_m = li.length_m;
-    sp.speed_limit_mps = li.max_speed_mps;
-    g.spans.push_back(sp);
-    s += li.length_m;
-  };
+}
 
-  for (int i = 0; i < static_cast<int>(edges.size()); ++i) {
-    const auto lanes = sim.edgeLanes(edges[i]);
-    if (lanes.empty()) throw std::invalid_argument("ego route: edge '" + edges[i] + "' has no lanes");
-    g.edge_start_m.push_back(s);
-    if (i + 1 == static_cast<int>(edges.size())) {
-      addSpan(lanes.front(), i);
-      break;
-    }
-    // The rightmost lane with a link onto the next route edge.
-    const LaneInfo* from = nullptr;
-    LaneLink link;
-    for (const auto& li : lanes) {
-      for (const auto& l : sim.laneLinks(li.lane_id)) {
-        if (edgeOfLane(l.to_lane) == edges[i + 1]) {
-          from = &li;
-          link = l;
-          break;
-        }
-      }
-      if (from) break;
-    }
-    if (!from) {
-      throw std::invalid_argument("ego route: edge '" + edges[i] + "' is not connected to the next route edge '" +
-                                  edges[i + 1] + "' (no lane of it has a link there)");
-    }
-    addSpan(*from, i);
-    const double line_m = s;
-    if (!link.tls_id.empty()) {
-      RouteSignalRef r;
-      r.id = static_cast<int>(g.signals.size());
-      r.tls_id = link.tls_id;
-      r.link_index = link.tls_link_index;
-      r.position_m = line_m;
-      g.signals.push_back(r);
-    } else if (link.state == 's' || link.state == 'w') {
-      g.stop_signs.push_back(RouteStopSign{line_m, from->lane_id, link.state});
-    }
-    // The junction's internal lanes of this connection, then on to the next edge.
-    std::string via = link.via_lane;
-    for (int guard = 0; !via.empty() && guard < 16; ++guard) {
-      const LaneInfo vi = sim.laneInfo(via);
-      addSpan(vi, i);
-      std::string next_via;
-      for (const auto& l : sim.laneLinks(via)) {
-        if (l.to_lane == link.to_lane || edgeOfLane(l.to_lane) == edges[i + 1]) {
-          next_via = (l.via_lane == via) ? "" : l.via_lane;
-          break;
-        }
-      }
-      via = next_via;
+// Appends lane li as the next span of g; g->length_m is the distance covered so far.
+void addSpan(RouteGeometry* g, const LaneInfo& li, int route_index) {
+  RouteSpan sp;
+  sp.lane_id = li.lane_id;
+  sp.edge_id = li.edge_id;
+  sp.internal = li.internal;
+  sp.route_index = route_index;
+  sp.start_m = g->length_m;
+  sp.length_m = li.length_m;
+  sp.speed_limit_mps = li.max_speed_mps;
+  g->spans.push_back(sp);
+  g->length_m += li.length_m;
+}
+
+// The rightmost lane of edge (lanes) with a link onto next_edge, and that link.
+struct Connection {
+  const LaneInfo* from = nullptr;
+  LaneLink link;
+};
+
+Connection connectionTo(TrafficSim& sim, const std::vector<LaneInfo>& lanes, const std::string& edge,
+                        const std::string& next_edge) {
+  for (const auto& li : lanes) {
+    for (const auto& l : sim.laneLinks(li.lane_id)) {
+      if (edgeOfLane(l.to_lane) == next_edge) return Connection{&li, l};
     }
   }
-  g.length_m = s;
+  throw std::invalid_argument("ego route: edge '" + edge + "' is not connected to the next route edge '" + next_edge +
+                              "' (no lane of it has a link there)");
+}
 
-  // Internal lanes: no faster than the faster of the lanes before and after them.
-  for (size_t k = 0; k < g.spans.size(); ++k) {
-    if (!g.spans[k].internal) continue;
-    double before = 0.0, after = 0.0;
-    for (size_t j = k; j-- > 0;) {
-      if (!g.spans[j].internal) {
-        before = g.spans[j].speed_limit_mps;
+// The stop line at the end of the connection's lane (at g->length_m): a signal's or a stop sign's.
+void addStopLine(RouteGeometry* g, const Connection& c) {
+  const double line_m = g->length_m;
+  if (!c.link.tls_id.empty()) {
+    RouteSignalRef r;
+    r.id = static_cast<int>(g->signals.size());
+    r.tls_id = c.link.tls_id;
+    r.link_index = c.link.tls_link_index;
+    r.position_m = line_m;
+    g->signals.push_back(r);
+  } else if (c.link.state == 's' || c.link.state == 'w') {
+    g->stop_signs.push_back(RouteStopSign{line_m, c.from->lane_id, c.link.state});
+  }
+}
+
+// The junction's internal lanes of the connection, up to the next route edge.
+void addInternalLanes(TrafficSim& sim, RouteGeometry* g, const LaneLink& link, const std::string& next_edge,
+                      int route_index) {
+  std::string via = link.via_lane;
+  for (int guard = 0; !via.empty() && guard < 16; ++guard) {
+    addSpan(g, sim.laneInfo(via), route_index);
+    std::string next_via;
+    for (const auto& l : sim.laneLinks(via)) {
+      if (l.to_lane == link.to_lane || edgeOfLane(l.to_lane) == next_edge) {
+        next_via = (l.via_lane == via) ? "" : l.via_lane;
         break;
       }
     }
-    for (size_t j = k + 1; j < g.spans.size(); ++j) {
-      if (!g.spans[j].internal) {
-        after = g.spans[j].speed_limit_mps;
+    via = next_via;
+  }
+}
+
+// Internal lanes: no faster than the faster of the lanes before and after them.
+void capInternalSpeeds(RouteGeometry* g) {
+  std::vector<RouteSpan>& spans = g->spans;
+  for (size_t k = 0; k < spans.size(); ++k) {
+    if (!spans[k].internal) continue;
+    double before = 0.0, after = 0.0;
+    for (size_t j = k; j-- > 0;) {
+      if (!spans[j].internal) {
+        before = spans[j].speed_limit_mps;
+        break;
+      }
+    }
+    for (size_t j = k + 1; j < spans.size(); ++j) {
+      if (!spans[j].internal) {
+        after = spans[j].speed_limit_mps;
         break;
       }
     }
     const double cap = std::max(before, after);
-    if (cap > 0.0) g.spans[k].speed_limit_mps = std::min(g.spans[k].speed_limit_mps, cap);
+    if (cap > 0.0) spans[k].speed_limit_mps = std::min(spans[k].speed_limit_mps, cap);
   }
+}
 
-  // Elevation samples: span ends and every sample_step_m inside.
-  for (const auto& sp : g.spans) {
+// Elevation samples: span ends and every sample_step_m inside.
+void sampleElevation(TrafficSim& sim, double sample_step_m, RouteGeometry* g) {
+  for (const auto& sp : g->spans) {
     const int n = std::max(1, static_cast<int>(std::ceil(sp.length_m / sample_step_m)));
     for (int k = 0; k <= n; ++k) {
       const double pos = sp.length_m * k / n;
       const double s_here = sp.start_m + pos;
-      if (!g.sample_s_m.empty() && s_here <= g.sample_s_m.back() + 1e-6) continue;
-      g.sample_s_m.push_back(s_here);
-      g.elevation_m.push_back(sim.lanePoint(sp.lane_id, pos).z);
+      if (!g->sample_s_m.empty() && s_here <= g->sample_s_m.back() + 1e-6) continue;
+      g->sample_s_m.push_back(s_here);
+      g->elevation_m.push_back(sim.lanePoint(sp.lane_id, pos).z);
     }
   }
-  if (g.sample_s_m.size() == 1) {  // a zero-length route: keep two samples so gradeAt() has an interval
-    g.sample_s_m.push_back(g.sample_s_m[0] + 1.0);
-    g.elevation_m.push_back(g.elevation_m[0]);
+  if (g->sample_s_m.size() == 1) {  // a zero-length route: keep two samples so gradeAt() has an interval
+    g->sample_s_m.push_back(g->sample_s_m[0] + 1.0);
+    g->elevation_m.push_back(g->elevation_m[0]);
   }
+}
+
+}  // namespace
+
+RouteGeometry buildRouteGeometry(TrafficSim& sim, const std::vector<std::string>& edges, double sample_step_m) {
+  checkRouteEdges(sim, edges, sample_step_m);
+  RouteGeometry g;
+  g.edges = edges;
+  const int n = static_cast<int>(edges.size());
+  for (int i = 0; i < n; ++i) {
+    const auto lanes = sim.edgeLanes(edges[i]);
+    if (lanes.empty()) throw std::invalid_argument("ego route: edge '" + edges[i] + "' has no lanes");
+    g.edge_start_m.push_back(g.length_m);
+    if (i + 1 == n) {
+      addSpan(&g, lanes.front(), i);
+      break;
+    }
+    const Connection c = connectionTo(sim, lanes, edges[i], edges[i + 1]);
+    addSpan(&g, *c.from, i);
+    addStopLine(&g, c);
+    addInternalLanes(sim, &g, c.link, edges[i + 1], i);
+  }
+  capInternalSpeeds(&g);
+  sampleElevation(sim, sample_step_m, &g);
   return g;
 }
 
