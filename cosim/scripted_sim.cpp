@@ -124,88 +124,101 @@ void ScriptedTrafficSim::step() {
   }
   if (ego_in_) {
     const double v = ego_v_mps_;
-    const double b = road_.ego_decel_mps2;
-    // The own driver's speed: limit, leader, red light, stop sign (each a speed it can still stop from).
-    double v_own = std::min(road_.speed_limit_mps, v + road_.ego_accel_mps2 * dt);
-    double v_safe = 1e9;  // SUMO's "safe speed" part (leader)
-    double v_red = 1e9;   // SUMO's "brake at red" part (signals; speed mode bit 4)
-    double v_sign = 1e9;  // right of way at stop signs (speed mode bit 3)
-    if (road_.leader) {
-      const double gap = leaderPos_m() - road_.leader->length_m - ego_pos_m_ - road_.ego_min_gap_m;
-      const double vl = road_.leader->speed_mps;
-      if (leaderPos_m() - road_.leader->length_m > ego_pos_m_ - 1.0)
-        v_safe = stopSpeed(gap + vl * vl / (2.0 * b), b, dt);
-    }
-    for (int k = 0; k + 1 < static_cast<int>(edge_ids_.size()); ++k) {
-      const double line = edge_start_m_[k + 1];
-      const double dist = line - ego_pos_m_;
-      if (dist < 0.0 || dist > 300.0) continue;
-      const int kind = edge_end_kind_[k];
-      bool must_stop = false;
-      if (kind >= 0) {
-        const SignalProgram p = programAt(road_.signals[kind], t_next);
-        const char st = p.phases[p.current_phase].state[0];
-        const bool can_stop = v * v / (2.0 * b) <= dist;
-        must_stop = isRedState(st) || (isYellowState(st) && can_stop);
-      } else if (kind <= -2) {
-        must_stop = stop_sign_done_ != -2 - kind;
-        if (must_stop && dist < 1.0 && v < 0.1) {
-          stop_sign_wait_s_ += dt;
-          if (stop_sign_wait_s_ >= kStopSignWait_s) {
-            stop_sign_done_ = -2 - kind;
-            stop_sign_wait_s_ = 0.0;
-            must_stop = false;
-          }
-        }
-      }
-      if (must_stop) {
-        double& cap = kind >= 0 ? v_red : v_sign;
-        cap = std::min(cap, stopSpeed(dist - kStopLineMargin_m, kOwnBrakeShare * b, dt));
-      }
-      break;  // only the next line matters
-    }
-    v_own = std::min({v_own, v_safe, v_red, v_sign});
-    double v_new = v_own;
-    if (command_mps_ >= 0.0) {
-      v_new = command_mps_;
-      if (speed_mode_ & 1) v_new = std::min(v_new, v_safe);
-      if (speed_mode_ & 16) v_new = std::min(v_new, v_red);
-      if (speed_mode_ & 8) v_new = std::min(v_new, v_sign);
-      if (speed_mode_ & 2) v_new = std::min(v_new, v + road_.ego_accel_mps2 * dt);
-    }
-    if (command_mps_ < 0.0 || (speed_mode_ & 4)) v_new = std::max(v_new, v - b * dt);
-    v_new = std::max(0.0, v_new);
-    ego_v_own_mps_ = v_own;
+    const SpeedCaps caps = ownSpeedCaps(dt, t_next);
+    const double v_new = commandedSpeed(caps, dt);
+    ego_v_own_mps_ = caps.v_own_mps;
     const double old_pos = ego_pos_m_;
     ego_pos_m_ += v_new * dt;
     ego_odometer_m_ += v_new * dt;
     ego_a_mps2_ = (v_new - v) / dt;
     ego_v_mps_ = v_new;
-    // Red-light violations: crossed a signal's stop line while it shows red in this step.
-    for (int k = 0; k + 1 < static_cast<int>(edge_ids_.size()); ++k) {
-      const double line = edge_start_m_[k + 1];
-      if (edge_end_kind_[k] < 0 || !(old_pos < line && ego_pos_m_ >= line)) continue;
-      const auto& sig = road_.signals[edge_end_kind_[k]];
-      const SignalProgram p = programAt(sig, t_next);
-      const char st = p.phases[p.current_phase].state[0];
-      if (isRedState(st)) events_.ego_red_light.push_back(RedLightEvent{sig.id, 0, st, t_next, v_new});
-      if (isYellowState(st)) events_.ego_yellow.push_back(RedLightEvent{sig.id, 0, st, t_next, v_new});
-    }
-    if (road_.leader) {
-      const double lead_back = road_.leader->start_pos_m + road_.leader->speed_mps * t_next - road_.leader->length_m;
-      const double lead_back_before = lead_back - road_.leader->speed_mps * dt;
-      if (lead_back < road_.length_m && ego_pos_m_ > lead_back && old_pos <= lead_back_before) {
-        events_.collisions.push_back(
-            CollisionEvent{ego_.id, road_.leader->id, "collision", laneOf(edge_ids_[0]), t_next});
-      }
-    }
-    if (ego_pos_m_ >= road_.length_m) {
-      ego_in_ = false;
-      ego_arrived_ = true;
-      events_.ego_arrived = true;
-    }
+    bookEgoEvents(old_pos, t_next, v_new);
   }
   time_s_ = t_next;
+}
+
+ScriptedTrafficSim::SpeedCaps ScriptedTrafficSim::ownSpeedCaps(double dt, double t_next) {
+  const double v = ego_v_mps_;
+  const double b = road_.ego_decel_mps2;
+  SpeedCaps caps;
+  caps.v_own_mps = std::min(road_.speed_limit_mps, v + road_.ego_accel_mps2 * dt);
+  if (road_.leader) {
+    const double gap = leaderPos_m() - road_.leader->length_m - ego_pos_m_ - road_.ego_min_gap_m;
+    const double vl = road_.leader->speed_mps;
+    if (leaderPos_m() - road_.leader->length_m > ego_pos_m_ - 1.0)
+      caps.v_safe_mps = stopSpeed(gap + vl * vl / (2.0 * b), b, dt);
+  }
+  for (int k = 0; k + 1 < static_cast<int>(edge_ids_.size()); ++k) {
+    const double line = edge_start_m_[k + 1];
+    const double dist = line - ego_pos_m_;
+    if (dist < 0.0 || dist > 300.0) continue;
+    const int kind = edge_end_kind_[k];
+    bool must_stop = false;
+    if (kind >= 0) {
+      const SignalProgram p = programAt(road_.signals[kind], t_next);
+      const char st = p.phases[p.current_phase].state[0];
+      const bool can_stop = v * v / (2.0 * b) <= dist;
+      must_stop = isRedState(st) || (isYellowState(st) && can_stop);
+    } else if (kind <= -2) {
+      must_stop = stop_sign_done_ != -2 - kind;
+      if (must_stop && dist < 1.0 && v < 0.1) {
+        stop_sign_wait_s_ += dt;
+        if (stop_sign_wait_s_ >= kStopSignWait_s) {
+          stop_sign_done_ = -2 - kind;
+          stop_sign_wait_s_ = 0.0;
+          must_stop = false;
+        }
+      }
+    }
+    if (must_stop) {
+      double& cap = kind >= 0 ? caps.v_red_mps : caps.v_sign_mps;
+      cap = std::min(cap, stopSpeed(dist - kStopLineMargin_m, kOwnBrakeShare * b, dt));
+    }
+    break;  // only the next line matters
+  }
+  caps.v_own_mps = std::min({caps.v_own_mps, caps.v_safe_mps, caps.v_red_mps, caps.v_sign_mps});
+  return caps;
+}
+
+double ScriptedTrafficSim::commandedSpeed(const SpeedCaps& caps, double dt) const {
+  const double v = ego_v_mps_;
+  double v_new = caps.v_own_mps;
+  if (command_mps_ >= 0.0) {
+    v_new = command_mps_;
+    if (speed_mode_ & 1) v_new = std::min(v_new, caps.v_safe_mps);
+    if (speed_mode_ & 16) v_new = std::min(v_new, caps.v_red_mps);
+    if (speed_mode_ & 8) v_new = std::min(v_new, caps.v_sign_mps);
+    if (speed_mode_ & 2) v_new = std::min(v_new, v + road_.ego_accel_mps2 * dt);
+  }
+  if (command_mps_ < 0.0 || (speed_mode_ & 4)) v_new = std::max(v_new, v - road_.ego_decel_mps2 * dt);
+  return std::max(0.0, v_new);
+}
+
+void ScriptedTrafficSim::bookEgoEvents(double old_pos_m, double t_next, double v_new_mps) {
+  const double dt = road_.step_length_s;
+  // Red-light violations: crossed a signal's stop line while it shows red in this step.
+  for (int k = 0; k + 1 < static_cast<int>(edge_ids_.size()); ++k) {
+    const double line = edge_start_m_[k + 1];
+    if (edge_end_kind_[k] < 0 || !(old_pos_m < line && ego_pos_m_ >= line)) continue;
+    const auto& sig = road_.signals[edge_end_kind_[k]];
+    const SignalProgram p = programAt(sig, t_next);
+    const char st = p.phases[p.current_phase].state[0];
+    if (isRedState(st)) events_.ego_red_light.push_back(RedLightEvent{sig.id, 0, st, t_next, v_new_mps});
+    if (isYellowState(st)) events_.ego_yellow.push_back(RedLightEvent{sig.id, 0, st, t_next, v_new_mps});
+  }
+  if (road_.leader) {
+    const double lead_back = road_.leader->start_pos_m + road_.leader->speed_mps * t_next - road_.leader->length_m;
+    const double lead_back_before = lead_back - road_.leader->speed_mps * dt;
+    if (lead_back < road_.length_m && ego_pos_m_ > lead_back && old_pos_m <= lead_back_before) {
+      events_.collisions.push_back(
+          CollisionEvent{ego_.id, road_.leader->id, "collision", laneOf(edge_ids_[0]), t_next});
+    }
+  }
+  if (ego_pos_m_ >= road_.length_m) {
+    ego_in_ = false;
+    ego_arrived_ = true;
+    events_.ego_arrived = true;
+  }
 }
 
 EgoState ScriptedTrafficSim::egoState() {

@@ -91,6 +91,19 @@ class ScriptedTrafficSim final : public TrafficSim {
  private:
   int edgeIndex(const std::string& edge_or_lane) const;
   double leaderPos_m() const;
+  // The own driver's speed for the next step and its parts (each a speed it can still stop from; 1e9: no cap).
+  struct SpeedCaps {
+    double v_own_mps = 0.0;   // limit, acceleration and every cap below
+    double v_safe_mps = 1e9;  // SUMO's "safe speed" part (leader)
+    double v_red_mps = 1e9;   // SUMO's "brake at red" part (signals; speed mode bit 4)
+    double v_sign_mps = 1e9;  // right of way at stop signs (speed mode bit 3)
+  };
+  // Also counts the wait at a stop sign and releases it after kStopSignWait_s.
+  SpeedCaps ownSpeedCaps(double dt_s, double t_next_s);
+  // The speed driven: the command under the speed mode's checks, else the own driver's.
+  double commandedSpeed(const SpeedCaps& caps, double dt_s) const;
+  // Red and yellow crossings, a collision with the leader and the arrival, after the ego moved from old_pos_m.
+  void bookEgoEvents(double old_pos_m, double t_next_s, double v_new_mps);
 
   ScriptedRoad road_;
   std::vector<std::string> edge_ids_;
