@@ -188,77 +188,90 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
   }
   const auto t_start = std::chrono::steady_clock::now();
   const int n_st = last - station + 1;
-  // The time axis: the earliest arrival at the route's end (every step at the faster of its two limits plus
-  // the one speed node above a limit that buildSteps keeps) plus the span. Nodes earlier than a station's
-  // earliest arrival are solved too: leaving them out would make the boundary of the solved set creep up
-  // the time axis by up to a node per station (lerpFeasible), into the times a car can reach.
-  double earliest_end_s = 0.0;
-  for (int s = station + 1; s <= last; ++s) {
-    const float v = std::min(grid_.vMax(), std::max(route_.v_max_mps[s - 1], route_.v_max_mps[s]) + grid_.dv_mps);
-    earliest_end_s += route_.dd_m / v;
-  }
-  const float dt = grid_.dt_grid_s;
-  grid_.n_t = static_cast<int>(std::ceil((earliest_end_s + opt_.span_s) / dt)) + 1;
-  const int nt = grid_.n_t, nv = grid_.n_v, nc = grid_.nControls();
+  grid_.n_t = timeNodes(station);
   first_station_ = station;
   t_origin_s_ = t_s;
-  const size_t per_station = static_cast<size_t>(nv) * nt;
+  const size_t per_station = static_cast<size_t>(grid_.n_v) * grid_.n_t;
   value_.assign(per_station * n_st, kInfeasibleCost);
-  float* j_end = value_.data() + per_station * (n_st - 1);
-  for (int it = 0; it < nt; ++it) {
-    const double late_s = std::max(0.0, t_s + dt * it - arrival_deadline_s);
-    for (int iv = 0; iv < nv; ++iv) j_end[static_cast<size_t>(iv) * nt + it] = opt_.late_cost_per_s * static_cast<float>(late_s);
-  }
+  setEndValue(value_.data() + per_station * (n_st - 1), t_s, arrival_deadline_s);
   windows_.assign(n_st, {});
 
   std::vector<Step> steps;
   for (int s = last - 1; s >= station; --s) {
     const int k = s - station;
-    WindowList win;
     const bool signal = route_.feature[s + 1] == route::Feature::kSignal;
-    if (signal) {
-      const int id = route_.signal_id[s + 1];
-      const auto it = std::find_if(signals.begin(), signals.end(), [&](const CorridorSignal& c) { return c.signal_id == id; });
-      if (it == signals.end()) {
-        first_station_ = -1;
-        throw std::invalid_argument("corridor DP: signal " + std::to_string(id) + " at station " + std::to_string(s + 1) +
-                                    " of route '" + route_.name + "' has no windows");
-      }
-      win = relativeWindows(*it, t_s, opt_.green_end_margin_s);
-    }
-    windows_[k] = win;
+    if (signal) windows_[k] = signalWindows(s, signals, t_s);
     buildSteps(s, false, &steps);
-    const float* jn = value_.data() + per_station * (k + 1);
-    float* jh = value_.data() + per_station * k;
+    relaxStation(steps, signal, windows_[k], value_.data() + per_station * (k + 1), value_.data() + per_station * k);
+  }
+  solve_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
+}
+
+int CorridorDp::timeNodes(int station) const {
+  // The time axis: the earliest arrival at the route's end (every step at the faster of its two limits plus
+  // the one speed node above a limit that buildSteps keeps) plus the span. Nodes earlier than a station's
+  // earliest arrival are solved too: leaving them out would make the boundary of the solved set creep up
+  // the time axis by up to a node per station (lerpFeasible), into the times a car can reach.
+  double earliest_end_s = 0.0;
+  for (int s = station + 1; s <= route_.stations() - 1; ++s) {
+    const float v = std::min(grid_.vMax(), std::max(route_.v_max_mps[s - 1], route_.v_max_mps[s]) + grid_.dv_mps);
+    earliest_end_s += route_.dd_m / v;
+  }
+  return static_cast<int>(std::ceil((earliest_end_s + opt_.span_s) / grid_.dt_grid_s)) + 1;
+}
+
+void CorridorDp::setEndValue(float* j_end, double t_s, double arrival_deadline_s) const {
+  const int nt = grid_.n_t, nv = grid_.n_v;
+  const float dt = grid_.dt_grid_s;
+  for (int it = 0; it < nt; ++it) {
+    const double late_s = std::max(0.0, t_s + dt * it - arrival_deadline_s);
+    for (int iv = 0; iv < nv; ++iv) j_end[static_cast<size_t>(iv) * nt + it] = opt_.late_cost_per_s * static_cast<float>(late_s);
+  }
+}
+
+std::vector<route::GreenWindow> CorridorDp::signalWindows(int s, const std::vector<CorridorSignal>& signals,
+                                                          double t_s) {
+  const int id = route_.signal_id[s + 1];
+  const auto it = std::find_if(signals.begin(), signals.end(), [&](const CorridorSignal& c) { return c.signal_id == id; });
+  if (it == signals.end()) {
+    first_station_ = -1;
+    throw std::invalid_argument("corridor DP: signal " + std::to_string(id) + " at station " + std::to_string(s + 1) +
+                                " of route '" + route_.name + "' has no windows");
+  }
+  return relativeWindows(*it, t_s, opt_.green_end_margin_s);
+}
+
+void CorridorDp::relaxStation(const std::vector<Step>& steps, bool signal, const std::vector<route::GreenWindow>& win,
+                              const float* jn, float* jh) const {
+  const int nt = grid_.n_t, nv = grid_.n_v, nc = grid_.nControls();
+  const float dt = grid_.dt_grid_s;
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int iv = 0; iv < nv; ++iv) {
-      float* row = jh + static_cast<size_t>(iv) * nt;
-      for (int c = 0; c < nc; ++c) {
-        const Step& st = steps[static_cast<size_t>(iv) * nc + c];
-        if (!st.feasible) continue;
-        if (signal && st.stops) {  // stop at the line, leave at the next green
-          for (int it = 0; it < nt; ++it) {
-            const float a = dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift;
-            const float dep = static_cast<float>(departureIn(win, a));
-            if (dep < 0.0f) continue;
-            const AxisPos p = axisPos(dep, 0.0f, dt, nt, kSnapFraction);
-            if (!p.inside) continue;
-            const float f = st.cost + waitAt(dep - a) + interpNext(jn, cellRows(grid_, 0, 0.0f, 0, 0.0f), p.i, p.f);
-            row[it] = std::min(row[it], f);
-          }
-          continue;
-        }
-        const CellRows rows = cellRows(grid_, st.iv_next, st.fv_next, 0, 0.0f);
-        const int end = nt - st.it_shift - (st.ft_shift > 0.0f ? 1 : 0);  // arrival inside the time axis
-        for (int it = 0; it < end; ++it) {
-          if (signal && !greenIn(win, dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift)) continue;
-          const float f = st.cost + interpNext(jn, rows, it + st.it_shift, st.ft_shift);
+  for (int iv = 0; iv < nv; ++iv) {
+    float* row = jh + static_cast<size_t>(iv) * nt;
+    for (int c = 0; c < nc; ++c) {
+      const Step& st = steps[static_cast<size_t>(iv) * nc + c];
+      if (!st.feasible) continue;
+      if (signal && st.stops) {  // stop at the line, leave at the next green
+        for (int it = 0; it < nt; ++it) {
+          const float a = dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift;
+          const float dep = static_cast<float>(departureIn(win, a));
+          if (dep < 0.0f) continue;
+          const AxisPos p = axisPos(dep, 0.0f, dt, nt, kSnapFraction);
+          if (!p.inside) continue;
+          const float f = st.cost + waitAt(dep - a) + interpNext(jn, cellRows(grid_, 0, 0.0f, 0, 0.0f), p.i, p.f);
           row[it] = std::min(row[it], f);
         }
+        continue;
+      }
+      const CellRows rows = cellRows(grid_, st.iv_next, st.fv_next, 0, 0.0f);
+      const int end = nt - st.it_shift - (st.ft_shift > 0.0f ? 1 : 0);  // arrival inside the time axis
+      for (int it = 0; it < end; ++it) {
+        if (signal && !greenIn(win, dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift)) continue;
+        const float f = st.cost + interpNext(jn, rows, it + st.it_shift, st.ft_shift);
+        row[it] = std::min(row[it], f);
       }
     }
   }
-  solve_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
 }
 
 float CorridorDp::waitAt(float wait_s) const {

@@ -119,6 +119,14 @@ class CorridorDp {
   // The transition of step s -> s+1 from speed v with control c (timed: signals as stop lines).
   Step stepFrom(int s, bool open, float v_mps, int c) const;
   void buildSteps(int s, bool open, std::vector<Step>* out) const;
+  // solve()'s parts: the time axis's node count from station on; J at the route's end (the trip-time
+  // budget's lateness); a signal's windows at station s + 1 (throws, leaving the DP unsolved, when signals
+  // lacks it); J of one station (jh) from the next one's (jn) over the transitions steps.
+  int timeNodes(int station) const;
+  void setEndValue(float* j_end, double t_s, double arrival_deadline_s) const;
+  std::vector<route::GreenWindow> signalWindows(int s, const std::vector<CorridorSignal>& signals, double t_s);
+  void relaxStation(const std::vector<Step>& steps, bool signal, const std::vector<route::GreenWindow>& win,
+                    const float* jn, float* jh) const;
   float waitAt(float wait_s) const;  // cost of standing wait_s at a line (time, restart, auxiliary load)
 
   const route::Route& route_;
