@@ -1,7 +1,7 @@
 #pragma once
-// The hook through which the CUDA backend (gpu/, library eco_gpu) registers with makeSolver(). It exists
-// only in CUDA builds (eco_gpu puts ECO_HAS_CUDA on eco_controller); gpu/ implements both functions in
-// its .cu/.cpp files. Plain C++: no CUDA header is included by controller/.
+// The hook through which makeSolver() (backend/solver_factory.cpp) reaches the CUDA backend (gpu/, library
+// eco_gpu). It exists only in CUDA builds (ECO_HAS_CUDA, set on eco_gpu and eco_controller); gpu/ implements
+// both functions in its .cu files. Plain C++: no CUDA header is included by controller/.
 #if defined(ECO_HAS_CUDA)
 #include <memory>
 #include <string>

@@ -1,14 +1,7 @@
 #include "dp/dp_solver.hpp"
 
-#include <cstdio>
-#include <sstream>
 #include <stdexcept>
 #include <string>
-
-#include "dp/cpu_backends.hpp"
-#if defined(ECO_HAS_CUDA)
-#include "dp/cuda_hook.hpp"
-#endif
 
 namespace eco::dp {
 
@@ -21,81 +14,6 @@ void DpSolver::checkHostLayer(int k) {
   if (k < -1) {
     throw std::invalid_argument("DpSolver::setHostLayer(" + std::to_string(k) + "): expected a position >= 0 or -1");
   }
-}
-
-std::unique_ptr<DpSolver> makeSolver(Backend b, const GridSpec& grid, const model::VehicleParams& vp) {
-  switch (b) {
-    case Backend::kCpuSerial:
-      return makeCpuSerialSolver(grid, vp);
-    case Backend::kCpuParallel:
-      return makeCpuParallelSolver(grid, vp);
-    case Backend::kCuda:
-#if defined(ECO_HAS_CUDA)
-      return gpu::makeCudaDpSolver(grid, vp);
-#else
-      throw std::runtime_error(
-          "backend cuda: this build has no CUDA backend (configured without nvcc or with "
-          "-DECO_ENABLE_CUDA=OFF)");
-#endif
-  }
-  throw std::invalid_argument("makeSolver: unknown backend");
-}
-
-namespace {
-
-bool cudaUsable(std::string* why) {
-#if defined(ECO_HAS_CUDA)
-  return gpu::cudaDeviceAvailable(why);
-#else
-  *why = "built without CUDA";
-  return false;
-#endif
-}
-
-}  // namespace
-
-std::vector<Backend> availableBackends() {
-  std::vector<Backend> out{Backend::kCpuSerial, Backend::kCpuParallel};
-  std::string why;
-  if (cudaUsable(&why)) out.push_back(Backend::kCuda);
-  return out;
-}
-
-const char* toString(Backend b) {
-  switch (b) {
-    case Backend::kCpuSerial:
-      return "cpu-serial";
-    case Backend::kCpuParallel:
-      return "cpu-parallel";
-    case Backend::kCuda:
-      return "cuda";
-  }
-  return "?";
-}
-
-Backend parseBackend(const std::string& name) {
-  if (name == "cpu-serial") return Backend::kCpuSerial;
-  if (name == "cpu-parallel") return Backend::kCpuParallel;
-  if (name == "cuda") return Backend::kCuda;
-  if (name == "auto") {
-    std::string why;
-    if (cudaUsable(&why)) return Backend::kCuda;
-    std::fprintf(stderr, "ecodrive: backend auto -> cpu-parallel (no CUDA: %s)\n", why.c_str());
-    return Backend::kCpuParallel;
-  }
-  throw std::invalid_argument("backend '" + name + "': expected cpu-serial, cpu-parallel, cuda or auto");
-}
-
-std::vector<Backend> parseBackendList(const std::string& list) {
-  if (list == "all") return availableBackends();
-  std::vector<Backend> out;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (!item.empty()) out.push_back(parseBackend(item));
-  }
-  if (out.empty()) throw std::invalid_argument("backend list '" + list + "' is empty");
-  return out;
 }
 
 }  // namespace eco::dp

@@ -7,8 +7,11 @@
 //                 kernel 1), then per (v, xi, control) the interpolation weights and the time shift are
 //                 shared by the whole time axis, so the loop over t is a vectorized shifted stencil
 //                 (dp/cpu_parallel.cpp).
-//   cuda          gpu/ (eco_gpu), present only when built with CUDA; it registers through
-//                 eco::gpu::makeCudaDpSolver (gpu/cuda_dp_solver.hpp, a plain C++ header).
+//   cuda          gpu/ (eco_gpu), present only when built with CUDA; makeSolver reaches it through
+//                 eco::gpu::makeCudaDpSolver (dp/cuda_hook.hpp, a plain C++ header).
+//
+// The interface and the CPU backends are in eco_dp; the factory below (makeSolver, availableBackends and
+// the backend names) is in eco_controller (backend/solver_factory.cpp), above eco_dp and eco_gpu.
 //
 // Every backend returns the same Policy for the same problem: they call the same ECO_HD functions of
 // dp/transition.hpp in the same order, the build has no floating-point contraction (-ffp-contract=off,
