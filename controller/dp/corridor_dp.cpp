@@ -147,18 +147,15 @@ CorridorDp::Step CorridorDp::stepFrom(int s, bool open, float v_mps, int c) cons
   GridSpec g = grid_;
   if (open) g.n_t = 1 << 24;  // no time axis: any step time is inside
   const route::Feature f = route_.feature[s + 1];
-  StepLimits lim;
-  lim.grade_rad = route_.grade_rad[s];
-  lim.v_max_next_mps = route_.v_max_mps[s + 1];
   // Between stop lines the car keeps moving (DpSettings::v_min_moving_mps), as in the horizon.
-  lim.v_min_next_mps = f == route::Feature::kNone ? std::max(route_.v_min_mps[s + 1], settings_.v_min_moving_mps)
-                                                  : route_.v_min_mps[s + 1];
-  lim.end_feature = f == route::Feature::kStopSign ? kEndStopSign
-                    : (f == route::Feature::kSignal && !open ? kEndSignal : kEndNone);
-  lim.gamma = settings_.gamma;
-  lim.accel_min_mps2 = settings_.accel_min_mps2;
-  lim.accel_max_mps2 = settings_.accel_max_mps2;
-  lim.snap = kSnapFraction;
+  const float v_min_next_mps = f == route::Feature::kNone
+                                   ? std::max(route_.v_min_mps[s + 1], settings_.v_min_moving_mps)
+                                   : route_.v_min_mps[s + 1];
+  const std::uint8_t end_feature = f == route::Feature::kStopSign
+                                       ? kEndStopSign
+                                       : (f == route::Feature::kSignal && !open ? kEndSignal : kEndNone);
+  const StepLimits lim =
+      stepLimitsFor(settings_, route_.grade_rad[s], v_min_next_mps, route_.v_max_mps[s + 1], end_feature);
   const Transition tr = evalTransition(vp_, g, lim, v_mps, grid_.tEng(c / grid_.n_tb), grid_.tBsg(c % grid_.n_tb));
   if (!tr.feasible) return out;
   float i_a = 0.0f;

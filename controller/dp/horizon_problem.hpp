@@ -34,19 +34,32 @@ namespace eco::dp {
 
 constexpr int kGreenWindowFloats = 2 * kMaxGreenWindows;
 
+// The defaults of the two settings the DP-MPC exposes as options (mpc/config.hpp's --gamma, --accel-max).
+inline constexpr double kDefaultGamma = 0.8;
+// The baseline's driver (SUMO's default passenger car) accelerates at up to 2.6 m/s^2; at 1.5 the DP could
+// not keep the baseline's schedule through mixed's signals (docs/CONTROLLER.md).
+inline constexpr double kDefaultAccelMax_mps2 = 2.5;
+
 // Weights of the stage cost and comfort limits; not vehicle data, set by the controller configuration.
 struct DpSettings {
-  float gamma = 0.8f;              // stage cost (gamma * mdot_f + (1 - gamma)) * dt; mdot_f in g/s, dt in s
-  float accel_min_mps2 = -2.5f;    // a_min (comfort), eq. 8d
-  // a_max (comfort): the baseline's driver (SUMO's default passenger car) accelerates at up to 2.6 m/s^2; at
-  // 1.5 the DP could not keep the baseline's schedule through mixed's signals (docs/CONTROLLER.md).
-  float accel_max_mps2 = 2.5f;
+  // stage cost (gamma * mdot_f + (1 - gamma)) * dt; mdot_f in g/s, dt in s
+  float gamma = static_cast<float>(kDefaultGamma);
+  float accel_min_mps2 = -2.5f;  // a_min (comfort), eq. 8d
+  float accel_max_mps2 = static_cast<float>(kDefaultAccelMax_mps2);  // a_max (comfort)
   float yellow_decel_mps2 = 3.0f;  // deceleration of the yellow rule (critical braking distance)
   // Lowest speed at a station without a stop line: waiting belongs at the line. Below ~4 m/s the DP's
   // cheapest way to lose time is a crawl or a pulse-and-glide between 1.5 and 5.5 m/s in first gear, which
   // the plant pays with converter slip and an engine restart per pulse (docs/CONTROLLER.md).
   float v_min_moving_mps = 4.0f;
 };
+
+// A route-long DP's step limits (the route DP, the corridor DP): the settings' weight and comfort limits, the
+// default snap fraction; the horizon problem's are stepLimits (solver_common.hpp). Both go through makeStepLimits.
+inline StepLimits stepLimitsFor(const DpSettings& s, float grade_rad, float v_min_next_mps, float v_max_next_mps,
+                                std::uint8_t end_feature) {
+  return makeStepLimits(grade_rad, v_min_next_mps, v_max_next_mps, end_feature, s.gamma, s.accel_min_mps2,
+                        s.accel_max_mps2, kSnapFraction);
+}
 
 // The measured state of the car (off-grid in general).
 struct CarState {

@@ -116,15 +116,8 @@ RouteValue solveRouteDp(const route::Route& route, const GridSpec& grid, const m
   for (int s = last - 1; s >= 0; --s) {
     const float* v_next = rv.value.data() + static_cast<size_t>(s + 1) * nvs;
     float* v_here = rv.value.data() + static_cast<size_t>(s) * nvs;
-    StepLimits lim;
-    lim.grade_rad = route.grade_rad[s];
-    lim.v_min_next_mps = route.v_min_mps[s + 1];
-    lim.v_max_next_mps = route.v_max_mps[s + 1];
-    lim.end_feature = routeFeature(route, s + 1);
-    lim.gamma = settings.gamma;
-    lim.accel_min_mps2 = settings.accel_min_mps2;
-    lim.accel_max_mps2 = settings.accel_max_mps2;
-    lim.snap = kSnapFraction;
+    const StepLimits lim = stepLimitsFor(settings, route.grade_rad[s], route.v_min_mps[s + 1], route.v_max_mps[s + 1],
+                                         routeFeature(route, s + 1));
 #pragma omp parallel if (static_cast <double>(nvs) * nc >= 2.0e5)
     {
 #pragma omp for schedule(static)

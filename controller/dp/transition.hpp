@@ -116,21 +116,29 @@ struct StepLimits {
   float snap;  // interpolation snap fraction (axisPos)
 };
 
-// Step k's limits from a problem's flat arrays (HorizonProblem on the host, its packed copy on the device):
-// grade and feature of step k, speed limits of position k+1, and the problem's scalars.
-ECO_HD StepLimits stepLimitsAt(const float* grade_rad, const float* v_min_mps, const float* v_max_mps,
-                               const std::uint8_t* end_feature, float gamma, float accel_min_mps2,
-                               float accel_max_mps2, float snap, int k) {
+// The one factory of StepLimits, for every DP (horizon problem, route DP, corridor DP; host and device).
+ECO_HD StepLimits makeStepLimits(float grade_rad, float v_min_next_mps, float v_max_next_mps,
+                                 std::uint8_t end_feature, float gamma, float accel_min_mps2, float accel_max_mps2,
+                                 float snap) {
   StepLimits s;
-  s.grade_rad = grade_rad[k];
-  s.v_min_next_mps = v_min_mps[k + 1];
-  s.v_max_next_mps = v_max_mps[k + 1];
-  s.end_feature = end_feature[k];
+  s.grade_rad = grade_rad;
+  s.v_min_next_mps = v_min_next_mps;
+  s.v_max_next_mps = v_max_next_mps;
+  s.end_feature = end_feature;
   s.gamma = gamma;
   s.accel_min_mps2 = accel_min_mps2;
   s.accel_max_mps2 = accel_max_mps2;
   s.snap = snap;
   return s;
+}
+
+// Step k's limits from a problem's flat arrays (HorizonProblem on the host, its packed copy on the device):
+// grade and feature of step k, speed limits of position k+1, and the problem's scalars.
+ECO_HD StepLimits stepLimitsAt(const float* grade_rad, const float* v_min_mps, const float* v_max_mps,
+                               const std::uint8_t* end_feature, float gamma, float accel_min_mps2,
+                               float accel_max_mps2, float snap, int k) {
+  return makeStepLimits(grade_rad[k], v_min_mps[k + 1], v_max_mps[k + 1], end_feature[k], gamma, accel_min_mps2,
+                        accel_max_mps2, snap);
 }
 
 // Kernel-1 result for one (v, T_eng, T_bsg).

@@ -61,6 +61,8 @@ class DpMpc {
   const dp::CorridorDp* corridor() const { return corridor_.get(); }
   // The span a forecast given to step() must cover: the horizon's t_f, or the look-ahead's when longer.
   float forecastHorizon_s() const;
+  const dp::GridSpec& grid() const { return grid_; }
+  const dp::DpSettings& settings() const { return settings_; }
   const dp::HorizonProblem& lastProblem() const { return problem_; }
   const dp::Policy& lastPolicy() const { return policy_; }
   dp::Backend backend() const { return solver_->backend(); }

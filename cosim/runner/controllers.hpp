@@ -4,8 +4,8 @@
 //  baseline  SUMO's own car-following model drives (no speed command); the plant's rule-based energy
 //            management splits the torque.
 //  glosa     the same, with SUMO's GLOSA device on the ego (the runner adds --device.glosa.* to SUMO).
-//  dp-mpc    the receding-horizon DP (controller/mpc DpMpc): re-solved at every station (every dd) and,
-//            while standing, every resolve_interval_s; the policy is applied at the measured state; the
+//  dp-mpc    the receding-horizon DP (mpc::makeDpMpc, driven by dp_mpc_controller.cpp): re-solved at every
+//            station (every dd) and, while standing, every resolve_interval_s; the policy is applied at the measured state; the
 //            speed it leads to at the next station becomes a speed profile commanded to SUMO every step
 //            (v^2 linear in distance, as the DP's constant-force spatial step), the torques go to the plant.
 //            Before the command leaves, a safety filter caps it: the stopping speed behind the leader
@@ -23,7 +23,7 @@
 #include "cosim/spat_forecast.hpp"
 #include "cosim/traffic_sim.hpp"
 #include "dp/dp_solver.hpp"
-#include "mpc/dp_mpc.hpp"
+#include "mpc/config.hpp"
 
 namespace eco::cosim {
 
@@ -66,36 +66,13 @@ class EgoController {
 std::unique_ptr<EgoController> makeBaselineController();
 std::unique_ptr<EgoController> makeGlosaController();
 
-struct DpMpcOptions {
-  std::string backend = "auto";  // auto | cuda | cpu-parallel | cpu-serial
-  std::string grid = "paper";    // paper | coarse | NV,NSOC,NT,NTE,NTB
-  int horizon_steps = 20;        // N_H
-  double dd_m = 10.0;
-  double tf_s = 80.0;
-  int lookahead_steps = 0;        // look-ahead DP (mpc/lookahead.hpp) over this many steps; 0: off
-  double lookahead_tf_s = 240.0;  // its time axis
-  // Corridor DP (dp/corridor_dp.hpp): the signals of the whole remaining route priced in the terminal cost.
-  bool corridor_dp = false;
-  double corridor_margin_s = 0.0;     // its green windows end this much earlier
-  double corridor_forecast_s = 0.0;   // the span of the bridge's forecast (SpatOptions::horizon_s)
-  double trip_time_budget_s = 0.0;    // its arrival deadline, after the first step's time; 0: none
-  double late_cost_per_s = dp::CorridorOptions{}.late_cost_per_s;  // its price of a second late
-  double resolve_interval_s = 1.0;  // re-solve while standing (waiting at a signal or behind a car)
-  double filter_decel_mps2 = 3.0;   // the safety filter's braking (the yellow rule's a_comf too)
-  double gamma = -1.0;              // stage-cost weight of fuel vs time (< 0: DpSettings' default)
-  double accel_max_mps2 = -1.0;     // a_max of the DP (< 0: DpSettings' default)
-  std::string cache_dir;            // route-DP cache ("" = default)
-  float soc_start = 0.5f;           // the SoC neutrality target of the route DP
-  // Write every horizon solve (the MPC input: station, time, speed, SoC, SPaT; and the command it gave)
-  // to this file, for `ecodrive mpc-replay` (the same problem sequence on another backend or machine,
-  // e.g. a CUDA machine without SUMO). Format: cosim/mpc_record.hpp.
-  std::string record_path;
-};
-
-// Builds the DP-MPC for the route (the Route, the grid, the route DP as terminal cost: loaded from the
-// cache or solved now). Throws std::invalid_argument / std::runtime_error naming what is wrong.
+// Builds the DP-MPC for the route (mpc::makeDpMpc: the Route, the grid, the route DP as terminal cost, loaded
+// from the cache or solved now) with the SoC target soc_start; corridor_forecast_s: the span of the bridge's
+// forecast (SpatOptions::horizon_s), over which a fixed-time signal's windows are known to the corridor DP.
+// Throws std::invalid_argument / std::runtime_error naming what is wrong.
 std::unique_ptr<EgoController> makeDpMpcController(const RouteGeometry& geometry, const params::VehicleConfig& cfg,
-                                                   const DpMpcOptions& options);
+                                                   const mpc::DpMpcConfig& config, float soc_start,
+                                                   double corridor_forecast_s);
 
 // The stopping speed: the highest speed for the next step from which the car still stops within dist_m
 // braking at b_mps2, with SUMO's Euler update (it first moves v dt).

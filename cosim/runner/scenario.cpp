@@ -173,28 +173,10 @@ std::unique_ptr<EgoController> makeController(const ScenarioConfig& c, const Rou
   if (c.controller == "baseline") return makeBaselineController();
   if (c.controller == "glosa") return makeGlosaController();
   if (c.controller == "eco-approach") return makeEcoApproachController(geom, c.eco);
-  DpMpcOptions o;
-  o.backend = c.backend;
-  o.grid = c.grid;
-  o.horizon_steps = c.horizon_steps;
-  o.dd_m = c.dd_m;
-  o.tf_s = c.tf_s;
-  o.lookahead_steps = c.lookahead_steps;
-  o.lookahead_tf_s = c.lookahead_tf_s;
-  o.corridor_dp = c.corridor_dp;
-  o.corridor_margin_s = c.corridor_margin_s;
-  o.trip_time_budget_s = c.trip_time_budget_s;
-  o.late_cost_per_s = c.late_cost_per_s;
-  o.corridor_forecast_s = corridorForecast_s(geom);
-  o.cache_dir = c.cache_dir;
-  o.soc_start = soc0;
-  o.record_path = c.record_mpc;
-  o.gamma = c.gamma;
-  o.accel_max_mps2 = c.accel_max_mps2;
-  sum->backend = c.backend;
-  sum->trip_time_budget_s = c.trip_time_budget_s;
-  sum->late_cost_per_s = c.late_cost_per_s;
-  return makeDpMpcController(geom, vcfg, o);
+  sum->backend = c.mpc.backend;
+  sum->trip_time_budget_s = c.mpc.trip_time_budget_s;
+  sum->late_cost_per_s = c.mpc.late_cost_per_s;
+  return makeDpMpcController(geom, vcfg, c.mpc, soc0, corridorForecast_s(geom));
 }
 
 // Warms the background traffic up until depart_s, inserts the ego and steps until it is in the network.
@@ -308,12 +290,13 @@ struct RunParts {
 // The SPaT forecast's span and the range of signals read, for the controller of this run.
 SpatOptions spatOptions(const ScenarioConfig& c, const RouteGeometry& geom, double* signal_range_m) {
   const bool commands = commandsSpeed(c.controller);
-  const bool lookahead = commands && c.lookahead_steps > 0;
-  const bool corridor_dp = commands && c.corridor_dp;
+  const mpc::DpMpcConfig& m = c.mpc;
+  const bool lookahead = commands && m.lookahead_steps > 0;
+  const bool corridor_dp = commands && m.corridor_dp;
   *signal_range_m =
-      corridor_dp ? 1e9 : std::max(c.horizon_steps, lookahead ? c.lookahead_steps : 0) * c.dd_m + kSignalRangeExtra_m;
+      corridor_dp ? 1e9 : std::max(m.horizon_steps, lookahead ? m.lookahead_steps : 0) * m.dd_m + kSignalRangeExtra_m;
   SpatOptions spat;
-  spat.horizon_s = lookahead ? std::max(c.tf_s, c.lookahead_tf_s - mpc::Lookahead::kOpenTail_s) : c.tf_s;
+  spat.horizon_s = lookahead ? std::max(m.tf_s, m.lookahead_tf_s - mpc::Lookahead::kOpenTail_s) : m.tf_s;
   if (corridor_dp) spat.horizon_s = corridorForecast_s(geom);
   spat.comfortable_decel_mps2 = 3.0;
   spat.yellow_entry_decel_mps2 = kYellowEntryDecel_mps2;
@@ -326,7 +309,7 @@ DriveTotals drive(RunParts& r, double t_depart_s, SpatHistory history) {
   TrafficSim& sim = r.sim;
   RunSummary& sum = r.sum;
   const bool commands = commandsSpeed(c.controller);
-  const bool corridor_dp = commands && c.corridor_dp;
+  const bool corridor_dp = commands && c.mpc.corridor_dp;
   const double dt = sim.stepLength_s();
   double signal_range = 0.0;
   LiveSpat spat(spatOptions(c, r.geom, &signal_range), std::move(history));
@@ -572,7 +555,7 @@ void runBody(const ScenarioConfig& c, const fs::path& out, RunState& st) {
     throw ScenarioError(std::string("--ego-route: ") + e.what());
   }
   st.geom_ready = true;
-  if (c.controller == "dp-mpc") dp::checkRouteWork(st.geom.length_m, c.dd_m, c.grid);  // before the route DP allocates
+  if (c.controller == "dp-mpc") dp::checkRouteWork(st.geom.length_m, c.mpc.dd_m, c.mpc.grid);  // before the route DP allocates
   std::unique_ptr<EgoController> ctl = makeController(c, st.geom, vcfg, soc0, &sum);
   sum.depart_s = egoDepartTime_s(c, start.built_corridor, sim.time_s());
   if (!c.quiet) {

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "cosim/runner/eco_approach.hpp"
-#include "dp/corridor_dp.hpp"
+#include "mpc/config.hpp"
 #include "plant/energy_balance.hpp"
 #include "plant/plant_types.hpp"
 
@@ -63,24 +63,9 @@ struct ScenarioConfig {
   double glosa_range_m = 200.0;        // SUMO GLOSA device range (= the DP horizon N_H * dd)
   bool quiet = false;                  // no progress lines on stderr
   EcoApproachOptions eco;  // eco-approach
-  // dp-mpc
-  std::string backend = "auto";
-  std::string grid = "paper";
-  int horizon_steps = 20;
-  double dd_m = 10.0;
-  double tf_s = 80.0;
-  int lookahead_steps = 0;        // look-ahead DP window (mpc/lookahead.hpp); 0: off (the paper's terminal cost)
-  double lookahead_tf_s = 240.0;  // its time axis (the SPaT window: all but its last minute)
-  bool corridor_dp = true;         // the corridor DP prices every signal ahead in the terminal cost
-  double corridor_margin_s = 0.0;  // its green windows end this much earlier
-  double trip_time_budget_s = 0.0;  // the corridor DP's arrival deadline after the ego's departure; 0: none
-  double late_cost_per_s = dp::CorridorOptions{}.late_cost_per_s;  // its price of a second late
-  double gamma = -1.0;      // DP stage-cost weight (fuel vs time); < 0: the DP's default
-  double accel_max_mps2 = -1.0;  // DP acceleration limit a_max; < 0: the DP's default
+  mpc::DpMpcConfig mpc;    // dp-mpc (its options: mpc/config.hpp)
   std::string vehicle_ini;  // "" = config/vehicle.ini
   float engine_temp_c = plant::PlantState::kWarmEngine;  // the ego's engine at insertion; NaN: warm
-  std::string cache_dir;    // route-DP cache
-  std::string record_mpc;   // write every horizon solve here (cosim/mpc_record.hpp)
 };
 
 struct RunSummary {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A dp-mpc run on smoke recorded with --record-mpc, replayed by `ecodrive mpc-replay` on cpu-parallel: every
-# command the same, the corridor-DP solves among them with a trip-time budget (cosim/mpc_record.hpp, format 5).
+# command the same, the corridor-DP solves among them with a trip-time budget (mpc/mpc_record.hpp, format 5).
 #   record_replay.sh ECODRIVE CORRIDORS_DIR WORK_DIR
 set -u
 exe=$1 corridors=$2 work=$3

@@ -24,9 +24,9 @@ ScenarioConfig smoke(const std::string& controller, const std::string& out) {
   c.controller = controller;
   c.warmup_s = 0.0;
   c.out_dir = (kTmp / out).string();
-  c.grid = "coarse";
-  c.backend = "cpu-parallel";
-  c.cache_dir = (kTmp / "cache").string();
+  c.mpc.grid = "coarse";
+  c.mpc.backend = "cpu-parallel";
+  c.mpc.cache_dir = (kTmp / "cache").string();
   c.quiet = true;
   return c;
 }

@@ -195,7 +195,7 @@ TEST(ScriptedSim, ForecastMatchesWhatTheSignalThenShows) {
 
 #include "cosim/runner/controllers.hpp"
 #include "cosim/runner/ego_plant.hpp"
-#include "cosim/mpc_record.hpp"
+#include "mpc/mpc_record.hpp"
 #include "params/vehicle_config.hpp"
 
 namespace eco::cosim {
@@ -219,7 +219,9 @@ struct ClosedLoopResult {
 
 // Drives the scripted road with the dp-mpc controller and the plant adapter in closed loop, in strict speed
 // mode (nothing but the controller keeps the car out of the reds), the signals sensed within sensing_m.
-ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, DpMpcOptions o, double sensing_m) {
+// corridor_forecast_s: the bridge's forecast span with the corridor DP on (SpatOptions::horizon_s).
+ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, mpc::DpMpcConfig o, double corridor_forecast_s,
+                                 double sensing_m) {
   ScriptedTrafficSim sim(road);
   sim.start(SimStartSpec{});
   const RouteGeometry g = buildRouteGeometry(sim, sim.routeEdges("ego_route"));
@@ -227,16 +229,16 @@ ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, DpMpcOptions o, doubl
   o.grid = "coarse";
   o.backend = "cpu-serial";
   o.cache_dir = std::string(ECO_BINARY_DIR) + "/tests/cosim/scripted_cache";
-  o.soc_start = cfg.ems.soc_target;
-  auto ctl = makeDpMpcController(g, cfg, o);
-  EgoPlant plant(cfg, o.soc_start);
+  const float soc_start = cfg.ems.soc_target;
+  auto ctl = makeDpMpcController(g, cfg, o, soc_start, corridor_forecast_s);
+  EgoPlant plant(cfg, soc_start);
   EgoSpec e;
   e.route_id = "ego_route";
   sim.insertEgo(e);
   sim.step();
   sim.setEgoSpeedMode(kSpeedModeStrict);
   SpatOptions spat;
-  spat.horizon_s = o.corridor_dp ? o.corridor_forecast_s : o.tf_s;
+  spat.horizon_s = o.corridor_dp ? corridor_forecast_s : o.tf_s;
   ClosedLoopResult res;
   EgoState s = sim.egoState();
   while (sim.egoInNetwork() && sim.time_s() < 400.0) {
@@ -270,7 +272,9 @@ ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, DpMpcOptions o, doubl
 // The dp-mpc controller in closed loop: it arrives, runs no red, keeps the SoC in its window, and the plant
 // delivers what the sim drove.
 TEST(ScriptedSim, DpMpcClosedLoopInStrictMode) {
-  const ClosedLoopResult res = driveClosedLoop(twoSignalRoad(800.0, 250.0, 560.0), DpMpcOptions{}, 250.0);
+  mpc::DpMpcConfig o;
+  o.corridor_dp = false;  // the route DP's terminal cost alone
+  const ClosedLoopResult res = driveClosedLoop(twoSignalRoad(800.0, 250.0, 560.0), o, 0.0, 250.0);
   const params::VehicleConfig cfg = params::loadConfig(params::defaultVehicleIni());
   EXPECT_TRUE(res.arrived);
   EXPECT_EQ(res.red, 0);
@@ -284,11 +288,10 @@ TEST(ScriptedSim, DpMpcClosedLoopInStrictMode) {
 // ahead) is counted open at first, and the corridor DP is solved again as soon as it is reported: the MPC
 // record holds a later corridor solve with that signal's windows known.
 TEST(ScriptedSim, CorridorDpIsSolvedAgainWhenASignalIsFirstReported) {
-  DpMpcOptions o;
+  mpc::DpMpcConfig o;
   o.corridor_dp = true;
-  o.corridor_forecast_s = 600.0;
   o.record_path = std::string(ECO_BINARY_DIR) + "/tests/cosim/scripted_corridor.mpc";
-  const ClosedLoopResult res = driveClosedLoop(twoSignalRoad(1000.0, 200.0, 800.0), o, 300.0);
+  const ClosedLoopResult res = driveClosedLoop(twoSignalRoad(1000.0, 200.0, 800.0), o, 600.0, 300.0);
   EXPECT_TRUE(res.arrived);
   EXPECT_EQ(res.red, 0);
   mpcrec::Header h;

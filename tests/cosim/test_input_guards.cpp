@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "cosim/mpc_record.hpp"
+#include "mpc/mpc_record.hpp"
 #include "dp/problem_builder.hpp"
 #include "dp/route_dp.hpp"
 #include "dp/work_limits.hpp"

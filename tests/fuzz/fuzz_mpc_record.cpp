@@ -3,7 +3,7 @@
 #include <exception>
 #include <vector>
 
-#include "cosim/mpc_record.hpp"
+#include "mpc/mpc_record.hpp"
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -53,7 +53,7 @@ int runCompare(const Args& args) {
     controllers.push_back(c);
   }
   if (controllers.empty()) throw std::invalid_argument("--controllers: none given");
-  const bool budget_from_baseline = budget.from_baseline && cfg.corridor_dp;
+  const bool budget_from_baseline = budget.from_baseline && cfg.mpc.corridor_dp;
   if (budget_from_baseline) {
     const auto base = std::find(controllers.begin(), controllers.end(), "baseline");
     const auto mpc = std::find(controllers.begin(), controllers.end(), "dp-mpc");
@@ -76,7 +76,7 @@ int runCompare(const Args& args) {
   cosim::installInterruptHandlers();
   std::vector<cosim::RunSummary> runs;
   bool failed = false;
-  std::string budget_note = cfg.trip_time_budget_s > 0.0 ? "trip-time budget " + text.trip_time_budget + " s"
+  std::string budget_note = cfg.mpc.trip_time_budget_s > 0.0 ? "trip-time budget " + text.trip_time_budget + " s"
                                                           : "no trip-time budget";
   for (const auto& c : controllers) {
     cosim::ScenarioConfig one = cfg;
@@ -87,8 +87,8 @@ int runCompare(const Args& args) {
       });
       char b[160];
       if (base != runs.end()) {
-        one.trip_time_budget_s = base->travel_time_s * (1.0 + budget.baseline_share);
-        std::snprintf(b, sizeof b, "dp-mpc trip-time budget %.1f s (%s)", one.trip_time_budget_s,
+        one.mpc.trip_time_budget_s = base->travel_time_s * (1.0 + budget.baseline_share);
+        std::snprintf(b, sizeof b, "dp-mpc trip-time budget %.1f s (%s)", one.mpc.trip_time_budget_s,
                       text.trip_time_budget.c_str());
       } else {
         std::snprintf(b, sizeof b, "no trip-time budget (%s: the baseline run failed)", text.trip_time_budget.c_str());
@@ -112,7 +112,7 @@ int runCompare(const Args& args) {
   }
   std::ostringstream head;
   head << "ecodrive compare: " << cfg.corridor << ", density " << cfg.density << ", seed " << cfg.seed
-       << (cfg.strict ? ", strict" : "") << ", backend " << cfg.backend << ", grid " << cfg.grid << ", "
+       << (cfg.strict ? ", strict" : "") << ", backend " << cfg.mpc.backend << ", grid " << cfg.mpc.grid << ", "
        << budget_note << "\n";
   const std::string table = head.str() + comparisonTable(runs);
   std::printf("%s", table.c_str());

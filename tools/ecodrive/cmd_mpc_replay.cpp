@@ -13,12 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "../../cosim/mpc_record.hpp"
 #include "commands.hpp"
 #include "dp/dp_solver.hpp"
-#include "dp/grid.hpp"
-#include "dp/route_dp.hpp"
-#include "mpc/dp_mpc.hpp"
+#include "mpc/config.hpp"
+#include "mpc/mpc_record.hpp"
 #include "params/vehicle_config.hpp"
 
 namespace eco::cli {
@@ -47,36 +45,14 @@ int runMpcReplay(const Args& args) {
   if (solves.empty()) throw std::runtime_error(record + ": no solves recorded");
   if (limit < 0) throw std::invalid_argument("--limit: expected >= 0");
   if (limit > 0 && static_cast<size_t>(limit) < solves.size()) solves.resize(limit);
-  const model::VehicleParams vp = params::loadVehicle(ini);
   const route::Route route = route::buildRoute(h.route);
-  dp::GridOptions go;
-  go.sizes = dp::parseGridSizes(h.grid);
-  go.n_steps = h.horizon_steps;
-  go.dd_m = h.dd_m;
-  go.tf_s = h.tf_s;
-  go.v_max_mps = h.v_max_mps;
-  const dp::GridSpec grid = dp::makeGrid(go, vp);
-  dp::DpSettings settings;
-  settings.yellow_decel_mps2 = h.yellow_decel_mps2;
-  settings.gamma = h.gamma;
-  settings.accel_max_mps2 = h.accel_max_mps2;
-  settings.v_min_moving_mps = h.v_min_moving_mps;
+  mpc::DpMpcConfig config = h.config;
+  config.backend = backend;
+  config.cache_dir = cache_dir;
   const auto t0 = std::chrono::steady_clock::now();
-  dp::RouteValue terminal = dp::loadOrSolveRouteDp(route, grid, vp, settings, h.soc_start, cache_dir);
-  const double route_dp_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  mpc::LookaheadOptions la;
-  la.n_steps = h.lookahead_steps;
-  la.tf_s = h.lookahead_tf_s;
-  la.soc_target = h.soc_start;
-  la.soc_correction_efficiency = params::loadConfig(ini).plant.soc_correction_efficiency;
-  la.cache_dir = cache_dir;
-  dp::CorridorOptions co;
-  co.green_end_margin_s = h.corridor_margin_s;
-  co.soc_nominal = h.soc_start;
-  co.soc_correction_efficiency = h.soc_correction_efficiency;
-  co.late_cost_per_s = h.late_cost_per_s;
-  mpc::DpMpc mpc(route, grid, vp, settings, std::move(terminal), dp::parseBackend(backend),
-                 h.lookahead_steps > 0 ? &la : nullptr, h.corridor_dp ? &co : nullptr);
+  const std::unique_ptr<mpc::DpMpc> built = mpc::makeDpMpc(config, route, h.context(params::loadVehicle(ini)));
+  const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  mpc::DpMpc& mpc = *built;
   double corridor_ms = 0.0;
   int corridor_solves = 0;
   std::vector<double> ms;
@@ -84,7 +60,7 @@ int runMpcReplay(const Args& args) {
   double rec_sum = 0.0, max_dt = 0.0;
   for (const auto& s : solves) {
     for (const auto& c : s.corridor_before) {  // on the CPU, as in the co-simulation
-      if (!h.corridor_dp) throw std::runtime_error(record + ": corridor lines in a record without the corridor DP");
+      if (!h.config.corridor_dp) throw std::runtime_error(record + ": corridor lines in a record without the corridor DP");
       corridor_ms += mpc.solveCorridor(c.station, c.t_s, c.signals, c.arrival_deadline_s);
       ++corridor_solves;
     }
@@ -120,9 +96,9 @@ int runMpcReplay(const Args& args) {
   stats(ms, 0, &mean, &var, &mx);
   stats(ms, 1, &mean1, &var1, &mx1);
   std::printf("ecodrive mpc-replay: %s, %zu solves, grid %s, backend %s\n", record.c_str(), solves.size(),
-              h.grid.c_str(), dp::toString(mpc.backend()));
-  std::printf("  route DP (terminal cost): %.1f s (cache or solve)\n", route_dp_s);
-  if (h.corridor_dp) std::printf("  corridor DP: %d solves, %.1f s (CPU, not in the solve times)\n", corridor_solves, corridor_ms / 1000.0);
+              h.config.grid.c_str(), dp::toString(mpc.backend()));
+  std::printf("  MPC set-up (route DP as terminal cost: cache or solve): %.1f s\n", setup_s);
+  if (h.config.corridor_dp) std::printf("  corridor DP: %d solves, %.1f s (CPU, not in the solve times)\n", corridor_solves, corridor_ms / 1000.0);
   std::printf("  solve ms: mean %.2f  variance %.2f  max %.2f   (without the first: mean %.2f var %.2f max %.2f)\n",
               mean, var, mx, mean1, var1, mx1);
   std::printf("  recorded solve ms mean %.2f; total solve time here %.1f s vs recorded %.1f s\n",

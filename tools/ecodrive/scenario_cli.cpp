@@ -6,9 +6,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dp/dp_solver.hpp"
-#include "dp/grid.hpp"
-#include "dp/work_limits.hpp"
 #include "option_check.hpp"
 
 namespace eco::cli {
@@ -110,34 +107,12 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
 
 // The DP-MPC and eco-approach options, the vehicle file and the run's limits.
 static void addControllerOptions(po::options_description& desc, cosim::ScenarioConfig& c, ScenarioText& text) {
+  c.mpc.addOptions(desc);
   desc.add_options()(
-      "backend", po::value(&c.backend)->default_value("auto"), "DP backend: auto | cuda | cpu-parallel | cpu-serial")(
-      "grid", po::value(&c.grid)->default_value("paper"), "DP grid: paper | coarse | NV,NSOC,NT,NTE,NTB")(
-      "horizon-steps", po::value(&c.horizon_steps)->default_value(20), "N_H: spatial steps per horizon, 1 .. 500")(
-      "dd", po::value(&c.dd_m)->default_value(10.0), "spatial step [m], 0.5 .. 100")(
-      "tf", po::value(&c.tf_s)->default_value(80.0),
-      "t_f: the time the horizon may take, and the SPaT window [s], 1 .. 3600")(
-      "lookahead-steps", po::value(&c.lookahead_steps)->default_value(0),
-      "experimental: a look-ahead DP over this many spatial steps (e.g. 80) adds a time-dependent part to the "
-      "horizon's terminal cost instead of the corridor DP (with --corridor-dp off; docs/CONTROLLER.md)")(
-      "lookahead-tf", po::value(&c.lookahead_tf_s)->default_value(240.0),
-      "the look-ahead DP's time axis [s], up to 7200; the SPaT forecast covers all but its last 60 s")(
-      "corridor-dp", po::value(&c.corridor_dp)->default_value(true, "on"),
-      "on | off: a time-dependent DP over the whole remaining route prices every signal ahead in the horizon's "
-      "terminal cost (dp/corridor_dp.hpp); off: the route DP's alone, as in the paper")(
-      "corridor-margin", po::value(&c.corridor_margin_s)->default_value(0.0),
-      "the corridor DP aims this many seconds inside each green window [s], 0 .. 60")(
       "trip-time-budget", po::value(&text.trip_time_budget)->default_value(text.trip_time_budget),
       "opt-in (docs/CONTROLLER.md): dp-mpc arrives within this after departing, or pays for each "
       "second late in the corridor DP: none | SECONDS | baseline[+P%] (compare: the baseline run's travel time "
       "plus P %)")(
-      "late-cost", po::value(&c.late_cost_per_s)->default_value(c.late_cost_per_s),
-      "the corridor DP's price of each second of arrival after the trip-time budget, in stage-cost units "
-      "(gamma fuel_g + (1 - gamma) s): at gamma 0.8, 10 is 12.5 g/s")(
-      "accel-max", po::value(&c.accel_max_mps2)->notifier([&text](double) { text.accel_max_given = true; }),
-      "DP acceleration limit a_max [m/s^2], (0, 2.5] (default: the DP's)")(
-      "gamma", po::value(&c.gamma)->notifier([&text](double) { text.gamma_given = true; }),
-      "DP stage cost (gamma fuel + (1 - gamma)) dt, 0 .. 1: lower favours travel time (default: the DP's, 0.8)")(
       "eco-range", po::value(&c.eco.range_m)->default_value(c.eco.range_m),
       "eco-approach: the approach starts this far before a signal's stop line [m]")(
       "eco-min-speed", po::value(&c.eco.v_min_mps)->default_value(c.eco.v_min_mps),
@@ -153,8 +128,6 @@ static void addControllerOptions(po::options_description& desc, cosim::ScenarioC
         c.engine_temp_c = parseEngineTemp_c(v);
       }),
       "the ego's engine temperature at insertion [degC], or 'warm' (the thermostat's; the default)")(
-      "cache-dir", po::value(&c.cache_dir), "route-DP cache directory (default $XDG_CACHE_HOME/ecodrive)")(
-      "record-mpc", po::value(&c.record_mpc), "dp-mpc: write every horizon solve to FILE (for ecodrive mpc-replay)")(
       "max-drive-s", po::value(&c.max_drive_s)->default_value(3600.0),
       "fail when the ego has not arrived after this [s], (0, 86400]")("quiet", po::bool_switch(&c.quiet), "no progress lines");
 }
@@ -166,21 +139,13 @@ void addRunOptions(po::options_description& desc, cosim::ScenarioConfig& cfg, Sc
 
 namespace {
 
-// Every number of the scenario options: finite and in the range its --help states.
-void checkNumbers(const cosim::ScenarioConfig& c, const ScenarioText& text) {
+// Every number of the scenario options: finite and in the range its --help states (the DP-MPC's: its own check).
+void checkNumbers(const cosim::ScenarioConfig& c) {
   if (!std::isnan(c.warmup_s)) requireRange("--warmup-s", c.warmup_s, 0.0, 86400.0, "s");
   requireIntRange("--sumo-port", c.sumo_port, 0, 65535, "(0: embed libsumo)");
   requireAboveUpTo("--sumo-timeout", c.sumo_timeout_s, 0.0, 3600.0, "s");
-  requireIntRange("--horizon-steps", c.horizon_steps, 1, 500, "");
-  requireRange("--dd", c.dd_m, 0.5, 100.0, "m");
-  requireRange("--tf", c.tf_s, 1.0, 3600.0, "s");
-  requireIntRange("--lookahead-steps", c.lookahead_steps, 0, 2000, "(0: off)");
-  requireRange("--lookahead-tf", c.lookahead_tf_s, 0.0, 7200.0, "s");
-  requireRange("--corridor-margin", c.corridor_margin_s, 0.0, 60.0, "s");
-  requireRange("--late-cost", c.late_cost_per_s, 0.0, 1.0e6, "per s");
   requireAboveUpTo("--max-drive-s", c.max_drive_s, 0.0, 86400.0, "s");
-  if (text.gamma_given) requireRange("--gamma", c.gamma, 0.0, 1.0, "");
-  if (text.accel_max_given) requireAboveUpTo("--accel-max", c.accel_max_mps2, 0.0, 2.5, "m/s^2");
+  c.mpc.validate();
 }
 
 }  // namespace
@@ -191,7 +156,7 @@ TripTimeBudget finishScenarioConfig(cosim::ScenarioConfig& c, const ScenarioText
   if (text.ego_route_given && c.ego_route.empty()) {
     throw std::invalid_argument("--ego-route '" + text.ego_route + "': no edges given (expected \"EDGE EDGE ...\")");
   }
-  checkNumbers(c, text);
+  checkNumbers(c);
   if (!c.ego_route.empty() && (!c.ego_from.empty() || !c.ego_to.empty())) {
     throw std::invalid_argument("--ego-route and --ego-from/--ego-to: give one or the other");
   }
@@ -209,22 +174,13 @@ TripTimeBudget finishScenarioConfig(cosim::ScenarioConfig& c, const ScenarioText
     throw std::invalid_argument("--sumo-binary " + c.sumo_binary + " and --sumo-port: give one or the other");
   }
   if (c.sumo_output && c.out_dir.empty()) throw std::invalid_argument("--sumo-output needs --out DIR");
-  if (c.lookahead_steps != 0 && (c.lookahead_steps < c.horizon_steps || c.lookahead_tf_s < c.tf_s + 60.0)) {
-    throw std::invalid_argument(
-        "--lookahead-steps / --lookahead-tf: expected 0 (off) or at least --horizon-steps / --tf + 60 s");
-  }
-  if (c.corridor_dp && c.lookahead_steps != 0) {
-    throw std::invalid_argument("--corridor-dp on (the default) and --lookahead-steps: give one or the other");
-  }
   cosim::checkEcoApproachOptions(c.eco);
-  if (c.backend != "auto") dp::parseBackend(c.backend);  // throws with the name
-  dp::checkHorizonWork(c.grid, c.horizon_steps);
-  c.glosa_range_m = c.horizon_steps * c.dd_m;
+  c.glosa_range_m = c.mpc.horizon_steps * c.mpc.dd_m;
   const TripTimeBudget budget = parseTripTimeBudget(text.trip_time_budget);
-  if (!budget.from_baseline && budget.seconds > 0.0 && !c.corridor_dp) {
+  if (!budget.from_baseline && budget.seconds > 0.0 && !c.mpc.corridor_dp) {
     throw std::invalid_argument("--trip-time-budget needs --corridor-dp on (the corridor DP prices the lateness)");
   }
-  c.trip_time_budget_s = budget.seconds;
+  c.mpc.trip_time_budget_s = budget.seconds;
   return budget;
 }
 

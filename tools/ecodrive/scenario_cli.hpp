@@ -14,8 +14,7 @@ namespace eco::cli {
 struct ScenarioText {
   std::string ego_route;
   std::string trip_time_budget = "none";
-  // Options with no default of their own (the DP's applies): set when given, so that a given value is checked.
-  bool ego_route_given = false, gamma_given = false, accel_max_given = false;
+  bool ego_route_given = false;  // --ego-route was given (an empty list is an error)
 };
 
 // dp-mpc's trip-time budget: none, seconds, or the baseline's travel time plus a share (compare only).
@@ -35,8 +34,8 @@ void addScenarioOptions(boost::program_options::options_description& desc, cosim
 // the manifest a sweep predicts, run_manifest.hpp).
 void addRunOptions(boost::program_options::options_description& desc, cosim::ScenarioConfig& cfg,
                    ScenarioText& text);
-// Checks and completes cfg after notify(): splits --ego-route, validates density, backend, grid, ranges,
-// sets cfg.trip_time_budget_s from seconds. Returns the trip-time budget as given. Throws
+// Checks and completes cfg after notify(): splits --ego-route, validates density, ranges and the DP-MPC's
+// options (mpc::DpMpcConfig::validate), sets cfg.mpc.trip_time_budget_s from seconds. Returns the trip-time budget as given. Throws
 // std::invalid_argument naming the option and what was expected.
 TripTimeBudget finishScenarioConfig(cosim::ScenarioConfig& cfg, const ScenarioText& text);
 

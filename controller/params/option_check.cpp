@@ -1,11 +1,11 @@
-#include "option_check.hpp"
+#include "params/option_check.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
-namespace eco::cli {
+namespace eco::params {
 namespace {
 
 [[noreturn]] void fail(const char* option, const std::string& value, const std::string& expected) {
@@ -48,4 +48,4 @@ double parseNumber(const char* option, const std::string& text) {
   return v;
 }
 
-}  // namespace eco::cli
+}  // namespace eco::params

@@ -1,0 +1,455 @@
+// dp-mpc as the scenario runner drives it (controllers.hpp): the MPC (mpc/config.hpp's makeDpMpc) on the
+// ego's route, fed from SUMO's measurements, its command turned into a speed profile and capped by the
+// safety filter.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <optional>
+#include <stdexcept>
+
+#include "cosim/runner/controllers.hpp"
+#include "mpc/config.hpp"
+#include "mpc/mpc_record.hpp"
+
+namespace eco::cosim {
+namespace {
+
+constexpr double kSnap_m = 3.0;             // standing this close to the next station counts as being at it
+constexpr double kStandingSpeed_mps = 0.5;  // below this the car is waiting
+constexpr double kStopMargin_m = 0.5;       // a planned stop ends this far before the stop line
+constexpr double kStopSignServed_s = 1.0;   // standing at a stop sign this long serves it
+constexpr double kFilterRange_m = 150.0;    // signals farther than this are the DP's business only
+constexpr double kProfileDecelMax_mps2 = 4.5;
+// The fallback's eco-approach: towards a signal not green at arrival, brake at this rate to stop at its line
+// (harder only where the car is already closer than this rate needs).
+constexpr double kEcoApproachDecel_mps2 = 2.0;
+constexpr double kSpatTolerance_s = 0.5;    // a green window moved by more than this is a changed forecast
+constexpr double kCorridorResolve_s = 15.0;  // the corridor DP's re-solve period while an actuated signal is ahead
+
+using eco::route::Feature;
+using eco::route::GreenWindow;
+using eco::route::SpatForecast;
+
+const SignalWindows* signalAt(const ControlInput& in, int route_signal_id) {
+  for (const auto& w : in.signals) {
+    if (w.route_signal_id == route_signal_id) return &w;
+  }
+  return nullptr;
+}
+
+// Whether the nearest signal lets the car cross on arrival at its present speed (green at arrival, or
+// green now and a step away).
+bool passable(const ControlInput& in, const SignalWindows& w, double v_mps) {
+  const double t_arr = in.t_s + w.distance_m / std::max(v_mps, 0.1);
+  return isGreenAt(w, t_arr) || (isGreenState(w.state_now) && w.distance_m < std::max(v_mps, 0.1) * in.dt_s * 3.0);
+}
+
+// The windows of ws before cut, clipped at it.
+std::vector<GreenWindow> clippedAt(const std::vector<GreenWindow>& ws, double cut_s) {
+  std::vector<GreenWindow> out;
+  for (const auto& w : ws) {
+    if (w.start_s < cut_s) out.push_back({w.start_s, std::min(w.end_s, cut_s)});
+  }
+  return out;
+}
+
+// Whether the windows of b differ from those of a (the forecast of the last solve) before a's horizon end
+// (beyond it a's windows were clipped and say nothing): a window start or end moved by more than
+// kSpatTolerance_s, or a signal is new.
+bool changed(const SpatForecast& a, const SpatForecast& b, double a_end_s) {
+  const double cut = a_end_s - kSpatTolerance_s;
+  for (const auto& sb : b.signals) {
+    const eco::route::SignalForecast* sa = a.find(sb.signal_id);
+    if (!sa) return true;
+    // Windows of a that have ended before b was made do not count.
+    std::vector<GreenWindow> wa_live;
+    for (const auto& w : clippedAt(sa->green, cut)) {
+      if (w.end_s > b.t_now_s + kSpatTolerance_s) wa_live.push_back({std::max(w.start_s, b.t_now_s), w.end_s});
+    }
+    std::vector<GreenWindow> wb_live;
+    for (const auto& w : clippedAt(sb.green, cut)) wb_live.push_back({std::max(w.start_s, b.t_now_s), w.end_s});
+    if (wa_live.size() != wb_live.size()) return true;
+    for (size_t k = 0; k < wa_live.size(); ++k) {
+      if (std::fabs(wa_live[k].start_s - wb_live[k].start_s) > kSpatTolerance_s ||
+          std::fabs(wa_live[k].end_s - wb_live[k].end_s) > kSpatTolerance_s) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+class DpMpcController final : public EgoController {
+ public:
+  DpMpcController(const RouteGeometry& g, const params::VehicleConfig& cfg, const mpc::DpMpcConfig& config,
+                  float soc_start, double corridor_forecast_s)
+      : config_(config),
+        corridor_forecast_s_(corridor_forecast_s),
+        route_(eco::route::buildRoute(g.toRouteSpec("ego_route", config.dd_m))) {
+    mpc::DpMpcContext context;
+    context.vehicle = cfg.vehicle;
+    context.soc_start = soc_start;
+    context.soc_correction_efficiency = cfg.plant.soc_correction_efficiency;
+    mpc_ = mpc::makeDpMpc(config_, route_, context);
+    if (!config_.record_path.empty()) openRecord(g, context);
+    for (const auto& s : g.signals) signal_pos_m_.push_back(s.position_m);
+    // Where each feature's stop line really is: the Route puts it on the nearest station (up to dd/2 off),
+    // but a stop must end before the real line (SUMO checks that one).
+    line_m_.assign(route_.stations(), -1.0);
+    for (const auto& s : g.signals) line_m_[route_.stationOf(static_cast<float>(s.position_m))] = s.position_m;
+    for (const auto& s : g.stop_signs) line_m_[route_.stationOf(static_cast<float>(s.position_m))] = s.position_m;
+  }
+
+  const char* name() const override { return "dp-mpc"; }
+
+  void finish() override {
+    if (!record_.is_open()) return;
+    mpcrec::writeEnd(record_, recorded_solves_);
+    record_.close();
+    if (!record_) {
+      throw std::runtime_error(config_.record_path + ": write failed (disk full?): the MPC record is cut short");
+    }
+  }
+
+  // A run that failed (or a caller that drives the controller itself) still gets a record that says how many
+  // solves it holds; only a killed process or a failed write leaves one without its end line.
+  ~DpMpcController() override {
+    if (record_.is_open()) mpcrec::writeEnd(record_, recorded_solves_);
+  }
+
+  ControlOutput step(const ControlInput& in) override {
+    ControlOutput out;
+    bool hold = false;
+    const int st = stationOf(in, &hold);
+    if (st >= route_.stations() - 1) return out;  // the last metres: SUMO's driver brings it home
+    if (!hold) {
+      std::optional<SpatForecast> spat;
+      if (needsSolve(in, st, &spat)) solveAt(in, st, std::move(spat), &out);
+    }
+    // A horizon without a feasible solution hands the step to SUMO's driver and the baseline split, but
+    // the safety filter below still caps SUMO's speed: in strict mode SUMO's driver has no red-light and no
+    // safe-speed check of its own (scenario.urban.light.dp-mpc crossed TL02 in red on such a fallback).
+    const bool fallback = infeasible_ && !hold;
+    double v_cmd = 0.0;
+    if (fallback) {
+      v_cmd = in.ego.speed_without_traci_mps;
+      if (ecoApproach(in, &v_cmd)) out.filter = "eco_approach";
+    } else if (!hold) {
+      v_cmd = profileSpeed(in, st);
+      out.v_target_mps = std::max(0.0, static_cast<double>(v_target_));
+      out.split = split_;
+    }
+    // The route's limit here and one step on.
+    const int last = route_.stations() - 1;
+    v_cmd = std::min(v_cmd, static_cast<double>(std::min(route_.v_max_mps[st], route_.v_max_mps[std::min(st + 1, last)])));
+    capForLeader(in.leader, config_.filter_decel_mps2, in.dt_s, &v_cmd, &out.filter);
+    capForSignal(in, &v_cmd, &out.filter);
+    if (fallback && out.filter.empty()) return out;  // nothing to cap: SUMO's driver as it is
+    out.speed_cmd_mps = std::max(0.0, v_cmd);
+    if (hold) out.split.reset();
+    return out;
+  }
+
+ private:
+  double dd_m() const { return route_.dd_m; }
+  double lineOf(int k) const { return line_m_[k] >= 0.0 ? line_m_[k] : k * dd_m(); }
+
+  // The station the car is at: stations with a stop line count as passed only once the car is across the
+  // real line. *hold: standing at the next station's line, which holds the car (a stop sign not yet served,
+  // a signal not green).
+  int stationOf(const ControlInput& in, bool* hold) {
+    const int last = route_.stations() - 1;
+    const double d = in.distance_m;
+    int st = std::clamp(static_cast<int>(std::floor(d / dd_m() + 1e-6)), 0, last);
+    const auto has = [&](int k) { return k >= 0 && k <= last && route_.feature[k] != Feature::kNone; };
+    if (st < last && has(st + 1) && line_m_[st + 1] >= 0.0 && line_m_[st + 1] <= d) ++st;
+    if (st > 0 && has(st) && line_m_[st] > d) --st;
+    // Standing just before the next station: the car is there, unless that station holds it.
+    if (st < last && lineOf(st + 1) - d < kSnap_m && in.ego.speed_mps < kStandingSpeed_mps) {
+      *hold = holdsAt(in, st + 1);
+      if (!*hold) ++st;
+    }
+    return st;
+  }
+
+  // Whether station k's feature holds the car standing at its line: a stop sign until the car has stood
+  // there kStopSignServed_s, a signal until it is green (the DP's time jump).
+  bool holdsAt(const ControlInput& in, int k) {
+    const Feature f = route_.feature[k];
+    if (f == Feature::kNone) return false;
+    if (f == Feature::kStopSign) {
+      if (served_stop_ == k) return false;
+      stop_wait_s_ += in.dt_s;
+      if (stop_wait_s_ < kStopSignServed_s) return true;
+      served_stop_ = k;
+      stop_wait_s_ = 0.0;
+      return false;
+    }
+    const SignalWindows* w = signalAt(in, route_.signal_id[k]);
+    return !(w && (isGreenState(w->state_now) || isGreenAt(*w, in.t_s)));
+  }
+
+  // Re-solve at every station, and between stations (at most every resolve_interval_s) while standing or
+  // when the SPaT forecast changed (an actuated green extended, a signal came into range). *spat: the
+  // forecast read to decide, when one was.
+  bool needsSolve(const ControlInput& in, int st, std::optional<SpatForecast>* spat) {
+    const bool interval_ok = in.t_s - solve_t_s_ >= config_.resolve_interval_s - 1e-9;
+    if (!have_plan_ || st != station_) return true;
+    if (!interval_ok) return false;
+    *spat = forecastFor(in, st);
+    return in.ego.speed_mps < kStandingSpeed_mps || changed(last_spat_, **spat, solve_t_s_ + mpc_->forecastHorizon_s());
+  }
+
+  // Solves the horizon from station st (spat: the forecast already read, else read now) and keeps its command.
+  void solveAt(const ControlInput& in, int st, std::optional<SpatForecast> spat, ControlOutput* out) {
+    if (mpc_->corridor()) updateCorridor(in, st);
+    mpc::MpcInput mi;
+    mi.station = st;
+    mi.t_s = in.t_s;
+    mi.v_mps = static_cast<float>(in.ego.speed_mps);
+    mi.soc = in.soc;
+    mi.use_corridor = !in.leader.present;
+    mi.spat = spat ? std::move(*spat) : forecastFor(in, st);
+    last_spat_ = mi.spat;
+    out->solved = true;
+    station_ = st;
+    solve_t_s_ = in.t_s;
+    try {
+      const mpc::MpcOutput mo = mpc_->step(mi);
+      out->solve_ms = mo.solve_ms;
+      recordSolve(mi, mo);
+      infeasible_ = !mo.cmd.feasible;
+      if (infeasible_) out->infeasible_cause = infeasibleCause(in);
+      out->plan_incomplete = mo.plan_incomplete;
+      if ((infeasible_ || mo.plan_incomplete) && std::getenv("ECO_DEBUG_MPC")) {
+        std::fprintf(stderr, "dp-mpc t=%.1f station %d v=%.2f: infeasible (%s)\n", in.t_s, st, in.ego.speed_mps,
+                     mo.violation.empty() ? dp::toString(mo.status) : mo.violation.c_str());
+      }
+      if (!infeasible_) {
+        v_target_ = mo.v_target_mps;
+        split_ = SplitCommand{mo.cmd.t_eng_nm, mo.cmd.t_bsg_nm};
+        have_plan_ = true;
+      }
+    } catch (const std::invalid_argument& e) {
+      // A horizon the builder rejects (e.g. a signal of the window without forecast): fall back, say why.
+      infeasible_ = true;
+      out->infeasible_cause = "rejected";
+      if (!warned_) std::fprintf(stderr, "dp-mpc at t=%.1f s, station %d: %s (falling back)\n", in.t_s, st, e.what());
+      warned_ = true;
+    }
+    out->infeasible = infeasible_;
+  }
+
+  // The planned speed profile to the next station: v^2 linear in distance towards the DP's speed there (to
+  // the real stop line for a planned stop), as the speed for the next SUMO step.
+  double profileSpeed(const ControlInput& in, int st) const {
+    const double d = in.distance_m, v = in.ego.speed_mps;
+    double s_t = (st + 1) * dd_m();
+    const double v_t = std::max(0.0, static_cast<double>(v_target_));
+    if (v_t < 0.05 && route_.feature[st + 1] != Feature::kNone) s_t = lineOf(st + 1) - kStopMargin_m;
+    const double rem = std::max(s_t - d, 0.3);
+    // Within SUMO's default vType limits (accel 2.6, decel 4.5 m/s^2), so SUMO does not trim the command
+    // when the car re-aims from behind the DP's schedule; the DP itself plans within its comfort limits.
+    const double a =
+        std::clamp((v_t * v_t - v * v) / (2.0 * rem), -kProfileDecelMax_mps2, mpc::kProfileAccelMax_mps2);
+    if (v_t < 0.05 && s_t - d < 0.3) return 0.0;
+    return a * in.dt_s + std::sqrt(a * a * in.dt_s * in.dt_s + v * v);
+  }
+
+  // The safety filter's signal rule: before the nearest signal within kFilterRange_m, stop unless the car
+  // arrives inside a green window at its commanded speed (or it is green now and a few steps away, or
+  // yellow and too close to stop).
+  void capForSignal(const ControlInput& in, double* v_cmd, std::string* filter) const {
+    const double b = config_.filter_decel_mps2, v = in.ego.speed_mps;
+    if (in.signals.empty() || in.signals.front().distance_m > kFilterRange_m) return;
+    const SignalWindows& w = in.signals.front();  // the nearest only: the car must stop there first anyway
+    const double t_arr = in.t_s + w.distance_m / std::max(*v_cmd, 0.1);
+    const bool green_now =
+        isGreenState(w.state_now) || (isYellowState(w.state_now) && v * v / (2.0 * b) >= w.distance_m);
+    const bool ok = isGreenAt(w, t_arr) || (green_now && w.distance_m < std::max(*v_cmd, v) * in.dt_s * 3.0);
+    if (ok) return;
+    const double cap = stoppingSpeed(w.distance_m - kStopMargin_m, b, in.dt_s);
+    if (cap < *v_cmd) {
+      *v_cmd = cap;
+      *filter = "signal";
+    }
+  }
+
+  // The fallback's safe eco-approach: towards a signal the car cannot pass at its speed, cap the speed so that
+  // braking at kEcoApproachDecel_mps2 stops it at the line (SUMO's driver would drive at the limit into the
+  // red until its own red-light check brakes). True when it capped v_cmd.
+  bool ecoApproach(const ControlInput& in, double* v_cmd) const {
+    if (in.signals.empty()) return false;
+    const SignalWindows& w = in.signals.front();
+    if (passable(in, w, std::max(in.ego.speed_mps, *v_cmd))) return false;
+    const double cap = stoppingSpeed(w.distance_m - kStopMargin_m, kEcoApproachDecel_mps2, in.dt_s);
+    if (cap >= *v_cmd) return false;
+    *v_cmd = cap;
+    return true;
+  }
+
+  // Why the horizon had no feasible control (ControlOutput::infeasible_cause).
+  std::string infeasibleCause(const ControlInput& in) const {
+    const double reach_m = (mpc_->grid().n_steps + 1) * route_.dd_m;
+    for (const auto& w : in.signals) {
+      if (w.route_signal_id < 0 || w.distance_m < 0.0) continue;
+      if (w.distance_m > reach_m) break;
+      const double v = in.ego.speed_mps;
+      const double stop_m = v * v / (2.0 * std::fabs(mpc_->settings().accel_min_mps2));
+      const bool green_in_axis = std::any_of(w.green.begin(), w.green.end(), [&](const GreenWindow& g) {
+        return g.start_s < in.t_s + config_.tf_s && g.end_s > in.t_s;
+      });
+      if (!green_in_axis) return "signal_no_green";
+      if (stop_m > w.distance_m - kStopMargin_m) return "signal_cannot_stop";
+      return "signal_window";
+    }
+    return "no_signal";
+  }
+
+  // The corridor DP from station st, solved at the first solve, again every kCorridorResolve_s while an
+  // actuated signal lies ahead (its conservative windows move; fixed-time windows are exact for the trip),
+  // and as soon as a signal that SUMO did not report at the last solve is reported (SUMO's getNextTLS sees
+  // about 3 km ahead: mixed's TL03-TL05 are not in it at the start).
+  void updateCorridor(const ControlInput& in, int st) {
+    const bool newly_reported = std::any_of(corridor_unreported_.begin(), corridor_unreported_.end(),
+                                            [&](int id) { return signalAt(in, id) != nullptr; });
+    if (corridor_t_s_ > -1e8 && !newly_reported &&
+        (!corridor_actuated_ || in.t_s - corridor_t_s_ < kCorridorResolve_s)) {
+      return;
+    }
+    const std::vector<dp::CorridorSignal> sigs = corridorSignals(in, st);
+    if (deadline_s_ < 0.0) {
+      deadline_s_ = config_.trip_time_budget_s > 0.0 ? in.t_s + config_.trip_time_budget_s : dp::kNoDeadline_s;
+    }
+    const double ms = mpc_->solveCorridor(st, in.t_s, sigs, deadline_s_);
+    corridor_t_s_ = in.t_s;
+    if (record_.is_open()) mpcrec::writeCorridor(record_, mpcrec::CorridorSolve{st, in.t_s, sigs, deadline_s_});
+    if (std::getenv("ECO_DEBUG_CORRIDOR")) printCorridorPlan(in, st, ms);
+  }
+
+  // The route's signals after station st with their windows: a fixed-time signal's known over the bridge's
+  // whole forecast, an actuated one's over t_f; later, and for a signal not reported, the corridor DP counts
+  // it open. Notes which are actuated and which were not reported.
+  std::vector<dp::CorridorSignal> corridorSignals(const ControlInput& in, int st) {
+    std::vector<dp::CorridorSignal> sigs;
+    corridor_actuated_ = false;
+    corridor_unreported_.clear();
+    for (int k = st + 1; k < route_.stations(); ++k) {
+      if (route_.feature[k] != Feature::kSignal) continue;
+      dp::CorridorSignal c{route_.signal_id[k], {}, in.t_s};
+      if (const SignalWindows* w = signalAt(in, c.signal_id)) {
+        c.green = w->green;
+        c.known_until_s = in.t_s + (w->exact ? corridor_forecast_s_ : config_.tf_s);
+        corridor_actuated_ = corridor_actuated_ || !w->exact;
+      } else {
+        corridor_unreported_.push_back(c.signal_id);
+      }
+      sigs.push_back(std::move(c));
+    }
+    return sigs;
+  }
+
+  // ECO_DEBUG_CORRIDOR: the corridor DP's own plan from here, arrival at each stop line.
+  void printCorridorPlan(const ControlInput& in, int st, double ms) const {
+    std::fprintf(stderr, "corridor DP t=%.1f station %d v=%.2f: solved in %.0f ms; plan:", in.t_s, st,
+                 in.ego.speed_mps, ms);
+    for (const auto& p : mpc_->corridor()->plan(st, static_cast<float>(in.ego.speed_mps), in.t_s)) {
+      if (route_.feature[p.station] != Feature::kNone || p.station == route_.stations() - 1)
+        std::fprintf(stderr, " [%d m %.1f s %.1f m/s%s]", p.station * 10, p.t_s, p.v_mps,
+                     p.wait_s > 0 ? (" wait " + std::to_string(static_cast<int>(p.wait_s))).c_str() : "");
+    }
+    std::fprintf(stderr, "\n");
+  }
+
+  // The SPaT forecast for the horizon from station st: every route signal of the window must be in it;
+  // one SUMO did not report (it should not happen) goes in as red, the conservative reading. Signals beyond
+  // the window are left out.
+  SpatForecast forecastFor(const ControlInput& in, int st) {
+    SpatForecast f = toRouteForecast(in.signals, in.t_s, mpc_->forecastHorizon_s());
+    const int end = std::min(st + std::max(mpc_->grid().n_steps, config_.lookahead_steps), route_.stations() - 1);
+    const auto in_window = [&](int id) {
+      for (int k = st + 1; k <= end; ++k) {
+        if (route_.signal_id[k] == id) return true;
+      }
+      return false;
+    };
+    f.signals.erase(std::remove_if(f.signals.begin(), f.signals.end(),
+                                   [&](const eco::route::SignalForecast& sf) { return !in_window(sf.signal_id); }),
+                    f.signals.end());
+    for (int k = st + 1; k <= end; ++k) {
+      if (route_.feature[k] != Feature::kSignal || f.find(route_.signal_id[k])) continue;
+      f.signals.push_back(eco::route::SignalForecast{route_.signal_id[k], {}});
+      const int id = route_.signal_id[k];
+      if (!warned_missing_) {
+        std::fprintf(stderr, "dp-mpc at t=%.1f s: route signal %d (at %.0f m) not reported by SUMO; taken as red\n",
+                     in.t_s, id, id < static_cast<int>(signal_pos_m_.size()) ? signal_pos_m_[id] : -1.0);
+      }
+      warned_missing_ = true;
+    }
+    return f;
+  }
+
+  // --record-mpc: the header (the MPC's options, the grid's top, the route), then a line per solve.
+  void openRecord(const RouteGeometry& g, const mpc::DpMpcContext& context) {
+    record_.open(config_.record_path);
+    if (!record_) throw std::runtime_error(config_.record_path + ": cannot write the MPC record");
+    mpcrec::Header h;
+    h.config = config_;
+    h.v_max_mps = config_.gridOptions(route_).v_max_mps;
+    h.soc_start = context.soc_start;
+    h.v_min_moving_mps = mpc_->settings().v_min_moving_mps;
+    h.soc_correction_efficiency = context.soc_correction_efficiency;
+    h.route = g.toRouteSpec("ego_route", config_.dd_m);
+    mpcrec::writeHeader(record_, h);
+  }
+
+  void recordSolve(const mpc::MpcInput& mi, const mpc::MpcOutput& mo) {
+    if (!record_.is_open()) return;
+    mpcrec::Solve r;
+    r.in = mi;
+    r.status = static_cast<int>(mo.status);
+    r.feasible = mo.cmd.feasible;
+    r.t_eng_nm = mo.cmd.t_eng_nm;
+    r.t_bsg_nm = mo.cmd.t_bsg_nm;
+    r.v_target_mps = mo.v_target_mps;
+    r.solve_ms = mo.solve_ms;
+    mpcrec::writeSolve(record_, r);
+    ++recorded_solves_;
+    if (!record_) throw std::runtime_error(config_.record_path + ": write failed (disk full?)");
+  }
+
+  mpc::DpMpcConfig config_;
+  double corridor_forecast_s_;  // the span of the bridge's forecast (SpatOptions::horizon_s)
+  eco::route::Route route_;
+  std::unique_ptr<mpc::DpMpc> mpc_;
+  std::vector<double> signal_pos_m_;
+  std::vector<double> line_m_;  // per station: the real stop line of its feature, -1 if none
+  int station_ = -1;
+  double solve_t_s_ = -1e9;
+  SpatForecast last_spat_;                // the forecast of the last solve
+  double corridor_t_s_ = -1e9;            // time of the last corridor-DP solve
+  bool corridor_actuated_ = false;        // an actuated signal was ahead at that solve
+  std::vector<int> corridor_unreported_;  // route signals ahead that SUMO did not report at that solve
+  double deadline_s_ = -1.0;              // the trip's arrival deadline (set at the first corridor solve)
+  std::ofstream record_;                  // --record-mpc
+  long recorded_solves_ = 0;              // solve lines written to it
+  bool have_plan_ = false;
+  bool infeasible_ = false;
+  float v_target_ = 0.0f;
+  std::optional<SplitCommand> split_;
+  int served_stop_ = -1;
+  double stop_wait_s_ = 0.0;
+  bool warned_ = false, warned_missing_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<EgoController> makeDpMpcController(const RouteGeometry& geometry, const params::VehicleConfig& cfg,
+                                                   const mpc::DpMpcConfig& config, float soc_start,
+                                                   double corridor_forecast_s) {
+  return std::make_unique<DpMpcController>(geometry, cfg, config, soc_start, corridor_forecast_s);
+}
+
+}  // namespace eco::cosim
