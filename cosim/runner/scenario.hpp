@@ -80,8 +80,8 @@ struct RunSummary {
   double fuel_g = 0.0, fuel_l_per_100km = 0.0, mpg = 0.0;
   double fuel_corrected_g = 0.0, fuel_corrected_l_per_100km = 0.0;
   double travel_time_s = 0.0;
-  double trip_time_budget_s = 0.0;  // dp-mpc's (ScenarioConfig::trip_time_budget_s); 0: none
-  double late_cost_per_s = 0.0;     // dp-mpc's price of a second late (ScenarioConfig::late_cost_per_s)
+  double trip_time_budget_s = 0.0;  // dp-mpc's (DpMpcConfig::trip_time_budget_s); 0: none
+  double late_cost_per_s = 0.0;     // dp-mpc's price of a second late (DpMpcConfig::late_cost_per_s)
   int stops = 0;
   double soc_start = 0.0, soc_end = 0.0, soc_min = 0.0, soc_max = 0.0;
   bool soc_in_window = true;
