@@ -94,9 +94,9 @@ struct CompareRuns {
 CompareRuns runControllers(const std::vector<std::string>& controllers, const cosim::ScenarioConfig& cfg,
                            const ScenarioText& text, const TripTimeBudget& budget, const po::options_description& desc,
                            const po::variables_map& vm) {
-  const bool budget_from_baseline = budget.from_baseline && cfg.corridor_dp;
+  const bool budget_from_baseline = budget.from_baseline && cfg.mpc.corridor_dp;
   CompareRuns r;
-  r.budget_note = cfg.trip_time_budget_s > 0.0 ? "trip-time budget " + text.trip_time_budget + " s"
+  r.budget_note = cfg.mpc.trip_time_budget_s > 0.0 ? "trip-time budget " + text.trip_time_budget + " s"
                                                : "no trip-time budget";
   for (const auto& c : controllers) {
     cosim::ScenarioConfig one = cfg;
@@ -123,7 +123,7 @@ CompareRuns runControllers(const std::vector<std::string>& controllers, const co
 void reportTable(const cosim::ScenarioConfig& cfg, const CompareRuns& r, const std::string& controllers_text) {
   std::ostringstream head;
   head << "ecodrive compare: " << cfg.corridor << ", density " << cfg.density << ", seed " << cfg.seed
-       << (cfg.strict ? ", strict" : "") << ", backend " << cfg.backend << ", grid " << cfg.grid << ", "
+       << (cfg.strict ? ", strict" : "") << ", backend " << cfg.mpc.backend << ", grid " << cfg.mpc.grid << ", "
        << r.budget_note << "\n";
   const std::string table = head.str() + comparisonTable(r.runs);
   std::printf("%s", table.c_str());
@@ -163,7 +163,7 @@ int runCompare(const Args& args) {
   po::notify(vm);
   const TripTimeBudget budget = finishScenarioConfig(cfg, text);
   const std::vector<std::string> controllers = parseControllers(controllers_text);
-  if (budget.from_baseline && cfg.corridor_dp) requireBaselineFirst(controllers, text);
+  if (budget.from_baseline && cfg.mpc.corridor_dp) requireBaselineFirst(controllers, text);
   const auto locks = claimOutputs(cfg.out_dir, controllers);
   cosim::installInterruptHandlers();
   const CompareRuns r = runControllers(controllers, cfg, text, budget, desc, vm);

@@ -10,17 +10,16 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "../../cosim/mpc_record.hpp"
 #include "commands.hpp"
 #include "dp/dp_solver.hpp"
-#include "dp/grid.hpp"
-#include "dp/route_dp.hpp"
-#include "mpc/dp_mpc.hpp"
+#include "mpc/config.hpp"
+#include "mpc/mpc_record.hpp"
 #include "params/vehicle_config.hpp"
 
 namespace eco::cli {
@@ -54,44 +53,6 @@ std::optional<ReplayOptions> parseReplayOptions(const Args& args) {
   return o;
 }
 
-dp::GridSpec recordedGrid(const mpcrec::Header& h, const model::VehicleParams& vp) {
-  dp::GridOptions go;
-  go.sizes = dp::parseGridSizes(h.grid);
-  go.n_steps = h.horizon_steps;
-  go.dd_m = h.dd_m;
-  go.tf_s = h.tf_s;
-  go.v_max_mps = h.v_max_mps;
-  return dp::makeGrid(go, vp);
-}
-
-dp::DpSettings recordedSettings(const mpcrec::Header& h) {
-  dp::DpSettings settings;
-  settings.yellow_decel_mps2 = h.yellow_decel_mps2;
-  settings.gamma = h.gamma;
-  settings.accel_max_mps2 = h.accel_max_mps2;
-  settings.v_min_moving_mps = h.v_min_moving_mps;
-  return settings;
-}
-
-mpc::LookaheadOptions recordedLookahead(const mpcrec::Header& h, const ReplayOptions& o) {
-  mpc::LookaheadOptions la;
-  la.n_steps = h.lookahead_steps;
-  la.tf_s = h.lookahead_tf_s;
-  la.soc_target = h.soc_start;
-  la.soc_correction_efficiency = params::loadConfig(o.ini).plant.soc_correction_efficiency;
-  la.cache_dir = o.cache_dir;
-  return la;
-}
-
-dp::CorridorOptions recordedCorridor(const mpcrec::Header& h) {
-  dp::CorridorOptions co;
-  co.green_end_margin_s = h.corridor_margin_s;
-  co.soc_nominal = h.soc_start;
-  co.soc_correction_efficiency = h.soc_correction_efficiency;
-  co.late_cost_per_s = h.late_cost_per_s;
-  return co;
-}
-
 // What the replay measured against the record.
 struct ReplayTally {
   double corridor_ms = 0.0;
@@ -112,7 +73,9 @@ ReplayTally replaySolves(mpc::DpMpc& mpc, const std::vector<mpcrec::Solve>& solv
   ReplayTally t;
   for (const auto& s : solves) {
     for (const auto& c : s.corridor_before) {  // on the CPU, as in the co-simulation
-      if (!h.corridor_dp) throw std::runtime_error(record + ": corridor lines in a record without the corridor DP");
+      if (!h.config.corridor_dp) {
+        throw std::runtime_error(record + ": corridor lines in a record without the corridor DP");
+      }
       t.corridor_ms += mpc.solveCorridor(c.station, c.t_s, c.signals, c.arrival_deadline_s);
       ++t.corridor_solves;
     }
@@ -153,14 +116,14 @@ SolveStats solveStats(const std::vector<double>& v, size_t from) {
   return st;
 }
 
-void printReport(const std::string& record, const mpcrec::Header& h, const char* backend, double route_dp_s,
+void printReport(const std::string& record, const mpcrec::Header& h, const char* backend, double setup_s,
                  const ReplayTally& t) {
   const size_t n = t.solve_ms.size();
   const SolveStats all = solveStats(t.solve_ms, 0), warm = solveStats(t.solve_ms, 1);
-  std::printf("ecodrive mpc-replay: %s, %zu solves, grid %s, backend %s\n", record.c_str(), n, h.grid.c_str(),
-              backend);
-  std::printf("  route DP (terminal cost): %.1f s (cache or solve)\n", route_dp_s);
-  if (h.corridor_dp) {
+  std::printf("ecodrive mpc-replay: %s, %zu solves, grid %s, backend %s\n", record.c_str(), n,
+              h.config.grid.c_str(), backend);
+  std::printf("  MPC set-up (route DP as terminal cost: cache or solve): %.1f s\n", setup_s);
+  if (h.config.corridor_dp) {
     std::printf("  corridor DP: %d solves, %.1f s (CPU, not in the solve times)\n", t.corridor_solves,
                 t.corridor_ms / 1000.0);
   }
@@ -197,19 +160,16 @@ int runMpcReplay(const Args& args) {
   if (solves.empty()) throw std::runtime_error(o->record + ": no solves recorded");
   if (o->limit < 0) throw std::invalid_argument("--limit: expected >= 0");
   if (o->limit > 0 && static_cast<size_t>(o->limit) < solves.size()) solves.resize(o->limit);
-  const model::VehicleParams vp = params::loadVehicle(o->ini);
   const route::Route route = route::buildRoute(h.route);
-  const dp::GridSpec grid = recordedGrid(h, vp);
-  const dp::DpSettings settings = recordedSettings(h);
+  mpc::DpMpcConfig config = h.config;
+  config.backend = o->backend;
+  config.cache_dir = o->cache_dir;
   const auto t0 = std::chrono::steady_clock::now();
-  dp::RouteValue terminal = dp::loadOrSolveRouteDp(route, grid, vp, settings, h.soc_start, o->cache_dir);
-  const double route_dp_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const mpc::LookaheadOptions la = recordedLookahead(h, *o);
-  const dp::CorridorOptions co = recordedCorridor(h);
-  mpc::DpMpc mpc(route, grid, vp, settings, std::move(terminal), dp::parseBackend(o->backend),
-                 h.lookahead_steps > 0 ? &la : nullptr, h.corridor_dp ? &co : nullptr);
+  const std::unique_ptr<mpc::DpMpc> built = mpc::makeDpMpc(config, route, h.context(params::loadVehicle(o->ini)));
+  const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  mpc::DpMpc& mpc = *built;
   const ReplayTally t = replaySolves(mpc, solves, h, o->record);
-  printReport(o->record, h, dp::toString(mpc.backend()), route_dp_s, t);
+  printReport(o->record, h, dp::toString(mpc.backend()), setup_s, t);
   if (!o->json.empty()) writeReplayJson(o->json, o->record, dp::toString(mpc.backend()), t);
   return 0;
 }
