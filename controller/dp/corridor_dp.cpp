@@ -253,7 +253,7 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
   first_station_ = station;
   t_origin_s_ = t_s;
   const size_t per_station = static_cast<size_t>(nv) * nt;
-  value_.assign(per_station * n_st, kInfeasibleCost);
+  value_.resize(per_station * n_st);  // every layer is written: the end here, the others by relaxStation
   float* j_end = value_.data() + per_station * (n_st - 1);
   for (int it = 0; it < nt; ++it) {
     const double late_s = std::max(0.0, t_s + dt * it - arrival_deadline_s);
@@ -291,6 +291,7 @@ void CorridorDp::relaxStation(int s, const WindowList& win, const float* jn, flo
 #pragma omp parallel for schedule(dynamic, 1)
   for (int iv = 0; iv < nv; ++iv) {
     float* row = jh + static_cast<size_t>(iv) * nt;
+    std::fill_n(row, nt, kInfeasibleCost);
     for (int i = steps.begin[iv]; i < steps.begin[iv + 1]; ++i) {
       const Step& st = steps.steps[i];
       if (!insideTimeAxis(st)) continue;

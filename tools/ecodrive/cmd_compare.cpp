@@ -73,8 +73,8 @@ std::string budgetFromBaseline(const std::vector<cosim::RunSummary>& runs, const
   });
   char b[160];
   if (base != runs.end()) {
-    mpc->trip_time_budget_s = base->travel_time_s * (1.0 + budget.baseline_share);
-    std::snprintf(b, sizeof b, "dp-mpc trip-time budget %.1f s (%s)", mpc->trip_time_budget_s,
+    mpc->mpc.trip_time_budget_s = base->travel_time_s * (1.0 + budget.baseline_share);
+    std::snprintf(b, sizeof b, "dp-mpc trip-time budget %.1f s (%s)", mpc->mpc.trip_time_budget_s,
                   text.trip_time_budget.c_str());
   } else {
     std::snprintf(b, sizeof b, "no trip-time budget (%s: the baseline run failed)", text.trip_time_budget.c_str());
