@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace eco::cosim {
 namespace {
@@ -141,6 +142,18 @@ double spreadOf(double confidence) {
   return 0.5 * (lo + hi);
 }
 
+// spreadOf, kept: a pure function of the confidence, whose values come back at every step (sums of the same
+// phases' variances), while its bisection is a hundred erf calls (most of a forecast's time otherwise).
+double keptSpreadOf(double confidence) {
+  constexpr size_t kMaxKept = 4096;
+  thread_local std::unordered_map<double, double> kept;
+  if (std::isnan(confidence)) return spreadOf(confidence);
+  const auto it = kept.find(confidence);
+  if (it != kept.end()) return it->second;
+  if (kept.size() >= kMaxKept) kept.clear();
+  return kept[confidence] = spreadOf(confidence);
+}
+
 }  // namespace
 
 std::vector<eco::route::GreenWindow> greenWindows(const std::vector<SpatEvent>& events, double t_now_s,
@@ -153,8 +166,8 @@ std::vector<eco::route::GreenWindow> greenWindows(const std::vector<SpatEvent>& 
       double a = start.max_end_s, b = ev.min_end_s;  // robust: certain green
       if (options.chance) {
         const double z = options.chance_z;
-        a = std::clamp(start.likely_end_s + z * spreadOf(start.confidence), start.min_end_s, start.max_end_s);
-        b = std::clamp(ev.likely_end_s - z * spreadOf(ev.confidence), ev.min_end_s, ev.max_end_s);
+        a = std::clamp(start.likely_end_s + z * keptSpreadOf(start.confidence), start.min_end_s, start.max_end_s);
+        b = std::clamp(ev.likely_end_s - z * keptSpreadOf(ev.confidence), ev.min_end_s, ev.max_end_s);
       }
       if (a < b) {
         addWindow(out, a, b, t_now_s, t_end);
