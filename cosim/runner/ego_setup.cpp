@@ -7,6 +7,7 @@
 
 #include "cosim/runner/scenario.hpp"
 #include "cosim/runner/sumo_args.hpp"
+#include "params/input_file.hpp"
 
 namespace eco::cosim {
 namespace {
@@ -27,9 +28,18 @@ struct ScenarioXml {
   std::vector<std::string> paths;
 };
 
+// Route and additional files are read whole (the DOM is about twice the file); a city's demand fits.
+constexpr std::uintmax_t kMaxScenarioFileBytes = std::uintmax_t{1} << 30;
+
 ScenarioXml loadAll(const std::vector<std::string>& files) {
   ScenarioXml x;
   for (const auto& f : files) {
+    try {
+      // pugixml would take a directory's size for its length and a device's for none.
+      params::requireInputFile(f, "a SUMO route or additional file", kMaxScenarioFileBytes);
+    } catch (const std::runtime_error& e) {
+      throw ScenarioError(std::string(e.what()) + " (named by the .sumocfg or --sumo-arg)");
+    }
     auto doc = std::make_unique<pugi::xml_document>();
     const pugi::xml_parse_result r = doc->load_file(f.c_str());
     if (!r) {

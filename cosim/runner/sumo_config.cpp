@@ -6,6 +6,7 @@
 
 #include "cosim/runner/scenario.hpp"
 #include "cosim/runner/sumo_args.hpp"
+#include "params/input_file.hpp"
 
 namespace eco::cosim {
 
@@ -35,6 +36,11 @@ double SumoConfigFile::number(const std::string& option, double fallback) const 
 SumoConfigFile readSumoConfig(const std::string& path) {
   SumoConfigFile cfg;
   cfg.path = fs::absolute(path);
+  try {
+    params::requireInputFile(cfg.path.string(), "a SUMO configuration (.sumocfg)");
+  } catch (const std::runtime_error& e) {
+    throw ScenarioError(e.what());
+  }
   pugi::xml_document doc;
   const pugi::xml_parse_result r = doc.load_file(cfg.path.c_str());
   if (!r) {

@@ -124,3 +124,28 @@ TEST(EgoSetup, UsersTypeIsCopiedAndBadIdsOrTypesAreNamed) {
   req.ego_type = "DEFAULT_VEHTYPE";
   EXPECT_EQ(setupEgo({rou}, req, d).type_id, "ecodrive_DEFAULT_VEHTYPE_commanded");
 }
+
+// A directory or a device where the scenario names a file: pugixml alone would try to allocate the
+// directory's reported size (an allocation failure, an abort under AddressSanitizer) or read a device as an
+// empty document; each is refused naming the path and what was expected.
+TEST(ScenarioFiles, DirectoryOrDeviceAsConfigurationRouteOrAdditionalFileIsNamed) {
+  const fs::path d = scratch("dir_as_file");
+  const auto expectError = [](const auto& call, const std::string& wanted) {
+    try {
+      call();
+      FAIL() << "expected an error containing: " << wanted;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(wanted), std::string::npos) << e.what();
+    }
+  };
+  expectError([&] { readSumoConfig(d.string()); }, d.string() + ": is a directory, expected a SUMO configuration");
+  expectError([&] { readSumoConfig("/dev/zero"); }, "/dev/zero: not a regular file");
+
+  const SumoConfigFile c = readSumoConfig(write(d / "s.sumocfg", R"(<configuration><input>
+      <route-files value="."/><additional-files value="/dev/zero"/></input></configuration>)"));
+  EgoRequest req;
+  expectError([&] { setupEgo(c.files("route-files"), req, d / "out"); },
+              ": is a directory, expected a SUMO route or additional file (named by the .sumocfg or --sumo-arg)");
+  expectError([&] { setupEgo(c.files("additional-files"), req, d / "out"); }, "/dev/zero: not a regular file");
+  EXPECT_FALSE(fs::exists(d / "out"));  // nothing written before the scenario's files were read
+}

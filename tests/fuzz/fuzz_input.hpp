@@ -19,12 +19,17 @@ inline const std::string& scratchPath(const char* suffix) {
   return path;
 }
 
-inline const std::string& writeScratch(const uint8_t* data, size_t size, const char* suffix) {
-  const std::string& path = scratchPath(suffix);
+// Writes size bytes to path (replacing it); a failure to write is the harness's own, so it aborts.
+inline void writeFile(const std::string& path, const uint8_t* data, size_t size) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) std::abort();
   if (size > 0 && std::fwrite(data, 1, size, f) != size) std::abort();
-  std::fclose(f);
+  if (std::fclose(f) != 0) std::abort();
+}
+
+inline const std::string& writeScratch(const uint8_t* data, size_t size, const char* suffix) {
+  const std::string& path = scratchPath(suffix);
+  writeFile(path, data, size);
   return path;
 }
 

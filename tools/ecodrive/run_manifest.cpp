@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <pugixml.hpp>
 #include <sstream>
@@ -92,6 +93,9 @@ json inputs(const cosim::ScenarioConfig& cfg) {
 }  // namespace
 
 std::string sha256OfFile(const std::string& path) {
+  // A device or FIFO (route-files="/dev/zero") would be read without end, a directory as nothing.
+  params::requireInputFile(path, "an input file of the run (hashed for its manifest)",
+                           std::numeric_limits<std::uintmax_t>::max());
   std::ifstream f(path, std::ios::binary);
   if (!f) throw std::runtime_error(path + ": cannot read (to hash it for the run's manifest)");
   const std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), &EVP_MD_CTX_free);
