@@ -14,7 +14,7 @@ and SUMO's log of J's states; the step length is set to 1 s by a --sumo-arg (the
     - the step is 1 s: summary.json's step_length_s, the trace's and the state log's time steps;
     - the ego departs at the scenario's begin (20 s) without a warm-up option.
   errors: an ego id taken by the demand, and a vType the scenario lacks, fail before SUMO starts, naming the
-    option, the value and the file.
+    option, the value and the file; so do a device and a directory named as the configuration's route file.
 """
 import argparse
 import csv
@@ -137,9 +137,24 @@ def expect_error(args, name, extra, text):
     print("ok: " + r.stderr.strip().splitlines()[0])
 
 
+def expect_refused_file(args, name, route_files, text):
+    """The configuration's route-files names something that is not a file: refused before anything is read
+    from it (a device used to be read without end while the run's manifest hashed it)."""
+    work = prepare(args, name)
+    cfg = work / "user.sumocfg"
+    cfg.write_text(cfg.read_text().replace('"user.rou.xml"', '"%s"' % route_files))
+    r = ecodrive(args, work, "baseline", ["--ego-id", "probe"])
+    if r.returncode != 1 or text not in r.stderr:
+        fail("route-files %s: expected exit 1 naming '%s', got exit %d:\n%s" %
+             (route_files, text, r.returncode, r.stderr))
+    print("ok: " + r.stderr.strip().splitlines()[0])
+
+
 def check_errors(args):
     expect_error(args, "ego_id_taken", [], "--ego-id ego: ")
     expect_error(args, "ego_type_missing", ["--ego-id", "probe", "--ego-type", "truck"], "--ego-type truck: no vType")
+    expect_refused_file(args, "route_files_device", "/dev/zero", "/dev/zero: not a regular file")
+    expect_refused_file(args, "route_files_directory", ".", ": is a directory")
 
 
 def main():
