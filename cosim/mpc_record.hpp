@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "dp/work_limits.hpp"
 #include "mpc/dp_mpc.hpp"
 #include "route/route.hpp"
 
@@ -205,6 +206,15 @@ inline void read(const std::string& path, Header* h, std::vector<Solve>* solves)
   {
     auto is = next();
     if (!(is >> word >> h->route.name >> h->route.length_m >> h->route.dd_m) || word != "route") fail("bad route line");
+    // The route's stations are allocated next (mpc-replay builds the route): the runner's own bounds.
+    const double stations = static_cast<double>(h->route.length_m) / h->route.dd_m + 1.0;
+    if (!(h->route.dd_m >= 0.5f && h->route.dd_m <= 100.0f) || !(h->route.length_m >= h->route.dd_m) ||
+        !(stations <= dp::kMaxRouteStations)) {
+      char b[200];
+      std::snprintf(b, sizeof b, "route line: length %g m at dd %g m (expected dd in [0.5, 100] m, length >= dd and "
+                    "at most %g stations, length / dd + 1)", h->route.length_m, h->route.dd_m, dp::kMaxRouteStations);
+      fail(b);
+    }
   }
   for (size_t n = count("speed"), i = 0; i < n; ++i) {
     auto is = next();

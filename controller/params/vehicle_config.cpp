@@ -11,6 +11,7 @@
 #include "params/input_file.hpp"
 #include "params/install_paths.hpp"
 #include "params/maps.hpp"
+#include "params/option_error.hpp"
 
 namespace eco::params {
 namespace po = boost::program_options;
@@ -176,7 +177,7 @@ RawConfig readIni(const std::string& path) {
   } catch (const po::required_option& e) {
     throw std::runtime_error(path + ": missing key '" + e.get_option_name() + "' (every parameter must be given)");
   } catch (const po::error& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    throw std::runtime_error(path + ": " + errorText(e));
   }
   return r;
 }

@@ -41,6 +41,8 @@ void Route::validate() const {
 Route buildRoute(const RouteSpec& spec) {
   const std::string where = "route spec '" + spec.name + "'";
   if (!(spec.dd_m > 0.0f) || !(spec.length_m >= spec.dd_m)) fail(where, "need dd_m > 0 and length_m >= dd_m");
+  // Stations are indexed by int; callers bound them far lower (dp::checkRouteWork, the MPC record reader).
+  if (!(spec.length_m / spec.dd_m < 1.0e9f)) fail(where, "length_m / dd_m must be below 1e9 stations");
   if (spec.speed.empty() || spec.speed.front().from_m != 0.0f) fail(where, "speed zones must start at 0 m");
   Route r;
   r.name = spec.name;

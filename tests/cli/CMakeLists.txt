@@ -50,6 +50,11 @@ eco_cli_test(cli_battery_temperature_nan bad-ini temp_nan ${ini} "s/^temperature
 eco_cli_test(cli_source_displacement_inf bad-ini disp_inf ${ini}
              "s/^source_displacement_l = .*/source_displacement_l = inf/"
              "engine.source_displacement_l = inf: expected 0.5 <= value <= 8 L")
+# A value holding Boost's own placeholder: its error text used to be expanded without end (params/option_error.hpp).
+eco_cli_test(cli_soc_start_placeholder untouched soc_placeholder 1
+             "the argument ('%25value%25') for option '--soc-start' is invalid" --cycle hwfet --soc-start %value%)
+eco_cli_test(cli_ini_value_placeholder bad-ini ini_placeholder ${ini} "s/^road_load_a_n = .*/road_load_a_n = %value%/"
+             "the argument ('%25value%25') for option 'body.road_load_a_n' is invalid")
 
 # Hostile options to run and compare: one error naming the option, the value and the range, before anything
 # is written (reject_check.sh).

@@ -136,6 +136,33 @@ TEST(MpcRecord, CutShortRecordIsAnError) {
             std::string::npos);
 }
 
+// A record's route line is bounded before mpc-replay builds the route: a length of 2.4e14 m (a fuzzer's
+// input) used to allocate the stations without limit.
+TEST(MpcRecord, RouteOverTheStationLimitIsAnError) {
+  const std::string path = tempDir("record_route") + "/r.mpc";
+  const std::string text = writeRecord(path, 2, true);
+  eco::mpcrec::Header h;
+  std::vector<eco::mpcrec::Solve> solves;
+  for (const char* route : {"route r 240000000000001 26", "route r 100 0.01", "route r 5 10", "route r 1e30 10"}) {
+    std::string bad = text;
+    const size_t at = bad.find("route r ");
+    bad.replace(at, bad.find('\n', at) - at, route);
+    std::ofstream(path) << bad;
+    solves.clear();
+    EXPECT_NE(errorOf([&] { eco::mpcrec::read(path, &h, &solves); }).find(":3: route line: length "),
+              std::string::npos)
+        << route;
+  }
+  EXPECT_NE(errorOf([] {
+              eco::route::RouteSpec spec;
+              spec.length_m = 2.4e14f;
+              spec.dd_m = 26.0f;
+              spec.speed.push_back({0.0f, 10.0f, 0.0f});
+              eco::route::buildRoute(spec);
+            }).find("below 1e9 stations"),
+            std::string::npos);
+}
+
 TEST(InputFile, DirectoriesDevicesAndHugeFilesAreRefusedByName) {
   const std::string dir = tempDir("input");
   EXPECT_NE(errorOf([&] { eco::params::requireInputFile(dir, "a CSV table"); }).find(dir + ": is a directory"),

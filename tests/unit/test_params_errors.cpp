@@ -89,6 +89,13 @@ TEST(ParamsErrors, NotANumber) {
   EXPECT_NE(msg.find("body.wheel_radius_m"), std::string::npos) << msg;
 }
 
+// Boost's error text would expand the value's own placeholder without end (params/option_error.hpp).
+TEST(ParamsErrors, PlaceholderAsValueEndsInAnError) {
+  const std::string msg = loadError("placeholder.ini", withLine("road_load_a_n", "road_load_a_n = %value%"));
+  EXPECT_NE(msg.find("'%25value%25'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("road_load_a_n"), std::string::npos) << msg;
+}
+
 TEST(ParamsErrors, GearRatiosNotDecreasing) {
   const std::string msg =
       loadError("gears.ini", withLine("gear_ratios", "gear_ratios = 5.250 3.029 3.5 1.457 1.221 1.000 0.809 0.673"));

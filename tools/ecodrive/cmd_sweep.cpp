@@ -18,6 +18,7 @@
 
 #include "commands.hpp"
 #include "option_check.hpp"
+#include "params/option_error.hpp"
 #include "sweep.hpp"
 #include "sweep_manifest.hpp"
 #include "sweep_runner.hpp"
@@ -193,7 +194,7 @@ void checkFolderConfiguration(const fs::path& out, const std::vector<sweep::RunK
       ms.push_back({"this sweep's " + sweep::describe(k), k.label, k.density,
                     manifestOfRunArgs(Args(argv.begin() + 2, argv.end()))});
     } catch (const po::error& e) {
-      throw std::invalid_argument("run options [" + joined(extra, " ") + "]: " + e.what() +
+      throw std::invalid_argument("run options [" + joined(extra, " ") + "]: " + params::errorText(e) +
                                   " (options the sweep does not know are passed to every `ecodrive run`)");
     }
   }

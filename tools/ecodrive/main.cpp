@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "params/option_error.hpp"
 
 namespace {
 
@@ -49,7 +50,7 @@ int main(int argc, char** argv) {
   try {
     return it->second.run(eco::cli::Args(argv + 2, argv + argc));
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "ecodrive %s: error: %s\n", argv[1], e.what());
+    std::fprintf(stderr, "ecodrive %s: error: %s\n", argv[1], eco::params::errorText(e).c_str());
     return 1;
   }
 }
