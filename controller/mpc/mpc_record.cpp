@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dp/work_limits.hpp"
+
 namespace eco::mpcrec {
 
 mpc::DpMpcContext Header::context(const model::VehicleParams& vehicle) const {
@@ -196,6 +198,15 @@ void readRoute(LineReader& r, route::RouteSpec* route) {
     auto is = r.next();
     std::string word;
     if (!(is >> word >> route->name >> route->length_m >> route->dd_m) || word != "route") r.fail("bad route line");
+    // The route's stations are allocated next (mpc-replay builds the route): the runner's own bounds.
+    const double stations = static_cast<double>(route->length_m) / route->dd_m + 1.0;
+    if (!(route->dd_m >= 0.5f && route->dd_m <= 100.0f) || !(route->length_m >= route->dd_m) ||
+        !(stations <= dp::kMaxRouteStations)) {
+      char b[200];
+      std::snprintf(b, sizeof b, "route line: length %g m at dd %g m (expected dd in [0.5, 100] m, length >= dd and "
+                    "at most %g stations, length / dd + 1)", route->length_m, route->dd_m, dp::kMaxRouteStations);
+      r.fail(b);
+    }
   }
   for (size_t n = r.count("speed"), i = 0; i < n; ++i) {
     auto is = r.next();
