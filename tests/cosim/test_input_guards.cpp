@@ -17,6 +17,7 @@
 #include "model/tables.hpp"
 #include "params/input_file.hpp"
 #include "params/vehicle_config.hpp"
+#include "../error_of.hpp"
 
 namespace fs = std::filesystem;
 
@@ -29,15 +30,7 @@ std::string tempDir(const std::string& name) {
   return d.string();
 }
 
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using eco::test::errorOf;
 
 }  // namespace
 

@@ -13,6 +13,7 @@
 #include "sweep.hpp"
 #include "sweep_manifest.hpp"
 #include "sweep_slurm.hpp"
+#include "../error_of.hpp"
 
 namespace fs = std::filesystem;
 using namespace eco::sweep;
@@ -20,14 +21,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using eco::test::errorOf;
 
 json manifest(const std::string& grid, const std::string& net_sha, int seed) {
   return json{{"format", "ecodrive-run-manifest/1"},

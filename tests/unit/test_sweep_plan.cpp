@@ -10,6 +10,7 @@
 #include <string>
 
 #include "sweep.hpp"
+#include "../error_of.hpp"
 
 namespace fs = std::filesystem;
 using namespace eco::sweep;
@@ -53,14 +54,7 @@ void writeFile(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using eco::test::errorOf;
 
 }  // namespace
 
