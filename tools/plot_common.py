@@ -307,3 +307,15 @@ def save(fig, out):
     except OSError as e:
         fail(f"{out}: {e.strerror}")
     print(f"wrote {out}")
+
+
+def results_table(description, required):
+    """A results-table plot's command line (DIR, --out, --title) and DIR/results.csv: (args, path, columns),
+    the SoC-corrected fuel and the travel time parsed as numbers."""
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("dir")
+    ap.add_argument("--out", default="")
+    ap.add_argument("--title", default="")
+    a = ap.parse_args()
+    path = os.path.join(a.dir, "results.csv")
+    return a, path, read_csv(path, required, ["fuel_corrected_g", "travel_time_s"])

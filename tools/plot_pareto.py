@@ -8,10 +8,9 @@ its front, the points no other of its points beats in both fuel and time, as a l
 (dotted) and its +5 % (dashed). Default PNG: DIR/pareto.png.
 Needs Debian's python3-matplotlib: run with /usr/bin/python3 (or `ecodrive plot pareto DIR`).
 """
-import argparse
 import os
 
-from plot_common import controller_color, fail, plt, read_csv, save
+from plot_common import controller_color, fail, plt, results_table, save
 
 REQUIRED = ["controller", "label", "param", "complete", "fuel_corrected_g", "travel_time_s"]
 
@@ -24,13 +23,7 @@ def front(points):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("dir")
-    ap.add_argument("--out", default="")
-    ap.add_argument("--title", default="")
-    a = ap.parse_args()
-    path = os.path.join(a.dir, "results.csv")
-    c = read_csv(path, REQUIRED, ["fuel_corrected_g", "travel_time_s"])
+    a, path, c = results_table(__doc__.splitlines()[0], REQUIRED)
     rows = [{k: c[k][i] for k in REQUIRED} for i in range(len(c["controller"])) if c["complete"][i] == "true"]
     base = [r for r in rows if r["controller"] == "baseline"]
     if not base:

@@ -8,11 +8,10 @@ Drawn per controller: the mean (line), +-1 sample std (band), min-max (whiskers)
 One column of panels per corridor. Default PNG: DIR/sweep.png.
 Needs Debian's python3-matplotlib: run with /usr/bin/python3 (or `ecodrive plot sweep DIR`).
 """
-import argparse
 import math
 import os
 
-from plot_common import controller_color, fail, order_controllers, order_densities, plt, read_csv, save
+from plot_common import controller_color, fail, order_controllers, order_densities, plt, results_table, save
 
 REQUIRED = ["corridor", "density", "seed", "controller", "complete", "fuel_corrected_g", "travel_time_s"]
 
@@ -46,13 +45,7 @@ def stats(xs):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("dir")
-    ap.add_argument("--out", default="")
-    ap.add_argument("--title", default="")
-    a = ap.parse_args()
-    path = os.path.join(a.dir, "results.csv")
-    c = read_csv(path, REQUIRED, ["fuel_corrected_g", "travel_time_s"])
+    a, path, c = results_table(__doc__.splitlines()[0], REQUIRED)
     n = len(c["corridor"])
     rows = [{k: c[k][i] for k in REQUIRED} for i in range(n) if c["complete"][i] == "true"]
     if not rows:
