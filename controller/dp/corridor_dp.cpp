@@ -24,24 +24,9 @@ constexpr float kCorridorInfeasibleCost = 1000.0f;
 
 using WindowList = std::vector<route::GreenWindow>;  // relative to the time origin, sorted [start, end)
 
-bool greenIn(const WindowList& w, double t) {
-  for (const route::GreenWindow& g : w) {
-    if (g.start_s <= t && t < g.end_s) return true;
-  }
-  return false;
-}
-
-// Departure of a car standing at the line from a: a in green, else the next window's start; -1: none.
-double departureIn(const WindowList& w, double a) {
-  if (greenIn(w, a)) return a;
-  for (const route::GreenWindow& g : w) {
-    if (g.start_s > a) return g.start_s;
-  }
-  return -1.0;
-}
-
-// greenIn and departureIn along times that never decrease, each window passed once (the windows sorted and
-// disjoint, as relativeWindows makes them).
+// Whether a time is green, and when a car standing at the line from time a may leave (a in green, else the next
+// window's start; -1: none), along times that never decrease, each window passed once (the windows sorted and
+// disjoint, as relativeWindows makes them). A fresh cursor answers for any one time.
 class WindowCursor {
  public:
   explicit WindowCursor(const WindowList& w) : w_(w) {}
@@ -336,13 +321,13 @@ CorridorDp::Move CorridorDp::moveFrom(int s, float v_mps, double t_go_s, int c) 
   const WindowList& win = windows_[s - first_station_];
   m.arrival_s = t_go_s + st.dt_s;
   if (signal && st.stops) {
-    const double dep = departureIn(win, m.arrival_s - t_origin_s_);
+    const double dep = WindowCursor(win).departure(m.arrival_s - t_origin_s_);
     if (dep < 0.0) return m;
     m.wait_s = dep + t_origin_s_ - m.arrival_s;
     m.v_next_mps = 0.0f;
     m.cost = st.cost + waitAt(static_cast<float>(m.wait_s));
   } else {
-    if (signal && !greenIn(win, m.arrival_s - t_origin_s_)) return m;
+    if (signal && !WindowCursor(win).green(m.arrival_s - t_origin_s_)) return m;
     m.v_next_mps = st.v_next_mps;
     m.cost = st.cost;
   }
