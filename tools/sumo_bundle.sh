@@ -69,7 +69,7 @@ add_network() {  # NAME BUILT_NET SOURCE_DIR SOURCE_FILES...
   cp "$net" "$root/networks/$name/$name.net.xml"
   (cd "$src" && sha256sum "$@") > "$root/networks/$name/$name.sources.sha256"
 }
-for c in urban mixed smoke; do
+for c in urban mixed actuated smoke; do
   add_network "$c" "$build/sumo_networks/$c/$c.net.xml" "sumo_networks/$c" \
     "$c.netccfg" "$c.nod.xml" "$c.edg.xml" "$c.tll.xml"
 done
@@ -78,7 +78,7 @@ add_network straight "$build/tests/data/cosim_straight/straight.net.xml" tests/d
 
 {
   echo "SUMO bundle, made $(date -u +%Y-%m-%dT%H:%MZ) on $(. /etc/os-release && echo "$PRETTY_NAME")"
-  "$sumo_bin" --version 2>/dev/null | head -1
+  "$sumo_bin" --version 2>/dev/null | sed -n 1p  # sed reads to the end: no SIGPIPE under pipefail
   echo "packages:"
   for f in "$sumo_bin" "$traci_lib" "${libs[@]}"; do
     real=$(readlink -f "$f")  # dpkg knows the file under /usr/lib or /lib (merged /usr)
