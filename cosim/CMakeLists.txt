@@ -14,6 +14,8 @@ add_library(eco_cosim_core STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/scripted_sim.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/spat_forecast.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/spat_history.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/spat_feed.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/spat_feed_sources.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/route_geometry.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/ego_plant.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/controllers.cpp
@@ -25,7 +27,9 @@ add_library(eco_cosim_core STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/sumo_config.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/ego_setup.cpp)
 target_include_directories(eco_cosim_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(eco_cosim_core PUBLIC eco_controller PRIVATE pugixml::pugixml)
+# nlohmann-json also reads and writes the SPaT feed (spat_feed.cpp).
+find_package(nlohmann_json 3.10 REQUIRED)
+target_link_libraries(eco_cosim_core PUBLIC eco_controller PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json)
 
 # Client-only (no libsumo, see sumo_client.cmake): libsumo_absent.cpp stands in for libsumo_sim.cpp and the
 # runner launches ECO_SUMO_SERVER over libtraci.

@@ -8,11 +8,35 @@
 namespace eco::cosim {
 namespace {
 
-// A block of equal colour for the ego's link (spat_forecast.hpp): its duration's bounds, likely value and
-// variance.
-struct Block {
-  bool green;
-  double min_s, max_s, likely_s, var_s2;
+// The message of one phase: a running sum of the phases' bounds, likely durations and variances, relative
+// to t_now (spat_forecast.hpp), and the phase events it gives.
+class PhaseSums {
+ public:
+  explicit PhaseSums(double t_now_s) : t_now_s_(t_now_s) {}
+  // A phase after the first two whose state is the previous one's, and not a yellow, extends it (the yellow
+  // rule reads it the same: it looks at a yellow, the phase before it and which one comes first).
+  void push(char state, double mn, double mx, double likely, double var, double start_s = kUnknownStart_s) {
+    e_ += mn;
+    l_ += mx;
+    lk_ += likely;
+    v_ += var;
+    if (events_.size() >= 2 && events_.back().state == state && !isYellowState(state)) events_.pop_back();
+    PhaseEvent ev;
+    ev.state = state;
+    ev.start_s = start_s;
+    ev.min_end_s = t_now_s_ + e_;
+    ev.max_end_s = t_now_s_ + l_;
+    ev.likely_end_s = t_now_s_ + std::clamp(lk_, e_, l_);
+    ev.confidence = v_ > 1e-12 ? std::erf(kLikelyTolerance_s / std::sqrt(2.0 * v_)) : 1.0;
+    events_.push_back(ev);
+  }
+  double earliest_s() const { return e_; }  // the last phase's earliest end, after t_now
+  std::vector<PhaseEvent>& events() { return events_; }
+
+ private:
+  double t_now_s_;
+  double e_ = 0.0, l_ = 0.0, lk_ = 0.0, v_ = 0.0;
+  std::vector<PhaseEvent> events_;
 };
 
 void addWindow(std::vector<eco::route::GreenWindow>& out, double a, double b, double lo, double hi) {
@@ -57,38 +81,20 @@ void likelyDuration(const SpatHistory* history, const std::string& tls, int phas
   *var_s2 = st.var_s2 + s0 * s0 / (st.n + 1);
 }
 
-class BlockList {
- public:
-  void push(bool green, double mn, double mx, double likely, double var) {
-    if (!blocks_.empty() && blocks_.back().green == green) {
-      Block& b = blocks_.back();
-      b.min_s += mn;
-      b.max_s += mx;
-      b.likely_s += likely;
-      b.var_s2 += var;
-    } else {
-      blocks_.push_back({green, mn, mx, likely, var});
-    }
-  }
-  const std::vector<Block>& blocks() const { return blocks_; }
-
- private:
-  std::vector<Block> blocks_;
-};
-
-// The running phase's remaining time as blocks (with the permissive yellow of SpatOptions).
-void runningBlocks(const SignalProgram& program, const SignalWindows& w, bool cannot_stop, double entry_s,
-                   const SpatHistory* history, BlockList* out) {
+// The running phase's event: its remaining time's bounds, and its start where known.
+void runningPhase(const SignalProgram& program, int link_index, double t_now_s, const SpatHistory* history,
+                  PhaseSums* out) {
   const SignalPhase& ph0 = program.phases[program.current_phase];
-  const char c0 = w.state_now;
-  const bool green0 = isGreenState(c0) || (isYellowState(c0) && cannot_stop);
+  const bool exact = program.type == SignalProgramType::kFixedTime;
   const double to_switch = std::max(0.0, program.time_to_next_switch_s);
   double rem_min = to_switch, rem_max = to_switch, likely = to_switch, var = 0.0;
-  if (!w.exact) {
+  double start_s = exact ? t_now_s - (ph0.duration_s - to_switch) : kUnknownStart_s;
+  if (!exact) {
     const double spent = program.elapsed_known ? program.elapsed_in_phase_s : 0.0;
     if (program.elapsed_known) {
       rem_min = std::max(rem_min, ph0.min_duration_s - spent);
       rem_max = std::max(rem_min, ph0.max_duration_s - spent);
+      start_s = t_now_s - spent;
     } else {
       rem_max = std::max(rem_min, ph0.max_duration_s);
     }
@@ -97,38 +103,71 @@ void runningBlocks(const SignalProgram& program, const SignalWindows& w, bool ca
                    rem_min + spent, rem_max + spent, rem_min + spent, &likely, &var);
     likely -= spent;
   }
-  // Permissive yellow (SpatOptions::yellow_entry_decel_mps2). In a running yellow the time already elapsed
-  // counts against the entry time (unknown elapsed time: none of it is left).
-  if (isYellowState(c0) && !cannot_stop && entry_s > 0.0) {
-    const double elapsed = w.exact ? ph0.duration_s - to_switch
-                                   : (program.elapsed_known ? program.elapsed_in_phase_s : entry_s);
-    const double entry = std::min(std::max(entry_s - elapsed, 0.0), rem_min);
-    out->push(true, entry, entry, entry, 0.0);
-    out->push(false, rem_min - entry, rem_max - entry, likely - entry, var);
-  } else {
-    out->push(green0, rem_min, rem_max, likely, var);
-  }
+  out->push(ph0.state[link_index], rem_min, rem_max, likely, var, start_s);
 }
 
-// The message from the blocks: each block's end bounds, likely end and confidence.
-std::vector<SpatEvent> eventsOf(const std::vector<Block>& blocks, double t_now_s, double horizon_s) {
-  std::vector<SpatEvent> events;
-  double e = 0.0, l = 0.0, lk = 0.0, v = 0.0;
-  for (const Block& b : blocks) {
-    e += b.min_s;
-    l += b.max_s;
-    lk += b.likely_s;
-    v += b.var_s2;
-    SpatEvent ev;
-    ev.green = b.green;
-    ev.min_end_s = t_now_s + e;
-    ev.max_end_s = t_now_s + l;
-    ev.likely_end_s = t_now_s + std::clamp(lk, e, l);
-    ev.confidence = v > 1e-12 ? std::erf(kLikelyTolerance_s / std::sqrt(2.0 * v)) : 1.0;
-    events.push_back(ev);
-    if (e > horizon_s) break;
+// The crossing intervals, consecutive ones of equal colour merged: an interval pushed after one of its
+// colour extends it to its own end.
+class IntervalList {
+ public:
+  void push(bool green, const PhaseEvent& end) {
+    if (!events_.empty() && events_.back().green == green) events_.pop_back();
+    events_.push_back({green, end.min_end_s, end.max_end_s, end.likely_end_s, end.confidence});
   }
-  return events;
+  // An exact end entry_s after `from`'s end (a permissive yellow's entry time).
+  void pushAfter(bool green, const PhaseEvent& from, double entry_s) {
+    PhaseEvent e = from;
+    e.min_end_s += entry_s;
+    e.max_end_s += entry_s;
+    e.likely_end_s += entry_s;
+    push(green, e);
+  }
+  std::vector<SpatEvent>& events() { return events_; }
+
+ private:
+  std::vector<SpatEvent> events_;
+};
+
+// The yellow rule (spat_forecast.hpp) over a message: cannot_stop, whether the car cannot stop before the
+// line now; entry_s, the permissive yellow's entry time (0: none). Stops after the first interval whose
+// earliest end passes the horizon.
+std::vector<SpatEvent> crossingIntervals(const std::vector<PhaseEvent>& phases, double t_now_s, bool cannot_stop,
+                                         double entry_s, double horizon_s) {
+  IntervalList out;
+  const PhaseEvent& p0 = phases.front();
+  const char c0 = p0.state;
+  // In a running yellow the time already elapsed counts against the entry time (unknown start: none of it
+  // is left).
+  if (isYellowState(c0) && !cannot_stop && entry_s > 0.0) {
+    const double elapsed = std::isnan(p0.start_s) ? entry_s : t_now_s - p0.start_s;
+    const double entry = std::min(std::max(entry_s - elapsed, 0.0), p0.min_end_s - t_now_s);
+    out.push(true, PhaseEvent{c0, kUnknownStart_s, t_now_s + entry, t_now_s + entry, t_now_s + entry, 1.0});
+    out.push(false, p0);
+  } else {
+    out.push(isGreenState(c0) || (isYellowState(c0) && cannot_stop), p0);
+  }
+  for (size_t i = 1; i < phases.size(); ++i) {
+    const PhaseEvent& prev = phases[i - 1];
+    const char c = phases[i].state;
+    // The yellow right after the running green is judged like the running one (the car may be past the
+    // point of stopping when it shows); any other yellow that ends a green is green for its permissive
+    // entry time, and red after it.
+    const bool g = isGreenState(c) || (isYellowState(c) && i == 1 && isGreenState(c0) && cannot_stop);
+    if (!g && isYellowState(c) && isGreenState(prev.state) && entry_s > 0.0) {
+      out.pushAfter(true, prev, std::min(entry_s, phases[i].min_end_s - prev.min_end_s));
+      out.push(false, phases[i]);
+    } else {
+      out.push(g, phases[i]);
+    }
+  }
+  std::vector<SpatEvent>& ev = out.events();
+  for (size_t k = 0; k < ev.size(); ++k) {
+    if (ev[k].min_end_s - t_now_s > horizon_s) {
+      ev.resize(k + 1);
+      break;
+    }
+  }
+  return ev;
 }
 
 // The spread s of a normal law whose P(|x - mean| <= kLikelyTolerance_s) is the confidence c (bisection).
@@ -181,57 +220,52 @@ std::vector<eco::route::GreenWindow> greenWindows(const std::vector<SpatEvent>& 
   return out;
 }
 
-SignalWindows forecastSignal(const SignalProgram& program, int link_index, double t_now_s, double distance_m,
-                             double speed_mps, const SpatOptions& options, const SpatHistory* history) {
+std::vector<PhaseEvent> phaseEvents(const SignalProgram& program, int link_index, double t_now_s,
+                                    const SpatOptions& options, const SpatHistory* history) {
   checkProgram(program, link_index);
   const int n = static_cast<int>(program.phases.size());
+  const bool exact = program.type == SignalProgramType::kFixedTime;
+  const int j0 = program.current_phase;
+  PhaseSums sums(t_now_s);
+  runningPhase(program, link_index, t_now_s, history, &sums);
+  // The following phases until the earliest start passes the horizon. The cap on phases only guards
+  // against programs of zero-length phases.
+  for (int i = 1; i < 100000 && sums.earliest_s() <= options.horizon_s; ++i) {
+    const int j = (j0 + i) % n;
+    const SignalPhase& ph = program.phases[j];
+    const double mn = exact ? ph.duration_s : ph.min_duration_s;
+    const double mx = exact ? ph.duration_s : ph.max_duration_s;
+    double likely = mn, var = 0.0;
+    if (!exact) likelyDuration(history, program.tls_id, j, 0.0, mn, mx, ph.duration_s, &likely, &var);
+    sums.push(ph.state[link_index], mn, mx, likely, var);
+  }
+  return std::move(sums.events());
+}
+
+SignalWindows signalWindows(const std::string& tls_id, int link_index, std::vector<PhaseEvent> phases, bool exact,
+                            double t_now_s, double distance_m, double speed_mps, const SpatOptions& options) {
+  if (phases.empty()) throw std::invalid_argument("SPaT: signal '" + tls_id + "': a message without phases");
   SignalWindows w;
-  w.tls_id = program.tls_id;
+  w.tls_id = tls_id;
   w.link_index = link_index;
   w.distance_m = distance_m;
-  w.exact = program.type == SignalProgramType::kFixedTime;
-  const int j0 = program.current_phase;
-  w.state_now = program.phases[j0].state[link_index];
-
+  w.exact = exact;
+  w.state_now = phases.front().state;
   // The yellow rule, judged once against the car's present speed and distance.
   const double a = std::max(options.comfortable_decel_mps2, 1e-3);
   const bool cannot_stop = speed_mps * speed_mps / (2.0 * a) >= distance_m;
   w.yellow_as_green = isYellowState(w.state_now) && cannot_stop;
   const double y = options.yellow_entry_decel_mps2 > 0.0 ? speed_mps / (2.0 * options.yellow_entry_decel_mps2) : 0.0;
-
-  BlockList blocks;
-  runningBlocks(program, w, cannot_stop, y, history, &blocks);
-  // The following phases until the earliest start passes the horizon. The cap on phases only guards
-  // against programs of zero-length phases.
-  double earliest = 0.0;
-  for (const Block& b : blocks.blocks()) earliest += b.min_s;
-  const char c0 = w.state_now;
-  char c_prev = c0;
-  for (int i = 1; i < 100000 && earliest <= options.horizon_s; ++i) {
-    const int j = (j0 + i) % n;
-    const SignalPhase& ph = program.phases[j];
-    const char c = ph.state[link_index];
-    // The yellow right after the running green is judged like the running one (the car may be past the
-    // point of stopping when it shows); any other yellow that ends a green is green for its permissive
-    // entry time, and red after it.
-    const bool g = isGreenState(c) || (isYellowState(c) && i == 1 && isGreenState(c0) && cannot_stop);
-    const double mn = w.exact ? ph.duration_s : ph.min_duration_s;
-    const double mx = w.exact ? ph.duration_s : ph.max_duration_s;
-    double likely = mn, var = 0.0;
-    if (!w.exact) likelyDuration(history, program.tls_id, j, 0.0, mn, mx, ph.duration_s, &likely, &var);
-    if (!g && isYellowState(c) && isGreenState(c_prev) && y > 0.0) {
-      const double entry = std::min(y, mn);
-      blocks.push(true, entry, entry, entry, 0.0);
-      blocks.push(false, mn - entry, mx - entry, likely - entry, var);
-    } else {
-      blocks.push(g, mn, mx, likely, var);
-    }
-    c_prev = c;
-    earliest += mn;
-  }
-  w.events = eventsOf(blocks.blocks(), t_now_s, options.horizon_s);
+  w.events = crossingIntervals(phases, t_now_s, cannot_stop, y, options.horizon_s);
   w.green = greenWindows(w.events, t_now_s, options);
+  w.phases = std::move(phases);
   return w;
+}
+
+SignalWindows forecastSignal(const SignalProgram& program, int link_index, double t_now_s, double distance_m,
+                             double speed_mps, const SpatOptions& options, const SpatHistory* history) {
+  return signalWindows(program.tls_id, link_index, phaseEvents(program, link_index, t_now_s, options, history),
+                       program.type == SignalProgramType::kFixedTime, t_now_s, distance_m, speed_mps, options);
 }
 
 std::vector<SignalWindows> LiveSpat::forecast(const std::vector<SignalAhead>& ahead, double t_now_s,

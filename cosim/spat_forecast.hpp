@@ -39,8 +39,15 @@
 // running, is judged against the car's present speed and distance (as FixedTimeSignal::forecast does in
 // controller/route); any later yellow is red, since by then the car has had time to plan a stop.
 //
+// Two steps, so that a recorded feed (spat_feed.hpp) goes through the same code as the live controllers:
+//  - phaseEvents: the message as a roadside unit sends it, one PhaseEvent per coming phase of the link with
+//    its SUMO state, its end bounds, likely end and confidence; it does not depend on the car.
+//  - signalWindows: the yellow rule against the car's speed and distance turns the phases into crossing
+//    intervals (SpatEvent, equal colours merged), and greenWindows reads their windows.
+//
 // All times are absolute simulation times (s); windows are [start, end), sorted, merged, clipped to
 // [t_now, t_now + horizon].
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -83,6 +90,21 @@ struct SpatEvent {
   double confidence = 1.0;  // P(|end - likely_end_s| <= kLikelyTolerance_s)
 };
 
+// The start of a phase that is not known (NaN).
+constexpr double kUnknownStart_s = std::numeric_limits<double>::quiet_NaN();
+
+// One coming phase of the ego's link before the yellow rule (SAE J2735 MovementEvent: eventState, startTime,
+// minEndTime, maxEndTime, likelyTime, confidence). Ends are cumulative: each phase ends after the one before.
+// Absolute times (s).
+struct PhaseEvent {
+  char state = 'r';                   // SUMO's link state (traffic_sim.hpp)
+  double start_s = kUnknownStart_s;   // when it began: the running phase's where known, else NaN
+  double min_end_s = 0.0;
+  double max_end_s = 0.0;
+  double likely_end_s = 0.0;
+  double confidence = 1.0;  // P(|end - likely_end_s| <= kLikelyTolerance_s)
+};
+
 // One signal's forecast with what the bridge knows about it.
 struct SignalWindows {
   std::string tls_id;
@@ -92,7 +114,8 @@ struct SignalWindows {
   char state_now = 'r';
   bool exact = true;                           // fixed-time (exact) or conservative (actuated, other)
   bool yellow_as_green = false;                // the running yellow was counted as green (car cannot stop)
-  std::vector<SpatEvent> events;               // the message: the running interval first
+  std::vector<PhaseEvent> phases;              // the message: the running phase first (empty: none known)
+  std::vector<SpatEvent> events;               // its crossing intervals (the yellow rule): the running one first
   std::vector<eco::route::GreenWindow> green;  // absolute time, from events (greenWindows)
 };
 
@@ -102,13 +125,24 @@ struct SignalWindows {
 SignalWindows forecastSignal(const SignalProgram& program, int link_index, double t_now_s, double distance_m,
                              double speed_mps, const SpatOptions& options, const SpatHistory* history = nullptr);
 
+// The message of one signal from its live program (history: null = nothing learned): the running phase and
+// the following ones until the earliest end passes options.horizon_s. Throws like forecastSignal.
+std::vector<PhaseEvent> phaseEvents(const SignalProgram& program, int link_index, double t_now_s,
+                                    const SpatOptions& options, const SpatHistory* history = nullptr);
+
+// A signal's forecast from its message (phases: the running one first, begun by t_now_s): the yellow rule
+// against the car's speed_mps and distance_m, then greenWindows. exact: the signal is fixed-time. Throws
+// std::invalid_argument (naming the signal) when phases is empty.
+SignalWindows signalWindows(const std::string& tls_id, int link_index, std::vector<PhaseEvent> phases, bool exact,
+                            double t_now_s, double distance_m, double speed_mps, const SpatOptions& options);
+
 // The green windows of a message (the robust or the chance-constrained reading of SpatOptions), clipped to
 // [t_now_s, t_now_s + options.horizon_s]. The running interval is events[0] and began before t_now_s.
 std::vector<eco::route::GreenWindow> greenWindows(const std::vector<SpatEvent>& events, double t_now_s,
                                                   const SpatOptions& options);
 
 // Who fills the SPaT of the signals ahead: the live signal controllers (LiveSpat), or a feed of recorded
-// messages that would set SignalWindows::events and call greenWindows.
+// messages (RecordedSpat, spat_feed.hpp); both through signalWindows.
 class SpatSource {
  public:
   virtual ~SpatSource() = default;

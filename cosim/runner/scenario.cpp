@@ -20,6 +20,7 @@
 #include "cosim/runner/signal_log.hpp"
 #include "cosim/runner/ego_plant.hpp"
 #include "cosim/runner/sumo_start.hpp"
+#include "cosim/spat_feed.hpp"
 #include "cosim/spat_forecast.hpp"
 #include "cosim/traci_sim.hpp"
 #include "dp/corridor_dp.hpp"
@@ -270,6 +271,8 @@ struct RunParts {
   TraceWriter& trace;
   RunSummary& sum;
   const std::string& ego_id;
+  const SpatFeed* spat_feed;         // --spat-feed, read; null: the live controllers
+  SpatFeedWriter* spat_record;       // --spat-record; null: none
 };
 
 // The SPaT forecast's span and the range of signals read, for the controller of this run.
@@ -288,6 +291,23 @@ SpatOptions spatOptions(const ScenarioConfig& c, const RouteGeometry& geom, doub
   return spat;
 }
 
+// The SPaT source of a drive: the live controllers or the --spat-feed, written to --spat-record.
+class DriveSpat {
+ public:
+  DriveSpat(const RunParts& r, const SpatOptions& options, SpatHistory history) : live_(options, std::move(history)) {
+    source_ = &live_;
+    if (r.spat_feed) source_ = &recorded_.emplace(*r.spat_feed, options, r.c.spat_feed, r.c.spat_feed_max_age_s);
+    if (r.spat_record) source_ = &recorder_.emplace(*source_, *r.spat_record);
+  }
+  SpatSource& source() { return *source_; }
+
+ private:
+  LiveSpat live_;
+  std::optional<RecordedSpat> recorded_;
+  std::optional<SpatRecorder> recorder_;
+  SpatSource* source_;
+};
+
 // From the ego's departure to its arrival: measure, control, command, step, score, count, trace.
 DriveTotals drive(RunParts& r, double t_depart_s, SpatHistory history) {
   const ScenarioConfig& c = r.c;
@@ -297,7 +317,8 @@ DriveTotals drive(RunParts& r, double t_depart_s, SpatHistory history) {
   const bool corridor_dp = commands && c.mpc.corridor_dp;
   const double dt = sim.stepLength_s();
   double signal_range = 0.0;
-  LiveSpat spat(spatOptions(c, r.geom, &signal_range), std::move(history));
+  DriveSpat drive_spat(r, spatOptions(c, r.geom, &signal_range), std::move(history));
+  SpatSource& spat = drive_spat.source();
   EgoState s = sim.egoState();
   double dist = r.geom.distanceOf(s.route_index, s.lane_id, s.lane_pos_m);
   DriveTotals t;
@@ -464,7 +485,23 @@ struct RunState {
   RouteGeometry geom;
   bool geom_ready = false;
   RunSummary sum;
+  std::optional<SpatFeed> spat_feed;
+  std::unique_ptr<SpatFeedWriter> spat_record;
 };
+
+// --spat-feed read whole and --spat-record opened, before SUMO starts.
+void openSpatFiles(const ScenarioConfig& c, RunState& st) {
+  try {
+    if (!c.spat_feed.empty()) st.spat_feed = readSpatFeed(c.spat_feed);
+  } catch (const std::exception& e) {
+    throw ScenarioError(std::string("--spat-feed ") + c.spat_feed + ": " + e.what());
+  }
+  try {
+    if (!c.spat_record.empty()) st.spat_record = std::make_unique<SpatFeedWriter>(c.spat_record);
+  } catch (const std::exception& e) {
+    throw ScenarioError(std::string("--spat-record ") + c.spat_record + ": " + e.what());
+  }
+}
 
 // Every check of the input (controller, vehicle file, SUMO options, the ego's id, vType and route), then
 // the warm-up, the ego's insertion and its drive to arrival.
@@ -473,6 +510,7 @@ void runBody(const ScenarioConfig& c, const fs::path& out, RunState& st) {
   const params::VehicleConfig vcfg =
       params::loadConfig(c.vehicle_ini.empty() ? params::defaultVehicleIni() : c.vehicle_ini);
   const float soc0 = vcfg.ems.soc_target;
+  openSpatFiles(c, st);
   SumoStart start = prepareSumoStart(c, out);
   sum.sumocfg = start.sumocfg;
   sum.ego_type = start.ego_type;
@@ -513,7 +551,8 @@ void runBody(const ScenarioConfig& c, const fs::path& out, RunState& st) {
   if (!out.empty()) st.trace.open(out / "trace.csv");
   EgoPlant plant(vcfg, soc0, c.engine_temp_c);
   sum.soc_start = sum.soc_min = sum.soc_max = soc0;
-  RunParts parts{c, sim, st.geom, *ctl, plant, st.signal_log, st.trace, sum, ego.id};
+  RunParts parts{c,      sim,    st.geom, *ctl, plant, st.signal_log, st.trace, sum,
+                 ego.id, st.spat_feed ? &*st.spat_feed : nullptr, st.spat_record.get()};
   const DriveTotals totals = drive(parts, t_depart, std::move(spat_history));
   // Measured runs have up to ~4 % infeasible horizons; past half, SUMO's driver drove, not the DP.
   if (commandsSpeed(c.controller) && 2 * sum.infeasible_horizons > sum.solves) {
@@ -527,6 +566,13 @@ void runBody(const ScenarioConfig& c, const fs::path& out, RunState& st) {
     if (!st.trace.f) throw ScenarioError((out / "trace.csv").string() + ": write failed (disk full?)");
   }
   if (!out.empty()) st.signal_log.write(out, st.geom);  // before the summary can say complete
+  if (st.spat_record) {
+    try {
+      st.spat_record->close();
+    } catch (const std::exception& e) {
+      throw ScenarioError(std::string("--spat-record: ") + e.what());
+    }
+  }
   finishSummary(vcfg, plant, totals, st.geom, sim.time_s(), &sum);
   sim.close();
 }

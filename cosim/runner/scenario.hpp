@@ -62,6 +62,10 @@ struct ScenarioConfig {
   double leader_range_m = 150.0;       // sensing range for the leader
   double glosa_range_m = 200.0;        // SUMO GLOSA device range (= the DP horizon N_H * dd)
   bool quiet = false;                  // no progress lines on stderr
+  // SPaT (cosim/spat_feed.hpp): write the forecast's messages to spat_record; read them from spat_feed instead
+  // of the live controllers (a message older than spat_feed_max_age_s is stale: the signal is unknown).
+  std::string spat_record, spat_feed;
+  double spat_feed_max_age_s = 1.0;
   EcoApproachOptions eco;  // eco-approach
   mpc::DpMpcConfig mpc;    // dp-mpc (its options: mpc/config.hpp)
   std::string vehicle_ini;  // "" = config/vehicle.ini

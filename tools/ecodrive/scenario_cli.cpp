@@ -133,7 +133,15 @@ static void addControllerOptions(po::options_description& desc, cosim::ScenarioC
 }
 
 void addRunOptions(po::options_description& desc, cosim::ScenarioConfig& cfg, ScenarioText& text) {
-  desc.add_options()("controller", po::value(&cfg.controller)->default_value("baseline"), "baseline | glosa | eco-approach | dp-mpc");
+  desc.add_options()("controller", po::value(&cfg.controller)->default_value("baseline"), "baseline | glosa | eco-approach | dp-mpc")(
+      "spat-record", po::value(&cfg.spat_record),
+      "write the SPaT messages the run's forecast produced to FILE (JSON Lines, docs/SPAT_FEED.md)")(
+      "spat-feed", po::value(&cfg.spat_feed),
+      "read the signals' SPaT from FILE, a feed of recorded messages (docs/SPAT_FEED.md), instead of the live "
+      "signal controllers")(
+      "spat-feed-max-age", po::value(&cfg.spat_feed_max_age_s)->default_value(cfg.spat_feed_max_age_s),
+      "with --spat-feed: a signal whose latest message is older than this [s], (0, 3600], is unknown (no green "
+      "planned there)");
   addScenarioOptions(desc, cfg, text);
 }
 
@@ -145,6 +153,7 @@ void checkNumbers(const cosim::ScenarioConfig& c) {
   requireIntRange("--sumo-port", c.sumo_port, 0, 65535, "(0: embed libsumo)");
   requireAboveUpTo("--sumo-timeout", c.sumo_timeout_s, 0.0, 3600.0, "s");
   requireAboveUpTo("--max-drive-s", c.max_drive_s, 0.0, 86400.0, "s");
+  requireAboveUpTo("--spat-feed-max-age", c.spat_feed_max_age_s, 0.0, 3600.0, "s");
   c.mpc.validate();
 }
 
@@ -174,6 +183,9 @@ TripTimeBudget finishScenarioConfig(cosim::ScenarioConfig& c, const ScenarioText
     throw std::invalid_argument("--sumo-binary " + c.sumo_binary + " and --sumo-port: give one or the other");
   }
   if (c.sumo_output && c.out_dir.empty()) throw std::invalid_argument("--sumo-output needs --out DIR");
+  if (!c.spat_feed.empty() && c.spat_feed == c.spat_record) {
+    throw std::invalid_argument("--spat-feed and --spat-record " + c.spat_feed + ": the same file");
+  }
   cosim::checkEcoApproachOptions(c.eco);
   c.glosa_range_m = c.mpc.horizon_steps * c.mpc.dd_m;
   const TripTimeBudget budget = parseTripTimeBudget(text.trip_time_budget);
