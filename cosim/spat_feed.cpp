@@ -65,7 +65,7 @@ class LineCheck {
 };
 
 constexpr double kMaxTime_s = 1e9;
-const char* const kTimeExpected = "a time in seconds on the simulation clock, [0, 1e9]";
+const char* const kTimeExpected = "a time in seconds on the simulation clock, [-1e9, 1e9]";
 
 PhaseEvent readEvent(const LineCheck& check, const json& ev, const std::string& field) {
   if (!ev.is_object()) check.bad(field, ev, "an object {eventState, timing}");
@@ -80,10 +80,10 @@ PhaseEvent readEvent(const LineCheck& check, const json& ev, const std::string& 
   const std::string tf = field + ".timing";
   const json& timing = check.member(ev, "timing", tf, "an object {minEndTime, maxEndTime, likelyTime, confidence}");
   if (!timing.is_object()) check.bad(tf, timing, "an object {minEndTime, maxEndTime, likelyTime, confidence}");
-  if (timing.contains("startTime")) p.start_s = check.number(timing, "startTime", tf + ".startTime", 0, kMaxTime_s, kTimeExpected);
-  p.min_end_s = check.number(timing, "minEndTime", tf + ".minEndTime", 0, kMaxTime_s, kTimeExpected);
-  p.max_end_s = check.number(timing, "maxEndTime", tf + ".maxEndTime", 0, kMaxTime_s, kTimeExpected);
-  p.likely_end_s = check.number(timing, "likelyTime", tf + ".likelyTime", 0, kMaxTime_s, kTimeExpected);
+  if (timing.contains("startTime")) p.start_s = check.number(timing, "startTime", tf + ".startTime", -kMaxTime_s, kMaxTime_s, kTimeExpected);
+  p.min_end_s = check.number(timing, "minEndTime", tf + ".minEndTime", -kMaxTime_s, kMaxTime_s, kTimeExpected);
+  p.max_end_s = check.number(timing, "maxEndTime", tf + ".maxEndTime", -kMaxTime_s, kMaxTime_s, kTimeExpected);
+  p.likely_end_s = check.number(timing, "likelyTime", tf + ".likelyTime", -kMaxTime_s, kMaxTime_s, kTimeExpected);
   p.confidence = check.number(timing, "confidence", tf + ".confidence", 0.0, 1.0, "a probability in [0, 1]");
   if (p.max_end_s < p.min_end_s - kOrderTolerance_s) {
     check.bad(tf + ".maxEndTime", timing["maxEndTime"], "at least minEndTime " + json(p.min_end_s).dump());
@@ -121,7 +121,7 @@ std::vector<PhaseEvent> readEvents(const LineCheck& check, const json& list, con
 SpatMessage readMessage(const LineCheck& check, const json& j) {
   if (!j.is_object()) check.bad("the line", j, "an object {time, intersection, states}");
   SpatMessage m;
-  m.time_s = check.number(j, "time", "time", 0, kMaxTime_s, kTimeExpected);
+  m.time_s = check.number(j, "time", "time", -kMaxTime_s, kMaxTime_s, kTimeExpected);
   const json& id = check.member(j, "intersection", "intersection", "the signal's id (a non-empty string)");
   if (!id.is_string() || id.get<std::string>().empty()) check.bad("intersection", id, "the signal's id (a non-empty string)");
   m.intersection = id.get<std::string>();

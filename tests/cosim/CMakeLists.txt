@@ -1,5 +1,5 @@
 # Tests of the SUMO bridge (cosim/). Added from cosim/CMakeLists.txt, so only when SUMO is found.
-#   test_cosim_spat, test_cosim_scripted, test_ego_plant, test_eco_approach: no SUMO at run time (eco_cosim_core), label unit.
+#   test_cosim_spat, test_spat_feed, test_cosim_scripted, test_ego_plant, test_eco_approach: no SUMO at run time (eco_cosim_core), label unit.
 #   test_cosim_sumo: the integration test on tests/data/cosim_straight (libsumo and libtraci), label cosim.
 
 # The tiny test network, built by netconvert into the build tree (generated, never committed).
@@ -29,7 +29,7 @@ add_custom_command(
 add_custom_target(eco_cosim_test_net DEPENDS ${ECO_COSIM_TEST_NET_DIR}/straight.net.xml
                   ${ECO_COSIM_TEST_NET_DIR}/straight.rou.xml ${ECO_COSIM_TEST_NET_DIR}/straight.sumocfg)
 
-foreach(name test_cosim_spat test_cosim_scripted test_ego_plant test_sumo_args test_eco_approach test_input_guards)
+foreach(name test_cosim_spat test_spat_feed test_cosim_scripted test_ego_plant test_sumo_args test_eco_approach test_input_guards)
   add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   target_link_libraries(${name} PRIVATE eco_cosim_core GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ECO_BINARY_DIR="${CMAKE_BINARY_DIR}")
@@ -93,6 +93,20 @@ add_test(NAME cosim_record_replay_corridor
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_replay.sh $<TARGET_FILE:ecodrive> ${CMAKE_BINARY_DIR}/sumo_networks
                  ${CMAKE_BINARY_DIR}/tests/cosim/record_replay)
 set_tests_properties(cosim_record_replay_corridor PROPERTIES LABELS cosim TIMEOUT 300 ENVIRONMENT SUMO_HOME=${ECO_SUMO_HOME})
+
+# --spat-record, then the same dp-mpc run on that feed (--spat-feed): the same summary and trace.
+add_test(NAME cosim_spat_feed_replay
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/spat_feed_replay.sh $<TARGET_FILE:ecodrive> ${CMAKE_BINARY_DIR}/sumo_networks
+                 ${CMAKE_BINARY_DIR}/tests/cosim/spat_feed_replay)
+set_tests_properties(cosim_spat_feed_replay PROPERTIES LABELS cosim TIMEOUT 300 ENVIRONMENT SUMO_HOME=${ECO_SUMO_HOME})
+# A feed that is missing or has a bad line, and a bad staleness limit: errors before SUMO starts.
+eco_run_option_error(cosim_run_spat_feed_missing "--spat-feed /nonexistent/feed.jsonl: /nonexistent/feed.jsonl"
+                     --spat-feed /nonexistent/feed.jsonl)
+eco_run_option_error(cosim_run_spat_feed_bad_line "bad_feed.jsonl:2: states[0].state-time-speed[0].eventState = \"purple\""
+                     --spat-feed ${CMAKE_CURRENT_SOURCE_DIR}/bad_feed.jsonl)
+eco_run_option_error(cosim_run_spat_feed_max_age "--spat-feed-max-age" --spat-feed-max-age 0)
+eco_run_option_error(cosim_run_spat_record_unwritable "--spat-record /nonexistent/dir/x.jsonl: /nonexistent/dir/x.jsonl: cannot write"
+                     --spat-record /nonexistent/dir/x.jsonl)
 
 # A user's scenario taken as written (tests/data/user_scenario): its own additional file of fixed-time
 # programs, an EXTRA additional file and the step length given by --sumo-arg, for baseline and dp-mpc
