@@ -168,9 +168,10 @@ std::string eventStateName(char sumo_state) {
 
 char stateOfName(const std::string& name) {
   std::string known;
+  std::set<std::string> listed;
   for (const NameOf& n : kNames) {
     if (name == n.name) return n.state;
-    known += (known.empty() ? "" : ", ") + std::string(n.name);
+    if (listed.insert(n.name).second) known += (known.empty() ? "" : ", ") + std::string(n.name);
   }
   throw std::invalid_argument("one of " + known);
 }
