@@ -17,7 +17,6 @@
 //    no green window over the whole horizon (the DP plans to stop at the line, and crosses only once a
 //    fresh message says green), its state the light as the car sees it; the first unknown read of each
 //    signal is reported on stderr, and unknownReads() counts them all.
-#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>

@@ -1,6 +1,7 @@
 // The feed as a SpatSource and as a record of one (spat_feed.hpp).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "cosim/spat_feed.hpp"

@@ -15,10 +15,11 @@
 // its latest end is max duration minus the time spent (or the full max when the time spent is unknown).
 // Phases are taken in index order (the `next` lists of NEMA-like programs are not followed).
 //
-// What it knows, as a roadside unit's SPaT message (SAE J2735 MovementEvent) says it: for each coming block
-// a minimum, a maximum and a likely end time with a confidence (SpatEvent). The likely duration of a phase
-// is learned from what the signal did earlier in the run (SpatHistory): the mean d of the durations seen
-// (for the running phase, of those longer than the time already spent in it), with variance
+// What it knows, as a roadside unit's SPaT message (SAE J2735 MovementEvent) says it: for each coming phase
+// (PhaseEvent), and so for each block (SpatEvent), a minimum, a maximum and a likely end time with a
+// confidence. The likely duration of a phase is learned from what the signal did earlier in the run
+// (SpatHistory): the mean d of the durations seen (for the running phase, of those longer than the time
+// already spent in it), with variance
 // s^2 = var_seen + s0^2 / (n + 1), s0 = (max - min) / 2 the spread known before any is seen, n the count;
 // with none seen, the program's nominal duration and s0. Blocks add means and variances. The confidence is
 // P(|end - likely| <= kLikelyTolerance_s) of a normal law with that spread (1 for an exact end).
