@@ -271,8 +271,8 @@ struct RunParts {
   TraceWriter& trace;
   RunSummary& sum;
   const std::string& ego_id;
-  const SpatFeed* spat_feed;         // --spat-feed, read; null: the live controllers
-  SpatFeedWriter* spat_record;       // --spat-record; null: none
+  const SpatFeed* spat_feed;    // --spat-feed, read; null: the live controllers
+  SpatFeedWriter* spat_record;  // --spat-record; null: none
 };
 
 // The SPaT forecast's span and the range of signals read, for the controller of this run.
@@ -551,8 +551,8 @@ void runBody(const ScenarioConfig& c, const fs::path& out, RunState& st) {
   if (!out.empty()) st.trace.open(out / "trace.csv");
   EgoPlant plant(vcfg, soc0, c.engine_temp_c);
   sum.soc_start = sum.soc_min = sum.soc_max = soc0;
-  RunParts parts{c,      sim,    st.geom, *ctl, plant, st.signal_log, st.trace, sum,
-                 ego.id, st.spat_feed ? &*st.spat_feed : nullptr, st.spat_record.get()};
+  const SpatFeed* feed = st.spat_feed ? &*st.spat_feed : nullptr;
+  RunParts parts{c, sim, st.geom, *ctl, plant, st.signal_log, st.trace, sum, ego.id, feed, st.spat_record.get()};
   const DriveTotals totals = drive(parts, t_depart, std::move(spat_history));
   // Measured runs have up to ~4 % infeasible horizons; past half, SUMO's driver drove, not the DP.
   if (commandsSpeed(c.controller) && 2 * sum.infeasible_horizons > sum.solves) {
