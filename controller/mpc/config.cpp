@@ -64,6 +64,10 @@ void DpMpcConfig::validate() const {
     throw std::invalid_argument("trip_time_budget_s " + params::showNumber(trip_time_budget_s) +
                                 ": expected a finite value >= 0 s (0: none)");
   }
+  if (!(std::isfinite(arrival_slack) && arrival_slack <= 10.0)) {
+    throw std::invalid_argument("arrival_slack " + params::showNumber(arrival_slack) +
+                                ": expected a share <= 10 (negative: no arrival target)");
+  }
   if (lookahead_steps != 0 && (lookahead_steps < horizon_steps || lookahead_tf_s < tf_s + 60.0)) {
     throw std::invalid_argument(
         "--lookahead-steps / --lookahead-tf: expected 0 (off) or at least --horizon-steps / --tf + 60 s");

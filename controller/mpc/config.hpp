@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "dp/arrival_target.hpp"
 #include "dp/corridor_dp.hpp"
 #include "dp/grid.hpp"
 #include "dp/horizon_problem.hpp"
@@ -43,6 +44,10 @@ struct DpMpcConfig {
   // The corridor DP's arrival deadline after the first solve's time [s]; 0: none (the command line's
   // --trip-time-budget, whose forms `ecodrive compare` resolves against the baseline's run).
   double trip_time_budget_s = 0.0;
+  // Without a budget: the arrival target is the corridor DP's minimum-time trip from the first solve times
+  // (1 + arrival_slack) (dp/arrival_target.hpp; --trip-time-budget free-flow[+P%], the default); negative:
+  // no target (--trip-time-budget none).
+  double arrival_slack = dp::kDefaultArrivalSlack;
   double resolve_interval_s = 1.0;  // re-solve at most this often while standing (at a signal, behind a car)
   // The safety filter's braking and the yellow rule's a_comf.
   double filter_decel_mps2 = dp::DpSettings{}.yellow_decel_mps2;

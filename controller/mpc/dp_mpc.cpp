@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "dp/arrival_target.hpp"
 #include "dp/transition.hpp"
 #include "model/spatial_step.hpp"
 
@@ -23,7 +24,16 @@ DpMpc::DpMpc(const route::Route& route, const dp::GridSpec& grid, const model::V
   solver_->setKeepTables(false);  // the MPC needs the first command only (Policy::first_command)
   if (lookahead && corridor) throw std::invalid_argument("dp-mpc: the look-ahead DP and the corridor DP exclude each other");
   if (lookahead) lookahead_ = std::make_unique<Lookahead>(route_, grid_, vp_, settings_, backend, *lookahead);
-  if (corridor) corridor_ = std::make_unique<dp::CorridorDp>(route_, grid_, vp_, settings_, *corridor);
+  if (corridor) {
+    corridor_options_ = *corridor;
+    corridor_ = std::make_unique<dp::CorridorDp>(route_, grid_, vp_, settings_, *corridor);
+  }
+}
+
+double DpMpc::minimumTimeArrival_s(int station, float v_mps, double t_s,
+                                   const std::vector<dp::CorridorSignal>& signals) const {
+  if (!corridor_) throw std::logic_error("dp-mpc: minimumTimeArrival_s without a corridor DP");
+  return dp::minimumTimeArrival_s(route_, grid_, vp_, settings_, corridor_options_, station, v_mps, t_s, signals);
 }
 
 double DpMpc::solveCorridor(int station, double t_s, const std::vector<dp::CorridorSignal>& signals,

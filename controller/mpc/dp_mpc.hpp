@@ -58,6 +58,10 @@ class DpMpc {
   // (dp::CorridorDp::solve); returns its wall time, ms.
   double solveCorridor(int station, double t_s, const std::vector<dp::CorridorSignal>& signals,
                        double arrival_deadline_s = dp::kNoDeadline_s);
+  // The minimum-time arrival at the route's end from (station, v_mps, t_s) under these signals
+  // (dp::minimumTimeArrival_s on the corridor DP's grid and options). Requires the corridor DP.
+  double minimumTimeArrival_s(int station, float v_mps, double t_s,
+                              const std::vector<dp::CorridorSignal>& signals) const;
   const dp::CorridorDp* corridor() const { return corridor_.get(); }
   // The span a forecast given to step() must cover: the horizon's t_f, or the look-ahead's when longer.
   float forecastHorizon_s() const;
@@ -76,6 +80,7 @@ class DpMpc {
   std::unique_ptr<dp::DpSolver> solver_;
   std::unique_ptr<Lookahead> lookahead_;
   std::unique_ptr<dp::CorridorDp> corridor_;
+  dp::CorridorOptions corridor_options_;
   dp::HorizonProblem problem_;
   dp::Policy policy_;
 };

@@ -320,13 +320,23 @@ class DpMpcController final : public EgoController {
       return;
     }
     const std::vector<dp::CorridorSignal> sigs = corridorSignals(in, st);
-    if (deadline_s_ < 0.0) {
-      deadline_s_ = config_.trip_time_budget_s > 0.0 ? in.t_s + config_.trip_time_budget_s : dp::kNoDeadline_s;
-    }
+    if (deadline_s_ < 0.0) deadline_s_ = tripDeadline(in, st, sigs);
     const double ms = mpc_->solveCorridor(st, in.t_s, sigs, deadline_s_);
     corridor_t_s_ = in.t_s;
     if (record_.is_open()) mpcrec::writeCorridor(record_, mpcrec::CorridorSolve{st, in.t_s, sigs, deadline_s_});
     if (std::getenv("ECO_DEBUG_CORRIDOR")) printCorridorPlan(in, st, ms);
+  }
+
+  // The trip's arrival deadline, set at the first corridor solve: the budget when one is given, else the
+  // arrival target (the minimum-time trip from here plus the slack, dp/arrival_target.hpp), else none.
+  double tripDeadline(const ControlInput& in, int st, const std::vector<dp::CorridorSignal>& sigs) const {
+    if (config_.trip_time_budget_s > 0.0) return in.t_s + config_.trip_time_budget_s;
+    if (config_.arrival_slack < 0.0) return dp::kNoDeadline_s;
+    const double t_min_s = mpc_->minimumTimeArrival_s(st, static_cast<float>(in.ego.speed_mps), in.t_s, sigs);
+    const double target_s = dp::arrivalTarget_s(in.t_s, t_min_s, config_.arrival_slack);
+    std::fprintf(stderr, "dp-mpc: arrival target %.1f s from t=%.1f s (minimum-time trip %.1f s, slack %.0f %%)\n",
+                 target_s - in.t_s, in.t_s, t_min_s - in.t_s, 100.0 * config_.arrival_slack);
+    return target_s;
   }
 
   // The route's signals after station st with their windows: a fixed-time signal's known over the bridge's

@@ -83,6 +83,8 @@ eco_run_option_error(cosim_run_corridor_dp_with_lookahead "--corridor-dp on (the
                      --corridor-dp on --lookahead-steps 80)
 eco_run_option_error(cosim_run_trip_time_budget_malformed "--trip-time-budget 'baseline+x%': expected none, seconds"
                      --trip-time-budget baseline+x%)
+eco_run_option_error(cosim_run_trip_time_budget_free_flow_malformed "--trip-time-budget 'free-flow5%': expected none, seconds"
+                     --trip-time-budget free-flow5%)
 eco_run_option_error(cosim_run_trip_time_budget_baseline_in_run "only `ecodrive compare` runs a baseline"
                      --trip-time-budget baseline+5%)
 eco_run_option_error(cosim_run_trip_time_budget_without_corridor "--trip-time-budget needs --corridor-dp on"

@@ -1,6 +1,7 @@
 // `ecodrive compare`: baseline, glosa, eco-approach and dp-mpc on the same corridor, density and seed, one after the
 // other (each its own SUMO run); prints the comparison table and writes it to DIR/compare.txt with --out.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -97,7 +98,10 @@ CompareRuns runControllers(const std::vector<std::string>& controllers, const co
   const bool budget_from_baseline = budget.from_baseline && cfg.mpc.corridor_dp;
   CompareRuns r;
   r.budget_note = cfg.mpc.trip_time_budget_s > 0.0 ? "trip-time budget " + text.trip_time_budget + " s"
-                                               : "no trip-time budget";
+                  : cfg.mpc.arrival_slack >= 0.0 && cfg.mpc.corridor_dp
+                      ? "dp-mpc arrival target: the minimum-time trip + " +
+                            std::to_string(static_cast<int>(std::lround(100.0 * cfg.mpc.arrival_slack))) + " %"
+                      : "no trip-time budget";
   for (const auto& c : controllers) {
     cosim::ScenarioConfig one = cfg;
     one.controller = c;

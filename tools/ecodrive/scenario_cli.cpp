@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "option_check.hpp"
 
@@ -33,26 +34,36 @@ float parseEngineTemp_c(const std::string& v) {
 
 namespace po = boost::program_options;
 
+namespace {
+
+// "+P%" after a form's name: P / 100, 0 <= P <= 1000; false when text is not of that shape.
+bool parseSharePercent(const std::string& text, double* share) {
+  if (text.size() < 3 || text[0] != '+' || text.back() != '%') return false;
+  const std::string pct = text.substr(1, text.size() - 2);
+  size_t used = 0;
+  try {
+    *share = std::stod(pct, &used) / 100.0;
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == pct.size() && *share >= 0.0 && *share <= 10.0;
+}
+
+}  // namespace
+
 TripTimeBudget parseTripTimeBudget(const std::string& text) {
   const auto bad = [&]() {
     return std::invalid_argument("--trip-time-budget '" + text +
-                                 "': expected none, seconds in (0, 86400], baseline or baseline+P% (0 <= P <= 1000)");
+                                 "': expected none, seconds in (0, 86400], baseline[+P%] or free-flow[+P%] "
+                                 "(0 <= P <= 1000)");
   };
   TripTimeBudget b;
   if (text == "none") return b;
-  const std::string base = "baseline";
-  if (text.rfind(base, 0) == 0) {
-    b.from_baseline = true;
-    if (text.size() == base.size()) return b;
-    if (text[base.size()] != '+' || text.back() != '%') throw bad();
-    const std::string pct = text.substr(base.size() + 1, text.size() - base.size() - 2);
-    size_t used = 0;
-    try {
-      b.baseline_share = std::stod(pct, &used) / 100.0;
-    } catch (const std::exception&) {
-      throw bad();
-    }
-    if (used != pct.size() || !(b.baseline_share >= 0.0 && b.baseline_share <= 10.0)) throw bad();
+  for (const std::string form : {"baseline", "free-flow"}) {
+    if (text.rfind(form, 0) != 0) continue;
+    double* share = form == "baseline" ? &b.baseline_share : &b.free_flow_slack;
+    (form == "baseline" ? b.from_baseline : b.from_free_flow) = true;
+    if (text.size() != form.size() && !parseSharePercent(text.substr(form.size()), share)) throw bad();
     return b;
   }
   size_t used = 0;
@@ -110,9 +121,10 @@ static void addControllerOptions(po::options_description& desc, cosim::ScenarioC
   c.mpc.addOptions(desc);
   desc.add_options()(
       "trip-time-budget", po::value(&text.trip_time_budget)->default_value(text.trip_time_budget),
-      "opt-in (docs/CONTROLLER.md): dp-mpc arrives within this after departing, or pays for each "
-      "second late in the corridor DP: none | SECONDS | baseline[+P%] (compare: the baseline run's travel time "
-      "plus P %)")(
+      (std::string("dp-mpc arrives within this after departing, or pays for each second late in the corridor DP "
+      "(docs/CONTROLLER.md): free-flow[+P%] (the corridor DP's minimum-time trip plus P %; without +P%, " +
+          std::to_string(static_cast<int>(std::lround(100.0 * dp::kDefaultArrivalSlack))) +
+          " %) | none | SECONDS | baseline[+P%] (compare: the baseline run's travel time plus P %)").c_str()))(
       "eco-range", po::value(&c.eco.range_m)->default_value(c.eco.range_m),
       "eco-approach: the approach starts this far before a signal's stop line [m]")(
       "eco-min-speed", po::value(&c.eco.v_min_mps)->default_value(c.eco.v_min_mps),
@@ -181,6 +193,11 @@ TripTimeBudget finishScenarioConfig(cosim::ScenarioConfig& c, const ScenarioText
     throw std::invalid_argument("--trip-time-budget needs --corridor-dp on (the corridor DP prices the lateness)");
   }
   c.mpc.trip_time_budget_s = budget.seconds;
+  if (!budget.from_free_flow) {
+    c.mpc.arrival_slack = -1.0;  // a budget of its own, or none
+  } else if (budget.free_flow_slack >= 0.0) {
+    c.mpc.arrival_slack = budget.free_flow_slack;
+  }
   return budget;
 }
 

@@ -13,17 +13,21 @@ namespace eco::cli {
 // The options read as text and parsed by finishScenarioConfig.
 struct ScenarioText {
   std::string ego_route;
-  std::string trip_time_budget = "none";
+  std::string trip_time_budget = "free-flow";
   bool ego_route_given = false;  // --ego-route was given (an empty list is an error)
 };
 
-// dp-mpc's trip-time budget: none, seconds, or the baseline's travel time plus a share (compare only).
+// dp-mpc's trip-time budget: none, seconds, the baseline's travel time plus a share (compare only), or the
+// arrival target (the corridor DP's minimum-time trip plus a slack: dp/arrival_target.hpp).
 struct TripTimeBudget {
   double seconds = 0.0;  // 0: none
   bool from_baseline = false;
   double baseline_share = 0.0;  // budget = baseline travel time x (1 + baseline_share)
+  bool from_free_flow = false;
+  double free_flow_slack = -1.0;  // < 0: mpc::DpMpcConfig's default slack
 };
-// Parses "none", "S" (seconds > 0), "baseline" or "baseline+P%"; std::invalid_argument naming the option.
+// Parses "none", "S" (seconds > 0), "baseline[+P%]" or "free-flow[+P%]"; std::invalid_argument naming the
+// option.
 TripTimeBudget parseTripTimeBudget(const std::string& text);
 
 // Adds the scenario options to desc, writing into cfg and text (controller excluded: run and compare differ
