@@ -23,7 +23,7 @@
 namespace eco::dp {
 
 // The default slack of the arrival target over the free-flow schedule, a share of the trip's minimum time.
-constexpr double kDefaultArrivalSlack = 0.05;
+constexpr double kDefaultArrivalSlack = 0.10;
 
 // The minimum-time arrival [s, absolute] at the route's end from (station, v_mps, t_s) with these signals:
 // t_s plus the time-only corridor DP's value there. The grid, model, settings (but gamma) and options
