@@ -20,6 +20,7 @@ add_library(eco_cosim_core STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/dp_mpc_controller.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/eco_approach.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/signal_log.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/runner/oracle_timings.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/interrupt.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/sumo_args.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/sumo_config.cpp

@@ -33,6 +33,12 @@ double DpMpc::solveCorridor(int station, double t_s, const std::vector<dp::Corri
   return corridor_->lastSolveMs();
 }
 
+double DpMpc::solveTrip(int station, double t_s, float v_mps, float soc,
+                        const std::vector<dp::CorridorSignal>& signals, const TripOracleOptions& options) {
+  trip_ = std::make_unique<TripOracle>(route_, grid_, vp_, settings_, terminal_, solver_->backend(), options);
+  return trip_->solve(station, t_s, v_mps, soc, signals);
+}
+
 float DpMpc::forecastHorizon_s() const {
   return lookahead_ ? std::max(lookahead_->forecast_s(), grid_.tf_s()) : grid_.tf_s();
 }
@@ -40,6 +46,17 @@ float DpMpc::forecastHorizon_s() const {
 MpcOutput DpMpc::step(const MpcInput& in) {
   MpcOutput out;
   dp::CarState x{in.v_mps, in.soc, 0.0f};
+  if (trip_) {  // the oracle: its whole-trip policy at the measured state
+    out.cmd = trip_->commandAt(in.station, in.t_s, in.v_mps, in.soc);
+    out.status = out.cmd.feasible ? dp::SolveStatus::kOk : dp::SolveStatus::kInfeasible;
+    if (out.cmd.feasible) {
+      const model::StepResult r =
+          model::spatialStep(vp_, in.v_mps, out.cmd.t_eng_nm, out.cmd.t_bsg_nm, route_.grade_rad[in.station],
+                             grid_.dd_m, route_.feature[in.station + 1] != route::Feature::kNone);
+      out.v_target_mps = r.v_next_mps;
+    }
+    return out;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   dp::buildHorizonProblem(route_, in.station, in.t_s, in.spat, terminal_, grid_, settings_, x, &problem_);
   if (lookahead_) lookahead_->setTerminal(in.station, in.t_s, in.spat, x, &problem_);
@@ -104,12 +121,14 @@ dp::Command fallbackBrake(const dp::GridSpec& g, const model::VehicleParams& vp,
 RunResult runRecedingHorizon(const route::Route& route, const std::vector<route::FixedTimeSignal>& signals,
                              const dp::GridSpec& grid, const model::VehicleParams& vp, const dp::DpSettings& settings,
                              const dp::RouteValue& terminal, float soc_start, dp::Backend backend,
-                             const LookaheadOptions* lookahead, const dp::CorridorOptions* corridor) {
+                             const LookaheadOptions* lookahead, const dp::CorridorOptions* corridor,
+                             const TripOracleOptions* oracle) {
   DpMpc mpc(route, grid, vp, settings, terminal, backend, lookahead, corridor);
-  if (corridor) {
-    const double trip_s = corridor->span_s + route.length_m();  // beyond any trip at >= 1 m/s
-    mpc.solveCorridor(0, 0.0, dp::corridorSignals(dp::forecastFixedTime(route, signals, 0, 0.0, 0.0f, trip_s, settings)));
-  }
+  const double trip_s = (corridor ? corridor->span_s : dp::CorridorOptions{}.span_s) + route.length_m();  // > any trip
+  const std::vector<dp::CorridorSignal> programs =
+      dp::corridorSignals(dp::forecastFixedTime(route, signals, 0, 0.0, 0.0f, trip_s, settings));
+  if (corridor) mpc.solveCorridor(0, 0.0, programs);
+  if (oracle) mpc.solveTrip(0, 0.0, 0.0f, soc_start, programs, *oracle);
   RunResult res;
   RunPoint pt;
   pt.soc = soc_start;

@@ -17,6 +17,7 @@
 #include "dp/problem_builder.hpp"
 #include "dp/route_dp.hpp"
 #include "mpc/lookahead.hpp"
+#include "mpc/trip_oracle.hpp"
 #include "route/route.hpp"
 
 namespace eco::mpc {
@@ -59,6 +60,12 @@ class DpMpc {
   double solveCorridor(int station, double t_s, const std::vector<dp::CorridorSignal>& signals,
                        double arrival_deadline_s = dp::kNoDeadline_s);
   const dp::CorridorDp* corridor() const { return corridor_.get(); }
+  // The oracle (mpc/trip_oracle.hpp): solves the whole rest of the trip once from (station, t_s, v, soc) with
+  // the signals' true timings; from then on step() applies that policy at the measured state and solves no
+  // horizon. Returns its wall time, ms.
+  double solveTrip(int station, double t_s, float v_mps, float soc, const std::vector<dp::CorridorSignal>& signals,
+                   const TripOracleOptions& options = {});
+  const TripOracle* trip() const { return trip_.get(); }
   // The span a forecast given to step() must cover: the horizon's t_f, or the look-ahead's when longer.
   float forecastHorizon_s() const;
   const dp::GridSpec& grid() const { return grid_; }
@@ -76,6 +83,7 @@ class DpMpc {
   std::unique_ptr<dp::DpSolver> solver_;
   std::unique_ptr<Lookahead> lookahead_;
   std::unique_ptr<dp::CorridorDp> corridor_;
+  std::unique_ptr<TripOracle> trip_;
   dp::HorizonProblem problem_;
   dp::Policy policy_;
 };
@@ -106,9 +114,12 @@ struct RunResult {
 // Drives the whole route from rest at station 0 with SoC soc_start. Fallback when a horizon is infeasible:
 // the strongest braking that the model allows (fuel cut, full regeneration), counted in infeasible_steps.
 // With a corridor DP, it is solved once at the start from the fixed-time programs (exact for the whole trip).
+// With oracle, the car is driven by the oracle instead (DpMpc::solveTrip from the start, the same programs), so
+// that the two are scored by the same model plant.
 RunResult runRecedingHorizon(const route::Route& route, const std::vector<route::FixedTimeSignal>& signals,
                              const dp::GridSpec& grid, const model::VehicleParams& vp, const dp::DpSettings& settings,
                              const dp::RouteValue& terminal, float soc_start, dp::Backend backend,
-                             const LookaheadOptions* lookahead = nullptr, const dp::CorridorOptions* corridor = nullptr);
+                             const LookaheadOptions* lookahead = nullptr, const dp::CorridorOptions* corridor = nullptr,
+                             const TripOracleOptions* oracle = nullptr);
 
 }  // namespace eco::mpc

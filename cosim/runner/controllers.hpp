@@ -13,6 +13,8 @@
 //            still apply on top; in strict mode (SUMO's safe-speed and red-light checks off) this filter is
 //            what keeps the car safe. A horizon without a feasible solution hands that step to SUMO's
 //            driver and the baseline split (counted), still capped by the safety filter.
+//  oracle    the full-information optimum (mpc/trip_oracle.hpp): the same DP over the whole trip with the
+//            signals' true timings, solved once at insertion, its policy driven like dp-mpc's.
 #include <memory>
 #include <optional>
 #include <string>
@@ -70,9 +72,16 @@ std::unique_ptr<EgoController> makeGlosaController();
 // from the cache or solved now) with the SoC target soc_start; corridor_forecast_s: the span of the bridge's
 // forecast (SpatOptions::horizon_s), over which a fixed-time signal's windows are known to the corridor DP.
 // Throws std::invalid_argument / std::runtime_error naming what is wrong.
+// oracle: when given, the controller is the oracle (mpc/trip_oracle.hpp): at its first step it solves the whole
+// trip with every signal's true timings (fixed-time: the programs; actuated: signal_log, the signals.csv of a first
+// run, required where an actuated signal lies on the route) and then applies that policy at the measured state
+// through the same speed profile and safety filter.
+struct OracleOptions {
+  std::string signal_log;  // "" none
+};
 std::unique_ptr<EgoController> makeDpMpcController(const RouteGeometry& geometry, const params::VehicleConfig& cfg,
                                                    const mpc::DpMpcConfig& config, float soc_start,
-                                                   double corridor_forecast_s);
+                                                   double corridor_forecast_s, const OracleOptions* oracle = nullptr);
 
 // The stopping speed: the highest speed for the next step from which the car still stops within dist_m
 // braking at b_mps2, with SUMO's Euler update (it first moves v dt).

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "cosim/runner/controllers.hpp"
+#include "cosim/runner/oracle_timings.hpp"
 #include "mpc/config.hpp"
 #include "mpc/mpc_record.hpp"
 
@@ -84,10 +85,13 @@ bool changed(const SpatForecast& a, const SpatForecast& b, double a_end_s) {
 class DpMpcController final : public EgoController {
  public:
   DpMpcController(const RouteGeometry& g, const params::VehicleConfig& cfg, const mpc::DpMpcConfig& config,
-                  float soc_start, double corridor_forecast_s)
+                  float soc_start, double corridor_forecast_s, const OracleOptions* oracle)
       : config_(config),
         corridor_forecast_s_(corridor_forecast_s),
-        route_(eco::route::buildRoute(g.toRouteSpec("ego_route", config.dd_m))) {
+        route_(eco::route::buildRoute(g.toRouteSpec("ego_route", config.dd_m))),
+        oracle_(oracle != nullptr) {
+    if (oracle && !oracle->signal_log.empty()) logged_ = readLoggedTimings(oracle->signal_log, g);
+    if (oracle) oracle_log_ = oracle->signal_log;
     mpc::DpMpcContext context;
     context.vehicle = cfg.vehicle;
     context.soc_start = soc_start;
@@ -102,7 +106,7 @@ class DpMpcController final : public EgoController {
     for (const auto& s : g.stop_signs) line_m_[route_.stationOf(static_cast<float>(s.position_m))] = s.position_m;
   }
 
-  const char* name() const override { return "dp-mpc"; }
+  const char* name() const override { return oracle_ ? "oracle" : "dp-mpc"; }
 
   void finish() override {
     if (!record_.is_open()) return;
@@ -204,7 +208,11 @@ class DpMpcController final : public EgoController {
 
   // Solves the horizon from station st (spat: the forecast already read, else read now) and keeps its command.
   void solveAt(const ControlInput& in, int st, std::optional<SpatForecast> spat, ControlOutput* out) {
-    if (mpc_->corridor()) updateCorridor(in, st);
+    if (oracle_) {
+      if (!mpc_->trip()) solveOracle(in, st);
+    } else if (mpc_->corridor()) {
+      updateCorridor(in, st);
+    }
     mpc::MpcInput mi;
     mi.station = st;
     mi.t_s = in.t_s;
@@ -329,6 +337,40 @@ class DpMpcController final : public EgoController {
     if (std::getenv("ECO_DEBUG_CORRIDOR")) printCorridorPlan(in, st, ms);
   }
 
+  // The oracle's whole-trip DP from here, once: every signal's true timings (a fixed-time program's from the
+  // bridge, an actuated one's from the first run's log). Throws std::runtime_error where an actuated signal has
+  // no log, so the run fails with the reason instead of driving a wrong optimum.
+  void solveOracle(const ControlInput& in, int st) {
+    std::vector<dp::CorridorSignal> sigs = corridorSignals(in, st);
+    for (dp::CorridorSignal& c : sigs) {
+      const SignalWindows* w = signalAt(in, c.signal_id);
+      if (w && w->exact) continue;
+      const std::string tls = w ? w->tls_id : "route signal " + std::to_string(c.signal_id);
+      if (oracle_log_.empty()) {
+        throw std::runtime_error("oracle: signal " + tls +
+                                 " is actuated (or not reported): give --oracle-signal-log FILE, the signals.csv "
+                                 "of a first run of the same scenario");
+      }
+      c = logged_.at(c.signal_id);
+      if (c.green.empty()) {
+        throw std::runtime_error("oracle: --oracle-signal-log " + oracle_log_ + ": no green of signal " + tls +
+                                 " logged");
+      }
+    }
+    const double ms = mpc_->solveTrip(st, in.t_s, static_cast<float>(in.ego.speed_mps), in.soc, sigs);
+    const mpc::TripOracle& t = *mpc_->trip();
+    const dp::HorizonTrajectory plan = t.plan();
+    {
+      std::fprintf(stderr, "oracle: trip DP of %d steps x %d time nodes solved in %.1f s; its plan: cost %.2f, "
+                   "%s, arrival %.1f s, fuel %.1f g, SoC %.4f; %d green windows beyond the slots\n",
+                   t.problem().n_steps, t.problem().grid.n_t, ms / 1000.0, t.optimalCost(),
+                   plan.feasible ? "feasible" : plan.violation.c_str(),
+                   plan.points.empty() ? 0.0 : in.t_s + plan.points.back().t_rel_s,
+                   plan.points.empty() ? 0.0 : plan.points.back().fuel_g,
+                   plan.points.empty() ? 0.0 : plan.points.back().soc, t.droppedWindows());
+    }
+  }
+
   // The route's signals after station st with their windows: a fixed-time signal's known over the bridge's
   // whole forecast, an actuated one's over t_f; later, and for a signal not reported, the corridor DP counts
   // it open. Notes which are actuated and which were not reported.
@@ -424,6 +466,9 @@ class DpMpcController final : public EgoController {
   double corridor_forecast_s_;  // the span of the bridge's forecast (SpatOptions::horizon_s)
   eco::route::Route route_;
   std::unique_ptr<mpc::DpMpc> mpc_;
+  bool oracle_ = false;                    // the oracle: the whole-trip DP instead of the receding horizon
+  std::string oracle_log_;                 // its --oracle-signal-log ("" none)
+  std::vector<dp::CorridorSignal> logged_;  // per route signal: its greens as the first run logged them
   std::vector<double> signal_pos_m_;
   std::vector<double> line_m_;  // per station: the real stop line of its feature, -1 if none
   int station_ = -1;
@@ -448,8 +493,8 @@ class DpMpcController final : public EgoController {
 
 std::unique_ptr<EgoController> makeDpMpcController(const RouteGeometry& geometry, const params::VehicleConfig& cfg,
                                                    const mpc::DpMpcConfig& config, float soc_start,
-                                                   double corridor_forecast_s) {
-  return std::make_unique<DpMpcController>(geometry, cfg, config, soc_start, corridor_forecast_s);
+                                                   double corridor_forecast_s, const OracleOptions* oracle) {
+  return std::make_unique<DpMpcController>(geometry, cfg, config, soc_start, corridor_forecast_s, oracle);
 }
 
 }  // namespace eco::cosim

@@ -149,7 +149,9 @@ std::vector<std::string> egoRoute(TrafficSim& sim, const ScenarioConfig& c, cons
 
 }  // namespace
 
-bool commandsSpeed(const std::string& controller) { return controller == "dp-mpc" || controller == "eco-approach"; }
+bool commandsSpeed(const std::string& controller) {
+  return controller == "dp-mpc" || controller == "oracle" || controller == "eco-approach";
+}
 
 namespace {
 
@@ -161,6 +163,10 @@ std::unique_ptr<EgoController> makeController(const ScenarioConfig& c, const Rou
   sum->backend = c.mpc.backend;
   sum->trip_time_budget_s = c.mpc.trip_time_budget_s;
   sum->late_cost_per_s = c.mpc.late_cost_per_s;
+  if (c.controller == "oracle") {
+    const OracleOptions oracle{c.oracle_signal_log};
+    return makeDpMpcController(geom, vcfg, c.mpc, soc0, corridorForecast_s(geom), &oracle);
+  }
   return makeDpMpcController(geom, vcfg, c.mpc, soc0, corridorForecast_s(geom));
 }
 
@@ -495,7 +501,7 @@ void runBody(const ScenarioConfig& c, const fs::path& out, RunState& st) {
     throw ScenarioError(std::string("--ego-route: ") + e.what());
   }
   st.geom_ready = true;
-  if (c.controller == "dp-mpc") dp::checkRouteWork(st.geom.length_m, c.mpc.dd_m, c.mpc.grid);  // before the route DP allocates
+  if (c.controller == "dp-mpc" || c.controller == "oracle") dp::checkRouteWork(st.geom.length_m, c.mpc.dd_m, c.mpc.grid);  // before the route DP allocates
   std::unique_ptr<EgoController> ctl = makeController(c, st.geom, vcfg, soc0, &sum);
   sum.depart_s = egoDepartTime_s(c, start.built_corridor, sim.time_s());
   if (!c.quiet) {
@@ -508,7 +514,7 @@ void runBody(const ScenarioConfig& c, const fs::path& out, RunState& st) {
   ego.type_id = start.ego_type;
   ego.edges = edges;
   SpatHistory spat_history;
-  const double t_depart = warmUpAndInsert(sim, ego, sum.depart_s, c.controller == "dp-mpc" ? &spat_history : nullptr, c.quiet);
+  const double t_depart = warmUpAndInsert(sim, ego, sum.depart_s, (c.controller == "dp-mpc" || c.controller == "oracle") ? &spat_history : nullptr, c.quiet);
   if (commandsSpeed(c.controller)) sim.setEgoSpeedMode(c.strict ? kSpeedModeStrict : kSpeedModeDefault);
   if (!out.empty()) st.trace.open(out / "trace.csv");
   EgoPlant plant(vcfg, soc0, c.engine_temp_c);
@@ -533,6 +539,31 @@ void runBody(const ScenarioConfig& c, const fs::path& out, RunState& st) {
 
 }  // namespace
 
+namespace {
+
+// What the oracle covers: no background traffic (a leader's recorded trajectory is not a constraint of its DP), no
+// trip-time budget (its cost is the horizon DP's, time priced by gamma), no MPC record (it solves no horizons).
+void checkOracle(const ScenarioConfig& c) {
+  if (c.controller != "oracle") {
+    if (!c.oracle_signal_log.empty()) {
+      throw ScenarioError("--oracle-signal-log " + c.oracle_signal_log + ": only --controller oracle reads it");
+    }
+    return;
+  }
+  if (c.density != "none") {
+    throw ScenarioError("--controller oracle: --density " + c.density +
+                        ": the oracle knows no background traffic; expected none");
+  }
+  if (c.mpc.trip_time_budget_s > 0.0) {
+    throw ScenarioError("--controller oracle: --trip-time-budget: the oracle prices time by --gamma alone; expected none");
+  }
+  if (!c.mpc.record_path.empty()) {
+    throw ScenarioError("--controller oracle: --record-mpc " + c.mpc.record_path + ": only dp-mpc records its horizons");
+  }
+}
+
+}  // namespace
+
 RunSummary runScenario(const ScenarioConfig& c) {
   const auto wall0 = std::chrono::steady_clock::now();
   // SUMO looks for its XML schemas and type maps there; without it every run warns.
@@ -545,9 +576,10 @@ RunSummary runScenario(const ScenarioConfig& c) {
   sum.seed = c.seed;
   sum.strict = c.strict;
   if (c.controller != "baseline" && c.controller != "glosa" && c.controller != "eco-approach" &&
-      c.controller != "dp-mpc") {  // checked before it names a folder
-    throw ScenarioError("--controller " + c.controller + ": expected baseline, glosa, eco-approach or dp-mpc");
+      c.controller != "dp-mpc" && c.controller != "oracle") {  // checked before it names a folder
+    throw ScenarioError("--controller " + c.controller + ": expected baseline, glosa, eco-approach, dp-mpc or oracle");
   }
+  checkOracle(c);
   fs::path out;
   if (!c.out_dir.empty()) out = fs::path(c.out_dir) / c.controller;
   if (!out.empty()) {

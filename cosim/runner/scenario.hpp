@@ -38,7 +38,7 @@ struct ScenarioConfig {
   std::string corridors_dir;       // "" = the build tree's sumo_networks (ECO_CORRIDORS_DIR)
   std::string density = "none";    // none | light | medium | heavy: route file <stem>.<density>.rou.xml
   int seed = 42;
-  std::string controller = "baseline";  // baseline | glosa | eco-approach | dp-mpc
+  std::string controller = "baseline";  // baseline | glosa | eco-approach | dp-mpc | oracle
   // Background traffic before the ego enters [s]; NaN: 120 on a built corridor, 0 on a user's scenario.
   double warmup_s = std::numeric_limits<double>::quiet_NaN();
   // The ego's insertion as SUMO's sim time [s]; NaN: the scenario's begin + the warm-up.
@@ -63,7 +63,8 @@ struct ScenarioConfig {
   double glosa_range_m = 200.0;        // SUMO GLOSA device range (= the DP horizon N_H * dd)
   bool quiet = false;                  // no progress lines on stderr
   EcoApproachOptions eco;  // eco-approach
-  mpc::DpMpcConfig mpc;    // dp-mpc (its options: mpc/config.hpp)
+  mpc::DpMpcConfig mpc;    // dp-mpc and oracle (its options: mpc/config.hpp)
+  std::string oracle_signal_log;  // oracle: the signals.csv of a first run (actuated signals' timings); "" none
   std::string vehicle_ini;  // "" = config/vehicle.ini
   float engine_temp_c = plant::PlantState::kWarmEngine;  // the ego's engine at insertion; NaN: warm
 };

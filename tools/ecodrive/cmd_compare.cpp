@@ -1,5 +1,6 @@
-// `ecodrive compare`: baseline, glosa, eco-approach and dp-mpc on the same corridor, density and seed, one after the
-// other (each its own SUMO run); prints the comparison table and writes it to DIR/compare.txt with --out.
+// `ecodrive compare`: baseline, glosa, eco-approach and dp-mpc (and, when asked, the oracle) on the same corridor,
+// density and seed, one after the other (each its own SUMO run); prints the comparison table and writes it to
+// DIR/compare.txt with --out, with each controller's gap to the oracle when it ran (oracle_gap.hpp).
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <memory>
 
 #include "cosim/runner/interrupt.hpp"
+#include "oracle_gap.hpp"
 #include "output_dir.hpp"
 #include "run_manifest.hpp"
 #include "scenario_cli.hpp"
@@ -31,8 +33,9 @@ std::vector<std::string> parseControllers(const std::string& text) {
   std::vector<std::string> controllers;
   std::stringstream ss(text);
   for (std::string c; std::getline(ss, c, ',');) {
-    if (c != "baseline" && c != "glosa" && c != "eco-approach" && c != "dp-mpc") {
-      throw std::invalid_argument("--controllers: '" + c + "': expected baseline, glosa, eco-approach or dp-mpc");
+    if (c != "baseline" && c != "glosa" && c != "eco-approach" && c != "dp-mpc" && c != "oracle") {
+      throw std::invalid_argument("--controllers: '" + c +
+                                  "': expected baseline, glosa, eco-approach, dp-mpc or oracle");
     }
     controllers.push_back(c);
   }
@@ -83,6 +86,17 @@ std::string budgetFromBaseline(const std::vector<cosim::RunSummary>& runs, const
   return b;
 }
 
+// The oracle's actuated-signal timings: --oracle-signal-log when given, else the signals.csv of this compare's
+// dp-mpc run (the first pass) when it ran complete into --out, else none (the oracle then refuses a corridor with
+// an actuated signal).
+std::string oracleSignalLog(const cosim::ScenarioConfig& cfg, const std::vector<cosim::RunSummary>& runs) {
+  if (!cfg.oracle_signal_log.empty() || cfg.out_dir.empty()) return cfg.oracle_signal_log;
+  const bool mpc_ran = std::any_of(runs.begin(), runs.end(), [](const cosim::RunSummary& r) {
+    return r.controller == "dp-mpc" && r.complete;
+  });
+  return mpc_ran ? (std::filesystem::path(cfg.out_dir) / "dp-mpc" / "signals.csv").string() : "";
+}
+
 // What the controllers' runs gave, in their order.
 struct CompareRuns {
   std::vector<cosim::RunSummary> runs;
@@ -102,6 +116,8 @@ CompareRuns runControllers(const std::vector<std::string>& controllers, const co
     cosim::ScenarioConfig one = cfg;
     one.controller = c;
     if (c == "dp-mpc" && budget_from_baseline) r.budget_note = budgetFromBaseline(r.runs, budget, text, &one);
+    if (c == "oracle") one.oracle_signal_log = oracleSignalLog(cfg, r.runs);
+    if (c != "oracle") one.oracle_signal_log.clear();
     if (!cfg.quiet) std::fprintf(stderr, "ecodrive compare: running %s ...\n", c.c_str());
     try {
       writeRunManifest(desc, vm, one);
@@ -151,7 +167,7 @@ int runCompare(const Args& args) {
   po::options_description desc("ecodrive compare options");
   desc.add_options()("help,h", "this help")(
       "controllers", po::value(&controllers_text)->default_value("baseline,glosa,eco-approach,dp-mpc"),
-      "comma-separated controllers to run");
+      "comma-separated controllers to run (also: oracle, the full-information optimum: minutes and GBs, after dp-mpc)");
   addScenarioOptions(desc, cfg, text);
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).run(), vm);
@@ -167,6 +183,7 @@ int runCompare(const Args& args) {
   const auto locks = claimOutputs(cfg.out_dir, controllers);
   cosim::installInterruptHandlers();
   const CompareRuns r = runControllers(controllers, cfg, text, budget, desc, vm);
+  writeGapsToOracle(cfg.out_dir, r.runs);
   reportTable(cfg, r, controllers_text);
   if (const int sig = cosim::interruptSignal()) return 128 + sig;
   return r.failed ? 1 : 0;

@@ -33,7 +33,7 @@ int runRun(const Args& args) {
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(desc).run(), vm);
   if (vm.count("help")) {
-    std::cout << "usage: ecodrive run --corridor NAME|PATH.sumocfg --controller baseline|glosa|eco-approach|dp-mpc "
+    std::cout << "usage: ecodrive run --corridor NAME|PATH.sumocfg --controller baseline|glosa|eco-approach|dp-mpc|oracle "
                  "[--density D] [--seed N] [--out DIR]\n"
               << desc << "\n";
     return 0;
@@ -44,8 +44,9 @@ int runRun(const Args& args) {
                                 ": only `ecodrive compare` runs a baseline; give seconds (or none) to `ecodrive run`");
   }
   if (cfg.controller != "baseline" && cfg.controller != "glosa" && cfg.controller != "eco-approach" &&
-      cfg.controller != "dp-mpc") {
-    throw std::invalid_argument("--controller " + cfg.controller + ": expected baseline, glosa, eco-approach or dp-mpc");
+      cfg.controller != "dp-mpc" && cfg.controller != "oracle") {
+    throw std::invalid_argument("--controller " + cfg.controller +
+                                ": expected baseline, glosa, eco-approach, dp-mpc or oracle");
   }
   // From here files change: one run per folder, and none of an earlier run's files left beside this one's.
   std::unique_ptr<OutputLock> lock;

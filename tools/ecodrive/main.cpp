@@ -20,7 +20,7 @@ const std::map<std::string, Command>& commands() {
       {"bench", {eco::cli::runBench, "time the DP backends on a sequence of horizon problems (ms, ns/eval)"}},
       {"compare", {eco::cli::runCompare, "baseline, glosa, eco-approach and dp-mpc on one corridor, density and seed: the table"}},
       {"mpc-replay", {eco::cli::runMpcReplay, "re-solve a recorded dp-mpc run's horizons on any backend (timing, equality)"}},
-      {"run", {eco::cli::runRun, "one co-simulation: SUMO corridor + ego controller (baseline | glosa | eco-approach | dp-mpc)"}},
+      {"run", {eco::cli::runRun, "one co-simulation: SUMO corridor + ego controller (baseline | glosa | eco-approach | dp-mpc | oracle)"}},
       {"cycle", {eco::cli::runCycle, "drive the plant over a speed-vs-time drive cycle (FTP-75, HWFET, ...)"}},
       {"sweep", {eco::cli::runSweep, "densities x seeds x controllers as parallel runs, resumable: results.csv, table"}},
       {"pareto", {eco::cli::runPareto, "fuel vs travel time: dp-mpc over gammas, eco-approach over its grid, baseline"}},

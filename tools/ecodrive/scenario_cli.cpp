@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "option_check.hpp"
+#include "oracle_gap.hpp"
 
 namespace eco::cli {
 
@@ -123,6 +124,9 @@ static void addControllerOptions(po::options_description& desc, cosim::ScenarioC
       "eco-approach: the acceleration of its trajectory (speeding up, departing) [m/s^2]")(
       "eco-decel", po::value(&c.eco.decel_mps2)->default_value(c.eco.decel_mps2),
       "eco-approach: the deceleration of its trajectory (slowing to a green, a stop, a lower limit) [m/s^2]")(
+      "oracle-signal-log", po::value(&c.oracle_signal_log),
+      "oracle: signals.csv of a first run of the same scenario, the actuated signals' timings (needed where the "
+      "route has one; compare passes dp-mpc's)")(
       "config", po::value(&c.vehicle_ini), "vehicle parameter file (default config/vehicle.ini)")(
       "engine-temp-c", po::value<std::string>()->default_value("warm")->notifier([&c](const std::string& v) {
         c.engine_temp_c = parseEngineTemp_c(v);
@@ -133,7 +137,7 @@ static void addControllerOptions(po::options_description& desc, cosim::ScenarioC
 }
 
 void addRunOptions(po::options_description& desc, cosim::ScenarioConfig& cfg, ScenarioText& text) {
-  desc.add_options()("controller", po::value(&cfg.controller)->default_value("baseline"), "baseline | glosa | eco-approach | dp-mpc");
+  desc.add_options()("controller", po::value(&cfg.controller)->default_value("baseline"), "baseline | glosa | eco-approach | dp-mpc | oracle");
   addScenarioOptions(desc, cfg, text);
 }
 
@@ -189,6 +193,7 @@ std::string comparisonTable(const std::vector<cosim::RunSummary>& runs) {
   for (const auto& r : runs) {
     if (r.controller == "baseline" && r.complete) base = &r;
   }
+  const cosim::RunSummary* oracle = oracleRun(runs);
   std::ostringstream o;
   char b[256];
   auto row = [&](const char* label, auto cell) {
@@ -217,6 +222,9 @@ std::string comparisonTable(const std::vector<cosim::RunSummary>& runs) {
     return base ? f("%13.1f", 100.0 * (1.0 - r.fuel_corrected_g / base->fuel_corrected_g))
                 : std::string("            -");
   });
+  if (oracle) {
+    row("gap to oracle [%]", [&](const auto& r) { return f("%+13.1f", 100.0 * gapToOracle(r, *oracle)); });
+  }
   row("travel time [s]", [&](const auto& r) { return f("%13.1f", r.travel_time_s); });
   row("travel time vs baseline [%]", [&](const auto& r) {
     return base ? f("%+13.1f", 100.0 * (r.travel_time_s / base->travel_time_s - 1.0)) : std::string("            -");

@@ -1,0 +1,108 @@
+#include "mpc/trip_oracle.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "dp/problem_builder.hpp"
+
+namespace eco::mpc {
+
+TripOracle::TripOracle(const route::Route& route, const dp::GridSpec& grid, const model::VehicleParams& vp,
+                       const dp::DpSettings& settings, const dp::RouteValue& terminal, dp::Backend backend,
+                       const TripOracleOptions& options)
+    : route_(route),
+      horizon_grid_(grid),
+      vp_(vp),
+      settings_(settings),
+      terminal_(terminal),
+      backend_(backend),
+      options_(options) {
+  if (terminal.n_stations != route.stations() || terminal.n_v != grid.n_v || terminal.n_soc != grid.n_soc) {
+    throw std::invalid_argument("oracle: the route DP does not match route '" + route.name + "' and the grid");
+  }
+  if (!(options.axis_factor >= 1.0f) || !(options.axis_extra_s >= 0.0f)) {
+    throw std::invalid_argument("oracle: time axis factor " + std::to_string(options.axis_factor) + " / extra " +
+                                std::to_string(options.axis_extra_s) + " s: expected >= 1 and >= 0 s");
+  }
+}
+
+void TripOracle::buildProblem(int station, double t_s, float v_mps, float soc,
+                              const std::vector<dp::CorridorSignal>& signals) {
+  const int last = route_.stations() - 1;
+  if (station < 0 || station >= last) {
+    throw std::invalid_argument("oracle: station " + std::to_string(station) + " outside 0 .. " +
+                                std::to_string(last - 1) + " of route '" + route_.name + "'");
+  }
+  // Earliest possible arrival at each station from here (a lower bound: every step at the faster of its two
+  // limits plus a speed node), relative to t_s.
+  std::vector<double> earliest_s(route_.stations(), 0.0);
+  for (int s = station + 1; s <= last; ++s) {
+    const float v = std::min(horizon_grid_.vMax(),
+                             std::max(route_.v_max_mps[s - 1], route_.v_max_mps[s]) + horizon_grid_.dv_mps);
+    earliest_s[s] = earliest_s[s - 1] + route_.dd_m / v;
+  }
+  dp::GridSpec g = horizon_grid_;
+  g.n_steps = last - station;
+  const double axis_s = options_.axis_factor * earliest_s[last] + options_.axis_extra_s;
+  g.n_t = static_cast<int>(std::ceil(axis_s / g.dt_grid_s)) + 1;
+  route::SpatForecast spat;
+  spat.t_now_s = t_s;
+  spat.horizon_s = g.tf_s();
+  dropped_windows_ = 0;
+  for (int s = station + 1; s <= last; ++s) {
+    if (route_.feature[s] != route::Feature::kSignal) continue;
+    const int id = route_.signal_id[s];
+    const auto it = std::find_if(signals.begin(), signals.end(), [&](const dp::CorridorSignal& c) { return c.signal_id == id; });
+    if (it == signals.end()) {
+      throw std::invalid_argument("oracle: route signal " + std::to_string(id) + " at station " + std::to_string(s) +
+                                  " has no timings (every signal's must be known)");
+    }
+    // From the earliest arrival on, up to the slots the problem has (one is the departure at the axis' end).
+    route::SignalForecast f{id, {}};
+    for (const route::GreenWindow& w : it->green) {
+      const double end_s = std::min(w.end_s, it->known_until_s);
+      if (end_s <= t_s + earliest_s[s] - 1.0 || w.start_s >= end_s) continue;
+      if (static_cast<int>(f.green.size()) == dp::kMaxGreenWindows - 1) {
+        dropped_windows_ += w.start_s < t_s + g.tf_s() ? 1 : 0;
+        continue;
+      }
+      f.green.push_back({w.start_s, end_s});
+    }
+    spat.signals.push_back(std::move(f));
+  }
+  dp::buildHorizonProblem(route_, station, t_s, spat, terminal_, g, settings_, dp::CarState{v_mps, soc, 0.0f},
+                          &problem_);
+}
+
+double TripOracle::solve(int station, double t_s, float v_mps, float soc,
+                         const std::vector<dp::CorridorSignal>& signals) {
+  const auto t0 = std::chrono::steady_clock::now();
+  buildProblem(station, t_s, v_mps, soc, signals);
+  std::unique_ptr<dp::DpSolver> solver = dp::makeSolver(backend_, problem_.grid, vp_);
+  solver->solveInto(problem_, &policy_);  // every layer kept: commandAt reads the station's
+  solved_ = true;
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+dp::Command TripOracle::commandAt(int station, double t_s, float v_mps, float soc) const {
+  if (!solved_) throw std::logic_error("oracle: commandAt before solve");
+  const int k = station - problem_.start_station;
+  if (k < 0 || k >= problem_.n_steps) {
+    throw std::invalid_argument("oracle: station " + std::to_string(station) + " outside the solved trip (stations " +
+                                std::to_string(problem_.start_station) + " .. " +
+                                std::to_string(problem_.start_station + problem_.n_steps - 1) + ")");
+  }
+  const dp::CarState x{v_mps, soc, static_cast<float>(t_s - problem_.t_start_s)};
+  if (x.t_rel_s < 0.0f || x.t_rel_s > problem_.grid.t(problem_.grid.n_t - 1)) return dp::Command{};
+  return dp::controlAt(problem_, policy_, vp_, k, x);
+}
+
+dp::HorizonTrajectory TripOracle::plan() const {
+  if (!solved_) throw std::logic_error("oracle: plan before solve");
+  return dp::simulateHorizon(problem_, policy_, vp_, problem_.initial);
+}
+
+}  // namespace eco::mpc

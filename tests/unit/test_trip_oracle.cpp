@@ -1,0 +1,109 @@
+// The oracle (mpc/trip_oracle.hpp): the horizon DP over the whole trip with the true signal timings.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "dp/problem_builder.hpp"
+#include "dp/route_dp.hpp"
+#include "dp_test_fixtures.hpp"
+#include "../error_of.hpp"
+#include "mpc/dp_mpc.hpp"
+#include "mpc/trip_oracle.hpp"
+
+namespace eco::mpc {
+namespace {
+
+using dp::Backend;
+
+// The stage cost of a run plus its SoC priced at the SoC-corrected fuel's rate: the objective both drives share.
+double objective(const RunResult& r, const dp::DpSettings& st, float soc_start) {
+  const float price = dp::socPrice(dp::vehicle(), st, soc_start, 0.30f);
+  return st.gamma * r.fuel_g + (1.0 - st.gamma) * r.travel_time_s + price * (soc_start - r.soc_end);
+}
+
+// A grid fine enough in speed, SoC and time for a DP over the whole trip (the coarse grid's 14 speeds and 6 SoC
+// nodes are not: the end's SoC penalty leaks through 150 steps of interpolation into the plan), yet a few seconds.
+dp::GridSpec tripGrid() {
+  dp::GridOptions opt;
+  opt.sizes = {20, 26, 40, 11, 10};
+  return dp::makeGrid(opt, dp::vehicle());
+}
+
+bool greenAt(const route::FixedTimeSignal& sig, double t) {
+  const double u = std::fmod(std::fmod(t - sig.offset_s, sig.cycle_s()) + sig.cycle_s(), sig.cycle_s());
+  return u < sig.green_s;
+}
+
+// On the bench corridor, driven by the same model plant from rest: the oracle costs no more than the receding
+// horizon with its corridor DP (the same cost, the same grid; the oracle knows every window of the trip and has
+// no horizon cut), crosses no signal in red, and keeps the SoC.
+TEST(TripOracle, CostsNoMoreThanTheRecedingHorizonAndRunsNoRed) {
+  const dp::GridSpec g = tripGrid();
+  const dp::BenchScenario sc = dp::makeBenchScenario(g, dp::vehicle());
+  const dp::DpSettings st;
+  const dp::RouteValue rv = dp::benchRouteValue(sc, g, st);
+  dp::CorridorOptions co;
+  co.soc_nominal = sc.soc_start;
+  const RunResult mpc =
+      runRecedingHorizon(sc.route, sc.signals, g, dp::vehicle(), st, rv, sc.soc_start, Backend::kCpuParallel, nullptr, &co);
+  const TripOracleOptions oo;
+  const RunResult oracle = runRecedingHorizon(sc.route, sc.signals, g, dp::vehicle(), st, rv, sc.soc_start,
+                                              Backend::kCpuParallel, nullptr, nullptr, &oo);
+  EXPECT_EQ(oracle.red_violations, 0);
+  EXPECT_EQ(oracle.infeasible_steps, 0);
+  ASSERT_EQ(static_cast<int>(oracle.points.size()), sc.route.stations());
+  for (const RunPoint& q : oracle.points) {
+    if (sc.route.feature[q.station] != route::Feature::kSignal) continue;
+    for (const auto& sig : sc.signals) {
+      if (sig.id == sc.route.signal_id[q.station]) EXPECT_TRUE(greenAt(sig, q.t_s)) << "station " << q.station;
+    }
+  }
+  EXPECT_NEAR(oracle.soc_end, sc.soc_start, 0.05f);
+  const double j_mpc = objective(mpc, st, sc.soc_start), j_oracle = objective(oracle, st, sc.soc_start);
+  std::printf("bench corridor: dp-mpc %.1f g %.1f s (cost %.2f), oracle %.1f g %.1f s (cost %.2f)\n", mpc.fuel_g,
+              mpc.travel_time_s, j_mpc, oracle.fuel_g, oracle.travel_time_s, j_oracle);
+  EXPECT_LE(j_oracle, j_mpc);
+}
+
+// The oracle's own plan (the policy simulated on the model from the solve's state) is feasible and its cost agrees
+// with J_0 at that state to within the interpolation; commandAt at the plan's first state is the plan's command.
+TEST(TripOracle, ItsPlanIsFeasibleAndItsCommandIsThePolicys) {
+  const dp::GridSpec g = tripGrid();
+  const dp::BenchScenario sc = dp::makeBenchScenario(g, dp::vehicle());
+  const dp::DpSettings st;
+  const dp::RouteValue rv = dp::benchRouteValue(sc, g, st);
+  TripOracle o(sc.route, g, dp::vehicle(), st, rv, Backend::kCpuParallel);
+  const double trip_s = 2000.0;
+  o.solve(0, 10.0, 0.0f, sc.soc_start,
+          dp::corridorSignals(dp::forecastFixedTime(sc.route, sc.signals, 0, 10.0, 0.0f, trip_s, st)));
+  const dp::HorizonTrajectory plan = o.plan();
+  ASSERT_TRUE(plan.feasible) << plan.violation;
+  EXPECT_EQ(o.problem().n_steps, sc.route.stations() - 1);
+  EXPECT_EQ(o.droppedWindows(), 0);
+  const dp::Command c = o.commandAt(0, 10.0, 0.0f, sc.soc_start);
+  ASSERT_TRUE(c.feasible);
+  EXPECT_EQ(c.control, plan.points.front().cmd.control);
+  // Outside the time axis there is no command (the caller falls back).
+  EXPECT_FALSE(o.commandAt(1, 10.0 + 1e5, 5.0f, sc.soc_start).feasible);
+}
+
+// Every signal's timings must be given: one missing is named.
+TEST(TripOracle, ASignalWithoutTimingsIsNamed) {
+  const dp::GridSpec g = tripGrid();
+  const dp::BenchScenario sc = dp::makeBenchScenario(g, dp::vehicle());
+  const dp::DpSettings st;
+  const dp::RouteValue rv = dp::benchRouteValue(sc, g, st);
+  TripOracle o(sc.route, g, dp::vehicle(), st, rv, Backend::kCpuParallel);
+  std::vector<dp::CorridorSignal> sigs =
+      dp::corridorSignals(dp::forecastFixedTime(sc.route, sc.signals, 0, 0.0, 0.0f, 2000.0, st));
+  sigs.pop_back();
+  const std::string e = test::errorOf([&] { o.solve(0, 0.0, 0.0f, sc.soc_start, sigs); });
+  EXPECT_NE(e.find("route signal 4"), std::string::npos) << e;
+  EXPECT_NE(e.find("has no timings"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace eco::mpc
