@@ -69,7 +69,7 @@ namespace eco::dp {
 constexpr float kPenalty = 1.0e6f;         // soft penalty (route DP's SoC neutrality); stage costs are O(1)
 constexpr float kInfeasibleCost = 1.0e7f;  // J of a state without any candidate control
 constexpr float kFeasibleLimit = 0.5f * kInfeasibleCost;  // J below this: a feasible node (penalised or not)
-constexpr int kMaxGreenWindows = 6;        // green windows per signal position (t_f / cycle; later ones: red)
+constexpr int kMaxGreenWindows = 16;  // green windows per signal position (the oracle's trip axis / cycle; later: red)
 constexpr float kSnapFraction = 1.0e-4f;   // interpolation fractions below this are 0 (no read of that node)
 constexpr std::int16_t kNoControl = -1;
 

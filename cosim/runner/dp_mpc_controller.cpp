@@ -28,6 +28,7 @@ constexpr double kProfileDecelMax_mps2 = 4.5;
 constexpr double kEcoApproachDecel_mps2 = 2.0;
 constexpr double kSpatTolerance_s = 0.5;    // a green window moved by more than this is a changed forecast
 constexpr double kCorridorResolve_s = 15.0;  // the corridor DP's re-solve period while an actuated signal is ahead
+constexpr double kRepeatUntil_s = 86400.0;   // the oracle: an actuated signal's last logged cycle repeats up to this
 
 using eco::route::Feature;
 using eco::route::GreenWindow;
@@ -90,7 +91,7 @@ class DpMpcController final : public EgoController {
         corridor_forecast_s_(corridor_forecast_s),
         route_(eco::route::buildRoute(g.toRouteSpec("ego_route", config.dd_m))),
         oracle_(oracle != nullptr) {
-    if (oracle && !oracle->signal_log.empty()) logged_ = readLoggedTimings(oracle->signal_log, g);
+    if (oracle && !oracle->signal_log.empty()) logged_ = readLoggedTimings(oracle->signal_log, g, kRepeatUntil_s);
     if (oracle) oracle_log_ = oracle->signal_log;
     mpc::DpMpcContext context;
     context.vehicle = cfg.vehicle;
@@ -208,8 +209,9 @@ class DpMpcController final : public EgoController {
 
   // Solves the horizon from station st (spat: the forecast already read, else read now) and keeps its command.
   void solveAt(const ControlInput& in, int st, std::optional<SpatForecast> spat, ControlOutput* out) {
+    double oracle_ms = 0.0;  // the oracle's one solve counts as this step's (the run's solver ms max)
     if (oracle_) {
-      if (!mpc_->trip()) solveOracle(in, st);
+      if (!mpc_->trip()) oracle_ms = solveOracle(in, st);
     } else if (mpc_->corridor()) {
       updateCorridor(in, st);
     }
@@ -226,7 +228,7 @@ class DpMpcController final : public EgoController {
     solve_t_s_ = in.t_s;
     try {
       const mpc::MpcOutput mo = mpc_->step(mi);
-      out->solve_ms = mo.solve_ms;
+      out->solve_ms = mo.solve_ms + oracle_ms;
       recordSolve(mi, mo);
       infeasible_ = !mo.cmd.feasible;
       if (infeasible_) out->infeasible_cause = infeasibleCause(in);
@@ -339,8 +341,8 @@ class DpMpcController final : public EgoController {
 
   // The oracle's whole-trip DP from here, once: every signal's true timings (a fixed-time program's from the
   // bridge, an actuated one's from the first run's log). Throws std::runtime_error where an actuated signal has
-  // no log, so the run fails with the reason instead of driving a wrong optimum.
-  void solveOracle(const ControlInput& in, int st) {
+  // no log, so the run fails with the reason instead of driving a wrong optimum. Returns its wall time, ms.
+  double solveOracle(const ControlInput& in, int st) {
     std::vector<dp::CorridorSignal> sigs = corridorSignals(in, st);
     for (dp::CorridorSignal& c : sigs) {
       const SignalWindows* w = signalAt(in, c.signal_id);
@@ -360,15 +362,14 @@ class DpMpcController final : public EgoController {
     const double ms = mpc_->solveTrip(st, in.t_s, static_cast<float>(in.ego.speed_mps), in.soc, sigs);
     const mpc::TripOracle& t = *mpc_->trip();
     const dp::HorizonTrajectory plan = t.plan();
-    {
-      std::fprintf(stderr, "oracle: trip DP of %d steps x %d time nodes solved in %.1f s; its plan: cost %.2f, "
-                   "%s, arrival %.1f s, fuel %.1f g, SoC %.4f; %d green windows beyond the slots\n",
-                   t.problem().n_steps, t.problem().grid.n_t, ms / 1000.0, t.optimalCost(),
-                   plan.feasible ? "feasible" : plan.violation.c_str(),
-                   plan.points.empty() ? 0.0 : in.t_s + plan.points.back().t_rel_s,
-                   plan.points.empty() ? 0.0 : plan.points.back().fuel_g,
-                   plan.points.empty() ? 0.0 : plan.points.back().soc, t.droppedWindows());
-    }
+    std::fprintf(stderr, "oracle: trip DP of %d steps x %d time nodes solved in %.1f s; its plan: cost %.2f, "
+                 "%s, arrival %.1f s, fuel %.1f g, SoC %.4f; %d green windows beyond the slots\n",
+                 t.problem().n_steps, t.problem().grid.n_t, ms / 1000.0, t.optimalCost(),
+                 plan.feasible ? "feasible" : plan.violation.c_str(),
+                 plan.points.empty() ? 0.0 : in.t_s + plan.points.back().t_rel_s,
+                 plan.points.empty() ? 0.0 : plan.points.back().fuel_g,
+                 plan.points.empty() ? 0.0 : plan.points.back().soc, t.droppedWindows());
+    return ms;
   }
 
   // The route's signals after station st with their windows: a fixed-time signal's known over the bridge's

@@ -1,5 +1,6 @@
 #include "cosim/runner/oracle_timings.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -22,9 +23,26 @@ double number(const std::string& text, const std::string& where) {
   return v;
 }
 
+// Beyond the log, the signal's last logged cycle again and again: the period between its last two complete green
+// starts and the last complete green's length (a green still running when the log ends is completed to that
+// length). Fewer than two complete greens: nothing is added (red beyond the log).
+void repeatLastCycle(dp::CorridorSignal* s, double until_s) {
+  std::vector<eco::route::GreenWindow>& g = s->green;
+  const bool last_cut = !g.empty() && g.back().end_s >= s->known_until_s - kContiguous_s;
+  const size_t complete = g.size() - (last_cut ? 1 : 0);
+  if (complete < 2) return;
+  const double period_s = g[complete - 1].start_s - g[complete - 2].start_s;
+  const double green_s = g[complete - 1].end_s - g[complete - 1].start_s;
+  if (!(period_s > green_s) || !(green_s > 0.0)) return;
+  if (last_cut) g.back().end_s = std::max(g.back().end_s, g.back().start_s + green_s);
+  for (double a = g.back().start_s + period_s; a < until_s; a += period_s) g.push_back({a, a + green_s});
+  s->known_until_s = until_s;
+}
+
 }  // namespace
 
-std::vector<dp::CorridorSignal> readLoggedTimings(const std::string& path, const RouteGeometry& g) {
+std::vector<dp::CorridorSignal> readLoggedTimings(const std::string& path, const RouteGeometry& g,
+                                                  double repeat_until_s) {
   std::ifstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot read the signal log (signals.csv of a first run)");
   std::vector<dp::CorridorSignal> out(g.signals.size());
@@ -52,6 +70,7 @@ std::vector<dp::CorridorSignal> readLoggedTimings(const std::string& path, const
       s.green.push_back({a, b});
     }
   }
+  for (dp::CorridorSignal& s : out) repeatLastCycle(&s, repeat_until_s);
   return out;
 }
 

@@ -65,6 +65,14 @@ add_test(NAME scenario.smoke.none.eco-approach.saving
                  --baseline baseline)
 set_tests_properties(scenario.smoke.none.eco-approach.saving PROPERTIES LABELS scenario TIMEOUT 60 FIXTURES_REQUIRED
                      "scenario.smoke.none.baseline;scenario.smoke.none.eco-approach")
+# The oracle (the whole-trip DP, paper grid: ~10 s on smoke) against dp-mpc with no traffic: no red, and no more
+# cost of the objective both minimise (gamma 0.8, the default).
+eco_scenario_run(smoke none oracle)
+add_test(NAME scenario.smoke.none.oracle.objective
+         COMMAND ${ECO_SYSTEM_PYTHON} ${check} objective --dir ${work}/smoke/none --controller oracle --reference dp-mpc
+                 --gamma 0.8)
+set_tests_properties(scenario.smoke.none.oracle.objective PROPERTIES LABELS scenario TIMEOUT 60 FIXTURES_REQUIRED
+                     "scenario.smoke.none.dp-mpc;scenario.smoke.none.oracle")
 foreach(controller baseline dp-mpc)
   eco_scenario_run(urban light ${controller} --grid coarse)
 endforeach()

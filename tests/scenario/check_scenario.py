@@ -12,6 +12,9 @@ usage:
   check_scenario.py saving --dir DIR/C/D [--controller dp-mpc] [--baseline baseline]
       asserts that both runs are complete and the controller's SoC-corrected fuel (fuel_corrected_g) is below
       the baseline's.
+  check_scenario.py objective --dir DIR/C/D [--controller oracle] [--reference dp-mpc] [--gamma G]
+      asserts that both runs are complete and the controller's cost of the DP's objective, gamma x SoC-corrected
+      fuel + (1 - gamma) x travel time (g and s, as the stage cost weighs them), is at most the reference's.
 Every failed assertion is listed, not only the first. Only the standard library: runs under any python3.
 """
 import argparse
@@ -115,6 +118,29 @@ def check_saving(a):
     return problems
 
 
+def check_objective(a):
+    problems = []
+    paths = {x: os.path.join(a.dir, x, "summary.json") for x in (a.reference, a.controller)}
+    s = {x: load_summary(p, problems) for x, p in paths.items()}
+    if problems:
+        return problems
+    cost = {}
+    for x, p in paths.items():
+        if s[x].get("complete") is not True:
+            problems.append(f"{p}: complete = {s[x].get('complete')}, expected true")
+        fuel, time = key(s[x], "fuel_corrected_g", p, problems), key(s[x], "travel_time_s", p, problems)
+        if fuel is not None and time is not None:
+            cost[x] = a.gamma * fuel + (1.0 - a.gamma) * time
+    if problems:
+        return problems
+    print(f"{a.dir}: cost at gamma {a.gamma}: {a.controller} {cost[a.controller]:.3f}, "
+          f"{a.reference} {cost[a.reference]:.3f}")
+    if not cost[a.controller] <= cost[a.reference]:
+        problems.append(f"{paths[a.controller]}: cost {cost[a.controller]:.3f}, expected <= {cost[a.reference]:.3f} "
+                        f"({a.reference}, {paths[a.reference]})")
+    return problems
+
+
 def main():
     argv = sys.argv[1:]
     extra = []
@@ -137,8 +163,14 @@ def main():
     v.add_argument("--dir", required=True)
     v.add_argument("--controller", default="dp-mpc")
     v.add_argument("--baseline", default="baseline")
+    o = sub.add_parser("objective")
+    o.add_argument("--dir", required=True)
+    o.add_argument("--controller", default="oracle")
+    o.add_argument("--reference", default="dp-mpc")
+    o.add_argument("--gamma", type=float, default=0.8)
     a = ap.parse_args(argv)
-    problems = check_run(a, extra) if a.check == "run" else check_saving(a)
+    checks = {"run": lambda: check_run(a, extra), "saving": lambda: check_saving(a), "objective": lambda: check_objective(a)}
+    problems = checks[a.check]()
     for p in problems:
         print(f"FAIL: {p}")
     if problems:

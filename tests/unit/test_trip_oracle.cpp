@@ -58,7 +58,9 @@ TEST(TripOracle, CostsNoMoreThanTheRecedingHorizonAndRunsNoRed) {
   for (const RunPoint& q : oracle.points) {
     if (sc.route.feature[q.station] != route::Feature::kSignal) continue;
     for (const auto& sig : sc.signals) {
-      if (sig.id == sc.route.signal_id[q.station]) EXPECT_TRUE(greenAt(sig, q.t_s)) << "station " << q.station;
+      if (sig.id == sc.route.signal_id[q.station]) {
+        EXPECT_TRUE(greenAt(sig, q.t_s)) << "station " << q.station;
+      }
     }
   }
   EXPECT_NEAR(oracle.soc_end, sc.soc_start, 0.05f);
