@@ -86,7 +86,7 @@ if(ECO_HAS_SUMO)
   eco_reject(cli_run_sumo_timeout_zero untouched "--sumo-timeout 0: expected a finite value in (0, 3600] s"
              ${run} --sumo-timeout 0)
   eco_reject(cli_run_ego_route_blank untouched "--ego-route ' ': no edges given" ${run} --ego-route " ")
-  eco_reject(cli_run_controller_path untouched "--controller ../../x: expected baseline, glosa, eco-approach or dp-mpc"
+  eco_reject(cli_run_controller_path untouched "--controller ../../x: expected baseline, glosa, eco-approach, dp-mpc or oracle"
              ${run} --controller ../../x)
   eco_reject(cli_compare_gamma_nan untouched "--gamma nan: expected a finite value in [0, 1]"
              compare --corridor smoke --quiet --out @OUT@ --gamma nan)

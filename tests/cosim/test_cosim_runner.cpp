@@ -165,7 +165,7 @@ TEST(CosimRunner, BadInputFailsClearly) {
   fs::remove_all(c.out_dir);
   EXPECT_THROW(
       try { runScenario(c); } catch (const ScenarioError& e) {
-        EXPECT_NE(std::string(e.what()).find("expected baseline, glosa, eco-approach or dp-mpc"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("expected baseline, glosa, eco-approach, dp-mpc or oracle"), std::string::npos) << e.what();
         throw;
       },
       ScenarioError);
