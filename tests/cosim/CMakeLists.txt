@@ -29,7 +29,8 @@ add_custom_command(
 add_custom_target(eco_cosim_test_net DEPENDS ${ECO_COSIM_TEST_NET_DIR}/straight.net.xml
                   ${ECO_COSIM_TEST_NET_DIR}/straight.rou.xml ${ECO_COSIM_TEST_NET_DIR}/straight.sumocfg)
 
-foreach(name test_cosim_spat test_cosim_scripted test_ego_plant test_sumo_args test_eco_approach test_input_guards)
+foreach(name test_cosim_spat test_cosim_scripted test_ego_plant test_sumo_args test_eco_approach test_input_guards
+             test_oracle_timings)
   add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   target_link_libraries(${name} PRIVATE eco_cosim_core GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ECO_BINARY_DIR="${CMAKE_BINARY_DIR}")
