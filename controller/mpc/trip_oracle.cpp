@@ -55,7 +55,8 @@ void TripOracle::buildProblem(int station, double t_s, float v_mps, float soc,
   for (int s = station + 1; s <= last; ++s) {
     if (route_.feature[s] != route::Feature::kSignal) continue;
     const int id = route_.signal_id[s];
-    const auto it = std::find_if(signals.begin(), signals.end(), [&](const dp::CorridorSignal& c) { return c.signal_id == id; });
+    const auto it =
+        std::find_if(signals.begin(), signals.end(), [&](const dp::CorridorSignal& c) { return c.signal_id == id; });
     if (it == signals.end()) {
       throw std::invalid_argument("oracle: route signal " + std::to_string(id) + " at station " + std::to_string(s) +
                                   " has no timings (every signal's must be known)");

@@ -57,9 +57,13 @@ std::vector<dp::CorridorSignal> readLoggedTimings(const std::string& path, const
     std::vector<std::string> cell;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) cell.push_back(c);
-    if (cell.size() != 5 || cell[4].size() != 1) throw std::runtime_error(where + ": expected 5 fields, the last one state letter");
+    if (cell.size() != 5 || cell[4].size() != 1) {
+      throw std::runtime_error(where + ": expected 5 fields, the last one state letter");
+    }
     const int id = g.matchSignal(cell[0], number(cell[1], where));
-    if (id < 0) throw std::runtime_error(where + ": signal " + cell[0] + " at " + cell[1] + " m is not on the ego's route");
+    if (id < 0) {
+      throw std::runtime_error(where + ": signal " + cell[0] + " at " + cell[1] + " m is not on the ego's route");
+    }
     const double a = number(cell[2], where), b = number(cell[3], where);
     dp::CorridorSignal& s = out[id];
     s.known_until_s = std::max(s.known_until_s, b);

@@ -501,7 +501,8 @@ void runBody(const ScenarioConfig& c, const fs::path& out, RunState& st) {
     throw ScenarioError(std::string("--ego-route: ") + e.what());
   }
   st.geom_ready = true;
-  if (c.controller == "dp-mpc" || c.controller == "oracle") dp::checkRouteWork(st.geom.length_m, c.mpc.dd_m, c.mpc.grid);  // before the route DP allocates
+  const bool dp_controller = c.controller == "dp-mpc" || c.controller == "oracle";
+  if (dp_controller) dp::checkRouteWork(st.geom.length_m, c.mpc.dd_m, c.mpc.grid);  // before the route DP allocates
   std::unique_ptr<EgoController> ctl = makeController(c, st.geom, vcfg, soc0, &sum);
   sum.depart_s = egoDepartTime_s(c, start.built_corridor, sim.time_s());
   if (!c.quiet) {
@@ -514,7 +515,7 @@ void runBody(const ScenarioConfig& c, const fs::path& out, RunState& st) {
   ego.type_id = start.ego_type;
   ego.edges = edges;
   SpatHistory spat_history;
-  const double t_depart = warmUpAndInsert(sim, ego, sum.depart_s, (c.controller == "dp-mpc" || c.controller == "oracle") ? &spat_history : nullptr, c.quiet);
+  const double t_depart = warmUpAndInsert(sim, ego, sum.depart_s, dp_controller ? &spat_history : nullptr, c.quiet);
   if (commandsSpeed(c.controller)) sim.setEgoSpeedMode(c.strict ? kSpeedModeStrict : kSpeedModeDefault);
   if (!out.empty()) st.trace.open(out / "trace.csv");
   EgoPlant plant(vcfg, soc0, c.engine_temp_c);
@@ -555,10 +556,12 @@ void checkOracle(const ScenarioConfig& c) {
                         ": the oracle knows no background traffic; expected none");
   }
   if (c.mpc.trip_time_budget_s > 0.0) {
-    throw ScenarioError("--controller oracle: --trip-time-budget: the oracle prices time by --gamma alone; expected none");
+    throw ScenarioError(
+        "--controller oracle: --trip-time-budget: the oracle prices time by --gamma alone; expected none");
   }
   if (!c.mpc.record_path.empty()) {
-    throw ScenarioError("--controller oracle: --record-mpc " + c.mpc.record_path + ": only dp-mpc records its horizons");
+    throw ScenarioError("--controller oracle: --record-mpc " + c.mpc.record_path +
+                        ": only dp-mpc records its horizons");
   }
 }
 

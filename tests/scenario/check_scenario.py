@@ -169,7 +169,8 @@ def main():
     o.add_argument("--reference", default="dp-mpc")
     o.add_argument("--gamma", type=float, default=0.8)
     a = ap.parse_args(argv)
-    checks = {"run": lambda: check_run(a, extra), "saving": lambda: check_saving(a), "objective": lambda: check_objective(a)}
+    checks = {"run": lambda: check_run(a, extra), "saving": lambda: check_saving(a),
+              "objective": lambda: check_objective(a)}
     problems = checks[a.check]()
     for p in problems:
         print(f"FAIL: {p}")

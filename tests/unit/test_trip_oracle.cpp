@@ -47,8 +47,8 @@ TEST(TripOracle, CostsNoMoreThanTheRecedingHorizonAndRunsNoRed) {
   const dp::RouteValue rv = dp::benchRouteValue(sc, g, st);
   dp::CorridorOptions co;
   co.soc_nominal = sc.soc_start;
-  const RunResult mpc =
-      runRecedingHorizon(sc.route, sc.signals, g, dp::vehicle(), st, rv, sc.soc_start, Backend::kCpuParallel, nullptr, &co);
+  const RunResult mpc = runRecedingHorizon(sc.route, sc.signals, g, dp::vehicle(), st, rv, sc.soc_start,
+                                           Backend::kCpuParallel, nullptr, &co);
   const TripOracleOptions oo;
   const RunResult oracle = runRecedingHorizon(sc.route, sc.signals, g, dp::vehicle(), st, rv, sc.soc_start,
                                               Backend::kCpuParallel, nullptr, nullptr, &oo);
