@@ -65,14 +65,25 @@ add_test(NAME scenario.smoke.none.eco-approach.saving
                  --baseline baseline)
 set_tests_properties(scenario.smoke.none.eco-approach.saving PROPERTIES LABELS scenario TIMEOUT 60 FIXTURES_REQUIRED
                      "scenario.smoke.none.baseline;scenario.smoke.none.eco-approach")
-# The oracle (the whole-trip DP, paper grid: ~10 s on smoke) against dp-mpc with no traffic: no red, and no more
-# cost of the objective both minimise (gamma 0.8, the default).
-eco_scenario_run(smoke none oracle)
-add_test(NAME scenario.smoke.none.oracle.objective
-         COMMAND ${ECO_SYSTEM_PYTHON} ${check} objective --dir ${work}/smoke/none --controller oracle --reference dp-mpc
-                 --gamma 0.8)
-set_tests_properties(scenario.smoke.none.oracle.objective PROPERTIES LABELS scenario TIMEOUT 60 FIXTURES_REQUIRED
-                     "scenario.smoke.none.dp-mpc;scenario.smoke.none.oracle")
+# The oracle (the whole-trip DP, paper grid: ~10 s on smoke) against dp-mpc with no traffic, both pricing time
+# by gamma alone (0.8, the default; dp-mpc without its arrival target, --trip-time-budget none): no red, and no
+# more cost of the objective both minimise.
+function(eco_scenario_gamma_run controller)
+  set(name scenario.smoke.none.gamma.${controller})
+  add_test(NAME ${name}
+           COMMAND ${ECO_SYSTEM_PYTHON} ${check} run --ecodrive $<TARGET_FILE:ecodrive> --work ${work} --tag gamma
+                   --corridor smoke --density none --controller ${controller} --seed 42 --strict
+                   --ini ${CMAKE_SOURCE_DIR}/config/vehicle.ini -- ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS scenario TIMEOUT 600 FIXTURES_SETUP ${name}
+                       ENVIRONMENT SUMO_HOME=/usr/share/sumo)
+endfunction()
+eco_scenario_gamma_run(oracle)
+eco_scenario_gamma_run(dp-mpc --trip-time-budget none)
+add_test(NAME scenario.smoke.none.gamma.oracle.objective
+         COMMAND ${ECO_SYSTEM_PYTHON} ${check} objective --dir ${work}/smoke/none.gamma --controller oracle
+                 --reference dp-mpc)
+set_tests_properties(scenario.smoke.none.gamma.oracle.objective PROPERTIES LABELS scenario TIMEOUT 60
+                     FIXTURES_REQUIRED "scenario.smoke.none.gamma.dp-mpc;scenario.smoke.none.gamma.oracle")
 foreach(controller baseline dp-mpc)
   eco_scenario_run(urban light ${controller} --grid coarse)
 endforeach()

@@ -55,7 +55,7 @@ def soc_window(ini):
 
 
 def check_run(a, extra):
-    out = os.path.join(a.work, a.corridor, a.density)
+    out = os.path.join(a.work, a.corridor, a.density + (f".{a.tag}" if a.tag else ""))
     os.makedirs(out, exist_ok=True)
     cmd = [a.ecodrive, "run", "--corridor", a.corridor, "--controller", a.controller, "--density", a.density,
            "--seed", str(a.seed), "--out", out, "--quiet", "--cache-dir", os.path.join(out, "cache-" + a.controller)]
@@ -157,6 +157,7 @@ def main():
     r.add_argument("--controller", required=True)
     r.add_argument("--seed", type=int, default=42)
     r.add_argument("--strict", action="store_true")
+    r.add_argument("--tag", default="", help="the run goes to WORK/CORRIDOR/DENSITY.TAG/CONTROLLER")
     r.add_argument("--soc-end-within", type=float, default=None)
     r.add_argument("--ini", default=os.path.join(os.path.dirname(__file__), "..", "..", "config", "vehicle.ini"))
     v = sub.add_parser("saving")
