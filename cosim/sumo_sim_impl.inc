@@ -153,6 +153,8 @@ class SumoSimBase : public TrafficSim {
     info.present = true;
     info.id = lead.first;
     info.speed_mps = guard("vehicle.getSpeed", lead.first, [&] { return Api::Vehicle::getSpeed(lead.first); });
+    info.accel_mps2 =
+        guard("vehicle.getAcceleration", lead.first, [&] { return Api::Vehicle::getAcceleration(lead.first); });
     return info;
   }
 

@@ -113,6 +113,7 @@ struct LeaderInfo {
   std::string id;
   double gap_m = std::numeric_limits<double>::infinity();  // bumper to bumper (SUMO's gap plus ego minGap)
   double speed_mps = 0.0;
+  double accel_mps2 = 0.0;  // SUMO's acceleration of the leader over the last step (the horizon's prediction)
 };
 
 // What the ego is doing after the last step.

@@ -37,14 +37,33 @@ float DpMpc::forecastHorizon_s() const {
   return lookahead_ ? std::max(lookahead_->forecast_s(), grid_.tf_s()) : grid_.tf_s();
 }
 
-MpcOutput DpMpc::step(const MpcInput& in) {
-  MpcOutput out;
-  dp::CarState x{in.v_mps, in.soc, 0.0f};
-  const auto t0 = std::chrono::steady_clock::now();
+void DpMpc::buildProblem(const MpcInput& in, bool follow_leader, MpcOutput* out) {
+  const dp::CarState x{in.v_mps, in.soc, 0.0f};
   dp::buildHorizonProblem(route_, in.station, in.t_s, in.spat, terminal_, grid_, settings_, x, &problem_);
   if (lookahead_) lookahead_->setTerminal(in.station, in.t_s, in.spat, x, &problem_);
   if (corridor_ && corridor_->solved() && in.use_corridor) corridor_->addToTerminal(&problem_);
+  out->leader_positions = 0;
+  if (!follow_leader) return;
+  LeaderState ls;
+  ls.gap_m = in.leader.gap_m;
+  ls.speed_mps = in.leader.speed_mps;
+  ls.accel_mps2 = in.leader.accel_mps2;
+  ls.speed_cap_mps = *std::max_element(problem_.v_max_mps.begin(), problem_.v_max_mps.end());
+  ls.release_s = in.leader.release_s - in.t_s;
+  const LeaderPrediction pred(ls, grid_.tf_s());
+  out->leader_positions = applyLeaderConstraint(pred, FollowRule{}, route_, in.leader.ahead_m, &problem_);
+}
+
+MpcOutput DpMpc::step(const MpcInput& in) {
+  MpcOutput out;
+  const auto t0 = std::chrono::steady_clock::now();
+  buildProblem(in, in.leader.present, &out);
   solver_->solveInto(problem_, &policy_);
+  if (out.leader_positions > 0 && !policy_.first_command.feasible) {
+    buildProblem(in, false, &out);
+    out.leader_relaxed = true;
+    solver_->solveInto(problem_, &policy_);
+  }
   out.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out.status = policy_.status;
   out.violation = policy_.violation;

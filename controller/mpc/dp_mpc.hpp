@@ -16,6 +16,7 @@
 #include "dp/policy_use.hpp"
 #include "dp/problem_builder.hpp"
 #include "dp/route_dp.hpp"
+#include "mpc/leader_constraint.hpp"
 #include "mpc/lookahead.hpp"
 #include "route/route.hpp"
 
@@ -30,6 +31,15 @@ struct MpcInput {
   // The corridor DP's part of the terminal cost (when the MPC has one): off while a leader sets the pace (its
   // plan is for a free road, its timing would be wrong behind a queue).
   bool use_corridor = true;
+  // The car ahead (mpc/leader_constraint.hpp), when present: its measured state, the car's front ahead_m past
+  // the station, and release_s, the absolute time a standing leader is expected to start (kLeaderNever_s:
+  // not expected within the horizon).
+  struct Leader {
+    bool present = false;
+    double ahead_m = 0.0;
+    double gap_m = 0.0, speed_mps = 0.0, accel_mps2 = 0.0;
+    double release_s = kLeaderNever_s;
+  } leader;
 };
 
 struct MpcOutput {
@@ -42,6 +52,10 @@ struct MpcOutput {
   double solve_ms = 0.0;      // wall time of the horizon solve (the look-ahead's included)
   float v_target_mps = 0.0f;  // speed at the next station the command leads to (model prediction)
   std::string violation;      // status kInfeasible: the constraint the policy broke first
+  int leader_positions = 0;   // horizon positions the leader constrained (0 when relaxed)
+  // The horizon was infeasible with the leader's constraint and was solved again without it (SUMO's safe
+  // speed and the command's cap for the leader stay the guards).
+  bool leader_relaxed = false;
 };
 
 class DpMpc {
@@ -78,6 +92,9 @@ class DpMpc {
   std::unique_ptr<dp::CorridorDp> corridor_;
   dp::HorizonProblem problem_;
   dp::Policy policy_;
+
+  // Builds the horizon problem of `in` (with the leader's constraint when follow_leader) into problem_.
+  void buildProblem(const MpcInput& in, bool follow_leader, MpcOutput* out);
 };
 
 // One station of the run.

@@ -41,7 +41,7 @@ void writeGridLine(std::ostream& o, const Header& h) {
 
 void writeHeader(std::ostream& o, const Header& h) {
   char b[160];
-  o << "ecodrive-mpc-record 6\n";
+  o << "ecodrive-mpc-record 7\n";
   writeGridLine(o, h);
   std::snprintf(b, sizeof b, "route %s %.9g %.9g\n", h.route.name.c_str(), h.route.length_m, h.route.dd_m);
   o << b << "speed " << h.route.speed.size() << "\n";
@@ -85,6 +85,10 @@ void writeSolve(std::ostream& o, const Solve& s) {
   char b[512];
   std::snprintf(b, sizeof b, "solve %d %.17g %.9g %.9g %d %.17g %zu", s.in.station, s.in.t_s, s.in.v_mps, s.in.soc,
                 s.in.use_corridor ? 1 : 0, s.in.spat.horizon_s, s.in.spat.signals.size());
+  o << b;
+  const mpc::MpcInput::Leader& l = s.in.leader;
+  std::snprintf(b, sizeof b, l.present ? " leader 1 %.17g %.17g %.17g %.17g %.17g" : " leader 0", l.ahead_m, l.gap_m,
+                l.speed_mps, l.accel_mps2, l.release_s);
   o << b;
   for (const auto& sig : s.in.spat.signals) {
     o << " " << sig.signal_id << " " << sig.green.size();
@@ -154,8 +158,8 @@ int readVersion(LineReader& r) {
   auto is = r.next();
   std::string word;
   int version = 0;
-  if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version < 3 || version > 6)
-    r.fail("not an ecodrive MPC record of versions 3 to 6: record it again with this build");
+  if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version < 3 || version > 7)
+    r.fail("not an ecodrive MPC record of versions 3 to 7: record it again with this build");
   return version;
 }
 
@@ -261,6 +265,17 @@ CorridorSolve readCorridorLine(LineReader& r, std::istringstream& is, int versio
   return c;
 }
 
+// Format 7: "leader 0", or "leader 1 <ahead_m> <gap_m> <speed_mps> <accel_mps2> <release_s>".
+void readLeader(LineReader& r, std::istringstream& is, mpc::MpcInput::Leader* l) {
+  std::string word;
+  int present = 0;
+  if (!(is >> word >> present) || word != "leader") r.fail("bad solve line (leader)");
+  l->present = present != 0;
+  if (l->present && !(is >> l->ahead_m >> l->gap_m >> l->speed_mps >> l->accel_mps2 >> l->release_s)) {
+    r.fail("bad solve line (leader state)");
+  }
+}
+
 Solve readSolveLine(LineReader& r, std::istringstream& is, int version) {
   Solve s;
   std::string word;
@@ -272,6 +287,7 @@ Solve readSolveLine(LineReader& r, std::istringstream& is, int version) {
   }
   s.in.use_corridor = use_corridor != 0;
   s.in.spat.t_now_s = s.in.t_s;
+  if (version >= 7) readLeader(r, is, &s.in.leader);
   for (size_t i = 0; i < nsig; ++i) {
     route::SignalForecast sig;
     size_t nw = 0;

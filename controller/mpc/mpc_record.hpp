@@ -6,7 +6,7 @@
 // reads it with or without SUMO.
 //
 // Text, one item per line; floats with %.9g (exact for float) and times with %.17g (exact for double):
-//   ecodrive-mpc-record 6
+//   ecodrive-mpc-record 7
 //   grid <paper|coarse|NV,...>  horizon_steps <N>  dd <m>  tf <s>  v_max <m/s>  yellow_decel <m/s2>  soc_start <x>
 //        gamma <g>  accel_max <m/s2>  lookahead_steps <N>  lookahead_tf <s>  v_min_moving <m/s>
 //        corridor_dp <0|1>  corridor_margin <s>  soc_correction_efficiency <x>  late_cost <per s (format 5)>
@@ -19,6 +19,7 @@
 //         (the corridor DP solved before the next solve; formats 3, without the corridor DP, and 4, without the
 //         trip-time budget, are read too)
 //   solve <station> <t_s> <v_mps> <soc> <use_corridor 0|1 (format 4)> <horizon_s> <n_signals>
+//         leader <0 | 1 ahead_m gap_m speed_mps accel_mps2 release_s> (format 7: MpcInput::leader)
 //         {<id> <n_windows> {<start_s> <end_s>}}
 //         -> <status> <feasible> <t_eng_nm> <t_bsg_nm> <v_target_mps> <solve_ms>
 //   end <n_solves>   (format 6: the last line; a record without it, or with another count, was cut short and

@@ -49,6 +49,8 @@ struct ControlOutput {
   // "no_signal", "rejected" (the builder refused the horizon).
   std::string infeasible_cause;
   bool plan_incomplete = false;  // its plan broke a constraint beyond the first step (first step applied)
+  bool leader_constrained = false;  // the leader's predicted motion constrained that horizon
+  bool leader_relaxed = false;      // that horizon was infeasible with it and solved again without it
   std::string filter;          // "" or what capped the command: "leader", "signal", "eco_approach"
   double v_target_mps = -1.0;  // the DP's speed at the next station (trace)
 };

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "cosim/runner/controllers.hpp"
+#include "cosim/runner/leader_follow.hpp"
 #include "mpc/config.hpp"
 #include "mpc/mpc_record.hpp"
 
@@ -124,6 +125,10 @@ class DpMpcController final : public EgoController {
     bool hold = false;
     const int st = stationOf(in, &hold);
     if (st >= route_.stations() - 1) return out;  // the last metres: SUMO's driver brings it home
+    // Standing behind a leader that does not admit the next station yet: wait (the DP's horizon starts
+    // moving, it cannot wait at its own start).
+    hold = hold || leaderHolds(in, (st + 1) * dd_m(), route_.v_max_mps[st], mpc_->grid().tf_s(),
+                               mpc_->settings().accel_max_mps2);
     if (!hold) {
       std::optional<SpatForecast> spat;
       if (needsSolve(in, st, &spat)) solveAt(in, st, std::move(spat), &out);
@@ -145,6 +150,7 @@ class DpMpcController final : public EgoController {
     const int last = route_.stations() - 1;
     v_cmd = std::min(v_cmd, static_cast<double>(std::min(route_.v_max_mps[st], route_.v_max_mps[std::min(st + 1, last)])));
     capForLeader(in.leader, config_.filter_decel_mps2, in.dt_s, &v_cmd, &out.filter);
+    if (!fallback) capForFollowRule(in.leader, in.dt_s, &v_cmd, &out.filter);
     capForSignal(in, &v_cmd, &out.filter);
     if (fallback && out.filter.empty()) return out;  // nothing to cap: SUMO's driver as it is
     out.speed_cmd_mps = std::max(0.0, v_cmd);
@@ -210,7 +216,10 @@ class DpMpcController final : public EgoController {
     mi.t_s = in.t_s;
     mi.v_mps = static_cast<float>(in.ego.speed_mps);
     mi.soc = in.soc;
-    mi.use_corridor = !in.leader.present;
+    // The horizon holds the leader's predicted motion (mpc/leader_constraint.hpp): the corridor DP's value
+    // prices only what lies beyond it.
+    mi.use_corridor = true;
+    mi.leader = leaderInput(in, st * dd_m());
     mi.spat = spat ? std::move(*spat) : forecastFor(in, st);
     last_spat_ = mi.spat;
     out->solved = true;
@@ -221,6 +230,8 @@ class DpMpcController final : public EgoController {
       out->solve_ms = mo.solve_ms;
       recordSolve(mi, mo);
       infeasible_ = !mo.cmd.feasible;
+      out->leader_constrained = mo.leader_positions > 0;
+      out->leader_relaxed = mo.leader_relaxed;
       if (infeasible_) out->infeasible_cause = infeasibleCause(in);
       out->plan_incomplete = mo.plan_incomplete;
       if ((infeasible_ || mo.plan_incomplete) && std::getenv("ECO_DEBUG_MPC")) {

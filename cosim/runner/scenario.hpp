@@ -97,6 +97,8 @@ struct RunSummary {
   int filter_steps = 0;  // steps where the controller's own safety filter capped its command
   int infeasible_horizons = 0;
   int incomplete_plans = 0;  // horizons whose plan broke a constraint beyond the first step (first step applied)
+  int leader_horizons = 0;   // horizons the leader's predicted motion constrained (dp-mpc)
+  int leader_relaxed = 0;    // horizons infeasible with it, solved again without it
   int solves = 0;
   double solver_ms_mean = 0.0, solver_ms_var = 0.0, solver_ms_max = 0.0;
   double engine_correction_max_nm = 0.0;

@@ -1,0 +1,41 @@
+#pragma once
+// The leader as a constraint of the horizon problem (docs/CONTROLLER.md, "Following a leader"). With t_L(y)
+// the time the predicted leader's rear reaches y (LeaderPrediction::timeAt; before now for a y it has passed),
+// s_0 the standstill gap and T_h the time headway, the car's front may
+//   pass x moving no earlier than   t_L(x + s_0) + T_h   (IDM-like safe following on the leader's time axis)
+//   stand at x no earlier than      t_L(x + s_0)
+// The DP checks a window at a position's arrival when the car moves through it, and only the departure when
+// it stops there; so position k (x_k ahead of the car's front) gets the window [W_k, inf) with
+//   W_k = max(t_L(x_k + s_0) + T_h,  t_L(x_k + dd + s_0) - dd / v_top),
+// the second term keeping any arrival at position k+1 (at most v_top = the speed grid's top over dd after
+// leaving k), a stop included, at or after the time standing there is admissible. Expressed with the
+// problem's own fields, so that every backend solves it unchanged: at a signal position the green windows
+// are cut to [W_k, inf); a position without a stop line where W_k > 0 becomes a stop line whose only window
+// is [W_k, inf), so that the DP may stop there and wait for the leader (its stop-and-wait is at lines only),
+// with the route's minimum speed (the car may follow a slow queue). A stop sign is left as it is. A leader
+// that stays within the horizon beyond its time axis leaves it infeasible: the caller relaxes.
+#include "dp/horizon_problem.hpp"
+#include "mpc/leader_prediction.hpp"
+#include "route/route.hpp"
+
+namespace eco::mpc {
+
+struct FollowRule {
+  // SUMO's EIDM follows at s* = minGap + v tau + ... and brakes below it; planning 1.5 s and 4 m keeps the
+  // plan clear of that term in most of the following (docs/CONTROLLER.md).
+  double standstill_gap_m = 4.0;  // s_0
+  double time_headway_s = 1.5;    // T_h
+};
+
+// Applies the constraint to p (built by dp::buildHorizonProblem from `route`) for a car whose front is
+// ahead_m metres past horizon position 0 (0 <= ahead_m < dd). Returns the number of positions it constrained.
+int applyLeaderConstraint(const LeaderPrediction& leader, const FollowRule& rule, const route::Route& route,
+                          double ahead_m, dp::HorizonProblem* p);
+
+// The earliest time (relative to now) the car's front may pass x_m metres ahead of where it is, moving.
+double earliestArrival_s(const LeaderPrediction& leader, const FollowRule& rule, double x_m);
+// W_k above for the position x_m ahead of the car's front.
+double earliestDeparture_s(const LeaderPrediction& leader, const FollowRule& rule, double x_m, double dd_m,
+                           double v_top_mps);
+
+}  // namespace eco::mpc
