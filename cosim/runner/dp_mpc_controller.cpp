@@ -216,9 +216,9 @@ class DpMpcController final : public EgoController {
     mi.t_s = in.t_s;
     mi.v_mps = static_cast<float>(in.ego.speed_mps);
     mi.soc = in.soc;
-    // The horizon holds the leader's predicted motion (mpc/leader_constraint.hpp): the corridor DP's value
-    // prices only what lies beyond it.
-    mi.use_corridor = true;
+    // The horizon holds the leader's predicted motion (mpc/leader_constraint.hpp); the corridor DP's value,
+    // a free-road schedule, is left out behind it (docs/CONTROLLER.md, "Following a leader").
+    mi.use_corridor = !in.leader.present;
     mi.leader = leaderInput(in, st * dd_m());
     mi.spat = spat ? std::move(*spat) : forecastFor(in, st);
     last_spat_ = mi.spat;
