@@ -21,10 +21,10 @@
 namespace eco::mpc {
 
 struct FollowRule {
-  // SUMO's EIDM follows at s* = minGap + v tau + ... and brakes below it; planning 1.5 s and 4 m keeps the
-  // plan clear of that term in most of the following (docs/CONTROLLER.md).
-  double standstill_gap_m = 4.0;  // s_0
-  double time_headway_s = 1.5;    // T_h
+  // SUMO's EIDM ego follows at s* = minGap (2.5 m) + v tau (1 s) + ...; 4 m and 1.5 s used 3.6 % more fuel on
+  // urban's medium traffic at the same travel time (docs/CONTROLLER.md, "Following a leader").
+  double standstill_gap_m = 3.0;  // s_0
+  double time_headway_s = 1.0;    // T_h
 };
 
 // Applies the constraint to p (built by dp::buildHorizonProblem from `route`) for a car whose front is

@@ -119,7 +119,8 @@ TEST(LeaderConstraint, PlanNeverClosesUnderTheGapOfAConstantSpeedLeader) {
   const Fixture f;
   const FollowRule rule;
   for (const double v_lead : {6.0, 9.0, 12.0}) {
-    HorizonProblem p = f.problem(kFreeStation, 0.0, 12.0f);
+    // The car a little faster than the leader, 25 m behind it: it must slow down to keep the gap.
+    HorizonProblem p = f.problem(kFreeStation, 0.0, static_cast<float>(v_lead + 2.0));
     const LeaderPrediction leader(LeaderState{25.0, v_lead, 0.0, 13.9}, f.g.tf_s());
     applyLeaderConstraint(leader, rule, f.sc.route, 0.0, &p);
     const dp::HorizonTrajectory tr = plan(f, p);
