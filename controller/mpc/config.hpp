@@ -45,9 +45,9 @@ struct DpMpcConfig {
   // --trip-time-budget, whose forms `ecodrive compare` resolves against the baseline's run).
   double trip_time_budget_s = 0.0;
   // Without a budget: the arrival target is the corridor DP's minimum-time trip from the first solve times
-  // (1 + arrival_slack) (dp/arrival_target.hpp; --trip-time-budget free-flow[+P%], the default); negative:
-  // no target (--trip-time-budget none).
-  double arrival_slack = dp::kDefaultArrivalSlack;
+  // (1 + arrival_slack) (dp/arrival_target.hpp; --trip-time-budget free-flow[+P%]); negative: no target
+  // (--trip-time-budget none, the default: in traffic the minimum-time trip ignores the queues, docs/CONTROLLER.md).
+  double arrival_slack = -1.0;
   double resolve_interval_s = 1.0;  // re-solve at most this often while standing (at a signal, behind a car)
   // The safety filter's braking and the yellow rule's a_comf.
   double filter_decel_mps2 = dp::DpSettings{}.yellow_decel_mps2;

@@ -211,8 +211,8 @@ TripTimeBudget finishScenarioConfig(cosim::ScenarioConfig& c, const ScenarioText
   c.mpc.trip_time_budget_s = budget.seconds;
   if (!budget.from_free_flow) {
     c.mpc.arrival_slack = -1.0;  // a budget of its own, or none
-  } else if (budget.free_flow_slack >= 0.0) {
-    c.mpc.arrival_slack = budget.free_flow_slack;
+  } else {
+    c.mpc.arrival_slack = budget.free_flow_slack >= 0.0 ? budget.free_flow_slack : dp::kDefaultArrivalSlack;
   }
   return budget;
 }

@@ -13,7 +13,7 @@ namespace eco::cli {
 // The options read as text and parsed by finishScenarioConfig.
 struct ScenarioText {
   std::string ego_route;
-  std::string trip_time_budget = "free-flow";
+  std::string trip_time_budget = "none";
   bool ego_route_given = false;  // --ego-route was given (an empty list is an error)
 };
 
