@@ -255,87 +255,7 @@ struct ControlRecord {
   std::uint8_t stops;
 };
 
-// Marks every node of pair (iv, isoc) of step k unreachable: the pair lies outside the step's ReachBox.
-__device__ __forceinline__ void clearPair(const GridSpec& g, const OutLayout& ol, int problem, int k, int iv, int isoc,
-                          unsigned char* __restrict__ out) {
-  const int ns = g.nStates();
-  for (int it = threadIdx.x; it < g.n_t; it += blockDim.x) {
-    const int s = g.stateIndex(iv, isoc, it);
-    jOf(out, ol, problem, k, ns)[s] = dp::kInfeasibleCost;
-    muOf(out, ol, problem, k, ns)[s] = dp::kNoControl;
-  }
-}
-
-// Phase A of the relaxation: what the block keeps of one control at SoC soc (its next SoC and J_{k+1} cell,
-// or not feasible). A stop at a signal also needs the auxiliary current while waiting.
-__device__ __forceinline__ ControlRecord controlRecord(const model::VehicleParams& vp, const GridSpec& g,
-                                                      const dp::StepLimits& lim, const Transition& tr, float soc,
-                                                      bool signal) {
-  ControlRecord r;
-  r.feasible = 0;
-  r.stops = static_cast<std::uint8_t>(tr.stops);
-  r.stage_cost = tr.stage_cost;
-  r.ft_shift = tr.ft_shift;
-  r.it_shift = static_cast<std::int16_t>(tr.it_shift);
-  r.soc_next = 0.0f;
-  r.i_aux_a = 0.0f;
-  r.rows = dp::CellRows{0, 0, 0, 0, 0.0f, 0.0f};
-  AxisPos ps;
-  if (tr.feasible && dp::socTransition(vp, g, soc, tr.bat_power_w, tr.dt_s, lim.snap, &r.soc_next, &ps) &&
-      !(signal && tr.stops && !dp::auxCurrent(vp, r.soc_next, &r.i_aux_a))) {
-    r.rows = dp::cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
-    r.feasible = 1;
-  }
-  return r;
-}
-
-// The feasible controls in ascending order (one warp: ballot and prefix count per 32 controls), so that
-// phase B spends no instructions on the ~80 % of controls that are pruned. candidates[nc] = their count.
-// Called by the block's first warp.
-__device__ __forceinline__ void listFeasible(const ControlRecord* rec, int nc, std::int16_t* candidates) {
-  const int lane = threadIdx.x;
-  int count = 0;
-  for (int c0 = 0; c0 < nc; c0 += kWarp) {
-    const int c = c0 + lane;
-    const bool feasible = c < nc && rec[c].feasible;
-    const unsigned mask = __ballot_sync(0xffffffffu, feasible);
-    if (feasible) candidates[count + __popc(mask & ((1u << lane) - 1u))] = static_cast<std::int16_t>(c);
-    count += __popc(mask);
-  }
-  if (lane == 0) candidates[nc] = static_cast<std::int16_t>(count);
-}
-
-// The feasible controls one thread tries from time node it: the listed ones first, first + stride, ..., in
-// ascending control order (strict <: the first minimum, as cpu-serial keeps it).
-struct CandidateSlice {
-  int first, stride, count;
-};
-
-__device__ __forceinline__ void tryCandidates(const model::VehicleParams& vp, const GridSpec& g,
-                                              const dp::StepLimits& lim, const float* windows,
-                                              const ControlRecord* rec, const std::int16_t* candidates,
-                                              CandidateSlice slice, const float* j_next, int it, float* best,
-                                              int* best_c) {
-  const bool signal = windows != nullptr;
-  for (int i = slice.first; i < slice.count; i += slice.stride) {
-    const int c = candidates[i];
-    const ControlRecord& r = rec[c];
-    Transition tr;
-    tr.stage_cost = r.stage_cost;
-    tr.it_shift = r.it_shift;
-    tr.ft_shift = r.ft_shift;
-    const float f = (signal && r.stops)
-                        ? dp::signalStopCandidate(j_next, vp, g, lim, windows, tr, r.soc_next, r.i_aux_a, it)
-                        : dp::moveCandidate(j_next, g, tr, r.rows, it, windows);
-    if (f < *best) {
-      *best = f;
-      *best_c = c;
-    }
-  }
-}
-
-// Kernel 2: J_k and mu_k of one (v, xi) pair of one problem. blockDim.x = n_t * groups: thread (group, it)
-// tries every groups-th feasible control from time node it; group 0 merges the groups' minima.
+// Kernel 2: J_k and mu_k of one (v, xi) pair of one problem. blockDim.x = n_t * groups.
 __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
                             int k, int groups, const unsigned char* __restrict__ packed,
                             const Transition* __restrict__ tables, unsigned char* __restrict__ out) {
@@ -345,35 +265,91 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   if (k >= pv.header->n_steps) return;
   const int nc = g.nControls();
   const int ns = g.nStates();
-  const int iv = blockIdx.x / g.n_soc, isoc = blockIdx.x % g.n_soc;
+  const int pair = blockIdx.x;
+  const int iv = pair / g.n_soc, isoc = pair % g.n_soc;
   const dp::ReachBox box = pv.reach[k];
   if (!box.hasPair(iv, isoc)) {  // the whole block alike
-    clearPair(g, ol, problem, k, iv, isoc, out);
+    for (int it = threadIdx.x; it < g.n_t; it += blockDim.x) {
+      const int s = g.stateIndex(iv, isoc, it);
+      jOf(out, ol, problem, k, ns)[s] = dp::kInfeasibleCost;
+      muOf(out, ol, problem, k, ns)[s] = dp::kNoControl;
+    }
     return;
   }
+  const float soc = g.soc(isoc);
   const dp::StepLimits lim = stepLimitsOf(pv, k);
   const float* windows = signalWindowsOf(pv, k);
+  const bool signal = windows != nullptr;
 
   ControlRecord* rec = reinterpret_cast<ControlRecord*>(smem);
   float* best_all = reinterpret_cast<float*>(rec + nc);
   int* best_c_all = reinterpret_cast<int*>(best_all + groups * g.n_t);
   std::int16_t* candidates = reinterpret_cast<std::int16_t*>(best_c_all + groups * g.n_t);  // nc + 1 entries
 
+  // Phase A: per-control records of this speed row at this SoC.
   const Transition* row = tables + stepTableOffset(g, problem, k) + static_cast<size_t>(iv) * nc;
-  for (int c = threadIdx.x; c < nc; c += blockDim.x)
-    rec[c] = controlRecord(*vp, g, lim, row[c], g.soc(isoc), windows != nullptr);
-  __syncthreads();
-  if (threadIdx.x < kWarp) listFeasible(rec, nc, candidates);
+  for (int c = threadIdx.x; c < nc; c += blockDim.x) {
+    const Transition tr = row[c];
+    ControlRecord r;
+    r.feasible = 0;
+    r.stops = static_cast<std::uint8_t>(tr.stops);
+    r.stage_cost = tr.stage_cost;
+    r.ft_shift = tr.ft_shift;
+    r.it_shift = static_cast<std::int16_t>(tr.it_shift);
+    r.soc_next = 0.0f;
+    r.i_aux_a = 0.0f;
+    r.rows = dp::CellRows{0, 0, 0, 0, 0.0f, 0.0f};
+    AxisPos ps;
+    if (tr.feasible && dp::socTransition(*vp, g, soc, tr.bat_power_w, tr.dt_s, lim.snap, &r.soc_next, &ps) &&
+        !(signal && tr.stops && !dp::auxCurrent(*vp, r.soc_next, &r.i_aux_a))) {
+      r.rows = dp::cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
+      r.feasible = 1;
+    }
+    rec[c] = r;
+  }
   __syncthreads();
 
+  // The feasible controls in ascending order (one warp: ballot and prefix count per 32 controls), so that
+  // phase B spends no instructions on the ~80 % of controls that are pruned. candidates[nc] = their count.
+  if (threadIdx.x < kWarp) {
+    const int lane = threadIdx.x;
+    int count = 0;
+    for (int c0 = 0; c0 < nc; c0 += kWarp) {
+      const int c = c0 + lane;
+      const bool feasible = c < nc && rec[c].feasible;
+      const unsigned mask = __ballot_sync(0xffffffffu, feasible);
+      if (feasible) candidates[count + __popc(mask & ((1u << lane) - 1u))] = static_cast<std::int16_t>(c);
+      count += __popc(mask);
+    }
+    if (lane == 0) candidates[nc] = static_cast<std::int16_t>(count);
+  }
+  __syncthreads();
+
+  // Phase B: thread (group, it) tries the feasible controls group, group + groups, ... of the list, in
+  // ascending control order.
   const int it = threadIdx.x % g.n_t;
   const int group = threadIdx.x / g.n_t;
+  const int n_candidates = candidates[nc];
+  const float* j_next = jOf(out, ol, problem, k + 1, ns);
   float best = dp::kInfeasibleCost;
   int best_c = dp::kNoControl;
   if (group < groups) {
-    const int n_tried = box.hasTime(it) ? candidates[nc] : 0;  // the pair is in the box (checked above)
-    tryCandidates(*vp, g, lim, windows, rec, candidates, CandidateSlice{group, groups, n_tried},
-                  jOf(out, ol, problem, k + 1, ns), it, &best, &best_c);
+    const int n_tried = box.hasTime(it) ? n_candidates : 0;  // the pair is in the box (checked above)
+    for (int i = group; i < n_tried; i += groups) {
+      const int c = candidates[i];
+      const ControlRecord& r = rec[c];
+      Transition tr;
+      tr.stage_cost = r.stage_cost;
+      tr.it_shift = r.it_shift;
+      tr.ft_shift = r.ft_shift;
+      const float f = (signal && r.stops)
+                          ? dp::signalStopCandidate(j_next, *vp, g, lim, windows, tr, r.soc_next, r.i_aux_a, it)
+                          : dp::moveCandidate(j_next, g, tr, r.rows, it, windows);
+      if (f < best) {
+        best = f;
+        best_c = c;
+      }
+    }
     best_all[group * g.n_t + it] = best;
     best_c_all[group * g.n_t + it] = best_c;
   }
@@ -382,9 +358,11 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   // Merge the groups: the lowest cost, ties to the lowest control index (cpu-serial's strict < order).
   if (group == 0) {
     for (int q = 1; q < groups; ++q) {
-      if (lowerCandidate(best_all[q * g.n_t + it], best_c_all[q * g.n_t + it], best, best_c)) {
-        best = best_all[q * g.n_t + it];
-        best_c = best_c_all[q * g.n_t + it];
+      const float f = best_all[q * g.n_t + it];
+      const int c = best_c_all[q * g.n_t + it];
+      if (lowerCandidate(f, c, best, best_c)) {
+        best = f;
+        best_c = c;
       }
     }
     const int s = g.stateIndex(iv, isoc, it);
