@@ -158,17 +158,9 @@ int runPareto(const Args& args) {
                                                              pareto::parseEcoGrid(grid_text));
   std::vector<sweep::RunKey> keys;
   std::map<std::string, std::vector<std::string>> args_of;  // by label (each variant's folder)
-  // The front is the time weights' own trade-off: without a --trip-time-budget of the caller's, no arrival
-  // target holds every gamma to one travel time.
-  const bool budget_given = std::any_of(extra.begin(), extra.end(), [](const std::string& a) {
-    return a.rfind("--trip-time-budget", 0) == 0;
-  });
   for (const auto& v : vars) {
     keys.push_back({corridor, v.label, density, seed, v.controller});
     args_of[v.label] = v.args;
-    if (v.controller == "dp-mpc" && !budget_given) {
-      args_of[v.label].insert(args_of[v.label].end(), {"--trip-time-budget", "none"});
-    }
   }
   const fs::path out = fs::absolute(out_dir);
   const sweep::FolderLock lock(out);
