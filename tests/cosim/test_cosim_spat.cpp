@@ -6,24 +6,14 @@
 
 #include "cosim/spat_forecast.hpp"
 #include "dp/transition.hpp"
+#include "signal_fixtures.hpp"
 
 namespace eco::cosim {
 namespace {
 
-SignalPhase phase(const std::string& state, double d, double mn = -1, double mx = -1) {
-  return SignalPhase{state, d, mn < 0 ? d : mn, mx < 0 ? d : mx};
-}
-
-// 60 s cycle on link 0: 30 s green, 4 s yellow, 26 s red.
-SignalProgram fixedProgram(int current, double to_switch) {
-  SignalProgram p;
-  p.tls_id = "J";
-  p.type = SignalProgramType::kFixedTime;
-  p.phases = {phase("G", 30), phase("y", 4), phase("r", 26)};
-  p.current_phase = current;
-  p.time_to_next_switch_s = to_switch;
-  return p;
-}
+using fixture::actuatedProgram;
+using fixture::fixedProgram;
+using fixture::phase;
 
 // The robust reading: green only where green is certain.
 SpatOptions opts(double horizon = 80.0) {
@@ -38,19 +28,6 @@ SpatOptions chanceOpts(double horizon = 80.0) {
   SpatOptions o = opts(horizon);
   o.chance = true;
   return o;
-}
-
-// Arterial green 10..40 s, yellow 4 s, cross green 10..30 s, all-red 2 s.
-SignalProgram actuatedProgram(int current, double elapsed_s, double to_switch_s) {
-  SignalProgram p;
-  p.tls_id = "A";
-  p.type = SignalProgramType::kActuated;
-  p.phases = {phase("G", 10, 10, 40), phase("y", 4), phase("r", 10, 10, 30), phase("r", 2)};
-  p.current_phase = current;
-  p.elapsed_in_phase_s = elapsed_s;
-  p.elapsed_known = true;
-  p.time_to_next_switch_s = to_switch_s;
-  return p;
 }
 
 // The history of `cycles` cycles in which the arterial green lasted green_s and the cross green cross_s.

@@ -4,9 +4,12 @@
 #include <cmath>
 
 #include "cosim/runner/eco_approach.hpp"
+#include "signal_fixtures.hpp"
 
 namespace eco::cosim {
 namespace {
+
+using fixture::oneSignalRoad;
 
 TEST(EcoApproachTime, CruiseAndSpeedChangeAddUp) {
   // 10 -> 15 m/s at 1 m/s^2: 5 s over 62.5 m, then 137.5 m at 15 m/s.
@@ -28,15 +31,6 @@ TEST(EcoApproachTime, NonIncreasingInCruiseSpeed) {
   }
 }
 
-// One straight 1 km road at 15 m/s with one signal at 500 m.
-RouteGeometry straightRoad() {
-  RouteGeometry g;
-  g.length_m = 1000.0;
-  g.spans.push_back(RouteSpan{"e_0", "e", false, 0, 0.0, 1000.0, 15.0});
-  g.signals.push_back(RouteSignalRef{0, "tl", 0, 500.0});
-  return g;
-}
-
 ControlInput approaching(double dist_to_line_m, double v_mps, double green_start_s, double green_end_s) {
   ControlInput in;
   in.t_s = 100.0;
@@ -56,7 +50,7 @@ TEST(EcoApproach, SlowsToMeetTheGreenStart) {
   EcoApproachOptions o;
   o.range_m = 300.0;
   o.margin_s = 1.0;
-  const RouteGeometry g = straightRoad();
+  const RouteGeometry g = oneSignalRoad();
   auto ctl = makeEcoApproachController(g, o);
   // 200 m at 15 m/s would arrive at 113.3 s; the green starts at 125 s: a cruise arriving at 126 s.
   const ControlOutput out = ctl->step(approaching(200.0, 15.0, 125.0, 200.0));
@@ -67,7 +61,7 @@ TEST(EcoApproach, SlowsToMeetTheGreenStart) {
 }
 
 TEST(EcoApproach, KeepsTheLimitThroughAGreen) {
-  const RouteGeometry g = straightRoad();
+  const RouteGeometry g = oneSignalRoad();
   auto ctl = makeEcoApproachController(g, EcoApproachOptions{});
   const ControlOutput out = ctl->step(approaching(200.0, 15.0, 50.0, 200.0));
   EXPECT_DOUBLE_EQ(out.v_target_mps, 15.0);
@@ -77,7 +71,7 @@ TEST(EcoApproach, KeepsTheLimitThroughAGreen) {
 TEST(EcoApproach, StopsWhenNoGreenCanBeMet) {
   EcoApproachOptions o;
   o.v_min_mps = 6.0;
-  const RouteGeometry g = straightRoad();
+  const RouteGeometry g = oneSignalRoad();
   auto ctl = makeEcoApproachController(g, o);
   // 20 m from the line; the green starts in 60 s: even slowing to 6 m/s the car is there in under 3 s. It
   // brakes at decel_mps2 to stop at the line.

@@ -7,17 +7,12 @@
 
 #include "../error_of.hpp"
 #include "cosim/runner/oracle_timings.hpp"
+#include "signal_fixtures.hpp"
 
 namespace eco::cosim {
 namespace {
 
-RouteGeometry oneSignal() {
-  RouteGeometry g;
-  g.length_m = 1000.0;
-  g.spans.push_back(RouteSpan{"e_0", "e", false, 0, 0.0, 1000.0, 15.0});
-  g.signals.push_back(RouteSignalRef{0, "tl", 0, 500.0});
-  return g;
-}
+using fixture::oneSignalRoad;
 
 std::string writeLog(const std::string& name, const std::string& text) {
   const std::string path = std::string(ECO_BINARY_DIR) + "/" + name;
@@ -33,7 +28,7 @@ TEST(OracleTimings, LoggedGreensThenTheLastCycleRepeated) {
                                     "tl,500.00,10.00,25.00,G\ntl,500.00,25.00,40.00,g\ntl,500.00,40.00,43.00,y\n"
                                     "tl,500.00,43.00,70.00,r\ntl,500.00,70.00,100.00,G\ntl,500.00,100.00,130.00,r\n"
                                     "tl,500.00,130.00,135.00,G\n");
-  const std::vector<dp::CorridorSignal> s = readLoggedTimings(path, oneSignal(), 260.0);
+  const std::vector<dp::CorridorSignal> s = readLoggedTimings(path, oneSignalRoad(), 260.0);
   ASSERT_EQ(s.size(), 1u);
   ASSERT_EQ(s[0].green.size(), 5u);
   const double want[5][2] = {{10, 40}, {70, 100}, {130, 160}, {190, 220}, {250, 280}};
@@ -45,7 +40,7 @@ TEST(OracleTimings, LoggedGreensThenTheLastCycleRepeated) {
 }
 
 TEST(OracleTimings, BadLogsAreNamedWithTheLine) {
-  const RouteGeometry g = oneSignal();
+  const RouteGeometry g = oneSignalRoad();
   const std::string header = writeLog("oracle_timings_header.csv", "id,pos\n");
   EXPECT_NE(test::errorOf([&] { readLoggedTimings(header, g, 100.0); }).find("line 1: expected the header"),
             std::string::npos);

@@ -9,40 +9,15 @@
 
 #include "cosim/spat_feed.hpp"
 #include "../error_of.hpp"
+#include "signal_fixtures.hpp"
 
 namespace eco::cosim {
 namespace {
 
 namespace fs = std::filesystem;
 using eco::test::errorOf;
-
-SignalPhase phase(const std::string& state, double d, double mn = -1, double mx = -1) {
-  return SignalPhase{state, d, mn < 0 ? d : mn, mx < 0 ? d : mx};
-}
-
-// Arterial green 10..40 s, yellow 4 s, cross green 10..30 s, all-red 2 s (as test_cosim_spat).
-SignalProgram actuatedProgram(int current, double elapsed_s, double to_switch_s) {
-  SignalProgram p;
-  p.tls_id = "A";
-  p.type = SignalProgramType::kActuated;
-  p.phases = {phase("G", 10, 10, 40), phase("y", 4), phase("r", 10, 10, 30), phase("r", 2)};
-  p.current_phase = current;
-  p.elapsed_in_phase_s = elapsed_s;
-  p.elapsed_known = true;
-  p.time_to_next_switch_s = to_switch_s;
-  return p;
-}
-
-// 60 s cycle: 30 s green, 4 s yellow, 26 s red.
-SignalProgram fixedProgram(int current, double to_switch_s) {
-  SignalProgram p;
-  p.tls_id = "F";
-  p.type = SignalProgramType::kFixedTime;
-  p.phases = {phase("G", 30), phase("y", 4), phase("r", 26)};
-  p.current_phase = current;
-  p.time_to_next_switch_s = to_switch_s;
-  return p;
-}
+using fixture::actuatedProgram;
+using fixture::fixedProgram;
 
 SpatOptions options() {
   SpatOptions o;

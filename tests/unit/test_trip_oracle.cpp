@@ -32,6 +32,14 @@ dp::GridSpec tripGrid() {
   return dp::makeGrid(opt, dp::vehicle());
 }
 
+// The bench corridor on the trip grid with its route value: every test's set-up.
+struct TripBench {
+  dp::GridSpec g = tripGrid();
+  dp::BenchScenario sc = dp::makeBenchScenario(g, dp::vehicle());
+  dp::DpSettings st;
+  dp::RouteValue rv = dp::benchRouteValue(sc, g, st);
+};
+
 bool greenAt(const route::FixedTimeSignal& sig, double t) {
   const double u = std::fmod(std::fmod(t - sig.offset_s, sig.cycle_s()) + sig.cycle_s(), sig.cycle_s());
   return u < sig.green_s;
@@ -41,10 +49,8 @@ bool greenAt(const route::FixedTimeSignal& sig, double t) {
 // horizon with its corridor DP (the same cost, the same grid; the oracle knows every window of the trip and has
 // no horizon cut), crosses no signal in red, and keeps the SoC.
 TEST(TripOracle, CostsNoMoreThanTheRecedingHorizonAndRunsNoRed) {
-  const dp::GridSpec g = tripGrid();
-  const dp::BenchScenario sc = dp::makeBenchScenario(g, dp::vehicle());
-  const dp::DpSettings st;
-  const dp::RouteValue rv = dp::benchRouteValue(sc, g, st);
+  const TripBench b;
+  const auto& [g, sc, st, rv] = b;
   dp::CorridorOptions co;
   co.soc_nominal = sc.soc_start;
   const RunResult mpc = runRecedingHorizon(sc.route, sc.signals, g, dp::vehicle(), st, rv, sc.soc_start,
@@ -73,10 +79,8 @@ TEST(TripOracle, CostsNoMoreThanTheRecedingHorizonAndRunsNoRed) {
 // The oracle's own plan (the policy simulated on the model from the solve's state) is feasible and its cost agrees
 // with J_0 at that state to within the interpolation; commandAt at the plan's first state is the plan's command.
 TEST(TripOracle, ItsPlanIsFeasibleAndItsCommandIsThePolicys) {
-  const dp::GridSpec g = tripGrid();
-  const dp::BenchScenario sc = dp::makeBenchScenario(g, dp::vehicle());
-  const dp::DpSettings st;
-  const dp::RouteValue rv = dp::benchRouteValue(sc, g, st);
+  const TripBench b;
+  const auto& [g, sc, st, rv] = b;
   TripOracle o(sc.route, g, dp::vehicle(), st, rv, Backend::kCpuParallel);
   const double trip_s = 2000.0;
   o.solve(0, 10.0, 0.0f, sc.soc_start,
@@ -94,10 +98,8 @@ TEST(TripOracle, ItsPlanIsFeasibleAndItsCommandIsThePolicys) {
 
 // Every signal's timings must be given: one missing is named.
 TEST(TripOracle, ASignalWithoutTimingsIsNamed) {
-  const dp::GridSpec g = tripGrid();
-  const dp::BenchScenario sc = dp::makeBenchScenario(g, dp::vehicle());
-  const dp::DpSettings st;
-  const dp::RouteValue rv = dp::benchRouteValue(sc, g, st);
+  const TripBench b;
+  const auto& [g, sc, st, rv] = b;
   TripOracle o(sc.route, g, dp::vehicle(), st, rv, Backend::kCpuParallel);
   std::vector<dp::CorridorSignal> sigs =
       dp::corridorSignals(dp::forecastFixedTime(sc.route, sc.signals, 0, 0.0, 0.0f, 2000.0, st));
