@@ -96,17 +96,22 @@ def check_run(a, extra):
     return problems
 
 
+def complete_summaries(a, controllers, problems):
+    """Each controller's summary.json in a.dir, every one of them complete."""
+    paths = {x: os.path.join(a.dir, x, "summary.json") for x in controllers}
+    s = {x: load_summary(p, problems) for x, p in paths.items()}
+    for x, p in paths.items():
+        if s[x] is not None and s[x].get("complete") is not True:
+            problems.append(f"{p}: complete = {s[x].get('complete')}, expected true")
+    return paths, s
+
+
 def check_saving(a):
     problems = []
-    paths = {x: os.path.join(a.dir, x, "summary.json") for x in (a.baseline, a.controller)}
-    s = {x: load_summary(p, problems) for x, p in paths.items()}
+    paths, s = complete_summaries(a, (a.baseline, a.controller), problems)
     if problems:
         return problems
-    fuel = {}
-    for x, p in paths.items():
-        if s[x].get("complete") is not True:
-            problems.append(f"{p}: complete = {s[x].get('complete')}, expected true")
-        fuel[x] = key(s[x], "fuel_corrected_g", p, problems)
+    fuel = {x: key(s[x], "fuel_corrected_g", p, problems) for x, p in paths.items()}
     if problems:
         return problems
     saving = 100.0 * (1.0 - fuel[a.controller] / fuel[a.baseline])
@@ -120,14 +125,11 @@ def check_saving(a):
 
 def check_objective(a):
     problems = []
-    paths = {x: os.path.join(a.dir, x, "summary.json") for x in (a.reference, a.controller)}
-    s = {x: load_summary(p, problems) for x, p in paths.items()}
+    paths, s = complete_summaries(a, (a.reference, a.controller), problems)
     if problems:
         return problems
     cost = {}
     for x, p in paths.items():
-        if s[x].get("complete") is not True:
-            problems.append(f"{p}: complete = {s[x].get('complete')}, expected true")
         fuel, time = key(s[x], "fuel_corrected_g", p, problems), key(s[x], "travel_time_s", p, problems)
         if fuel is not None and time is not None:
             cost[x] = a.gamma * fuel + (1.0 - a.gamma) * time
