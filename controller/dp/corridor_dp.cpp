@@ -133,6 +133,7 @@ void CorridorDp::buildOpenValue() {
   const int n_st = route_.stations(), nv = grid_.n_v;
   open_.assign(static_cast<size_t>(n_st) * nv, kInfeasibleCost);
   std::fill_n(open_.begin() + static_cast<std::ptrdiff_t>(n_st - 1) * nv, nv, 0.0f);
+  open_time_ = open_;
   const GridSpec g1 = openGrid(grid_);
   std::vector<Step> all;
   timed_steps_.resize(n_st - 1);
@@ -149,13 +150,21 @@ void CorridorDp::buildOpenValue() {
     const StationSteps& steps = signal ? open_signal : timed_steps_[s];
     const float* jn = open_.data() + static_cast<size_t>(s + 1) * nv;
     float* jh = open_.data() + static_cast<size_t>(s) * nv;
+    const float* tn = open_time_.data() + static_cast<size_t>(s + 1) * nv;
+    float* th = open_time_.data() + static_cast<size_t>(s) * nv;
     for (int iv = 0; iv < nv; ++iv) {
-      float best = kInfeasibleCost;
+      float best = kInfeasibleCost, best_t = kInfeasibleCost;
       for (int i = steps.begin[iv]; i < steps.begin[iv + 1]; ++i) {
         const Step& st = steps.steps[i];
-        best = std::min(best, st.cost + bilerp(jn, cellRows(g1, st.iv_next, st.fv_next, 0, 0.0f), 0));
+        const CellRows rows = cellRows(g1, st.iv_next, st.fv_next, 0, 0.0f);
+        const float f = st.cost + bilerp(jn, rows, 0);
+        if (f < best) {
+          best = f;
+          best_t = st.dt_s + bilerp(tn, rows, 0);
+        }
       }
       jh[iv] = best;
+      th[iv] = best < kFeasibleLimit ? best_t : kInfeasibleCost;
     }
   }
 }
@@ -395,6 +404,14 @@ float CorridorDp::openValue(int station, float v_mps) const {
   const AxisPos pv = clampedPos(v_mps, grid_.dv_mps, grid_.n_v);
   const float* j = open_.data() + static_cast<size_t>(station) * grid_.n_v;
   return bilerp(j, cellRows(openGrid(grid_), pv.i, pv.f, 0, 0.0f), 0);
+}
+
+double CorridorDp::openPlanTime_s(int station, float v_mps) const {
+  if (station < 0 || station >= route_.stations()) return std::nan("");
+  const AxisPos pv = clampedPos(v_mps, grid_.dv_mps, grid_.n_v);
+  const float* t = open_time_.data() + static_cast<size_t>(station) * grid_.n_v;
+  const float t_s = bilerp(t, cellRows(openGrid(grid_), pv.i, pv.f, 0, 0.0f), 0);
+  return t_s < kFeasibleLimit ? t_s : std::nan("");
 }
 
 void CorridorDp::addToTerminal(HorizonProblem* h) const {

@@ -78,6 +78,9 @@ class CorridorDp {
   float value(int station, float v_mps, double t_s) const;
   // V_open(station, v): the same DP with every signal open (no time state).
   float openValue(int station, float v_mps) const;
+  // The time V_open's own trip takes from (station, v) to the route's end: the time of each node's best control
+  // added up along the recursion, interpolated as V_open is; NaN where V_open is infeasible.
+  double openPlanTime_s(int station, float v_mps) const;
   // Adds J(s_end, v, t_start + t) - V_open(s_end, v) to h->terminal_cost at every (v, xi, t) node (the
   // horizon's own grid); a large finite cost where J is infeasible, kInfeasibleCost where V_open is.
   // Requires solved() and s_end within.
@@ -155,6 +158,7 @@ class CorridorDp {
   double solve_ms_ = 0.0;
   std::vector<float> value_;     // J (layout above)
   std::vector<float> open_;      // V_open: value_ layout without t, for every station of the route
+  std::vector<float> open_time_;  // the time of V_open's policy to the route's end, same layout
   std::vector<StationSteps> timed_steps_;  // per station 0 .. last - 1: the timed steps to the next
   std::vector<std::vector<route::GreenWindow>> windows_;  // per station from first_station_: relative, as solved
 };

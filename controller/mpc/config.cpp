@@ -43,7 +43,12 @@ void DpMpcConfig::addOptions(po::options_description& desc) {
       "the corridor DP's price of each second of arrival after the trip-time budget, in stage-cost units "
       "(gamma fuel_g + (1 - gamma) s): at gamma 0.8, 10 is 12.5 g/s")(
       "accel-max", number(&accel_max_mps2), "DP acceleration limit a_max [m/s^2], (0, 2.5]")(
-      "gamma", number(&gamma), "DP stage cost (gamma fuel + (1 - gamma)) dt, 0 .. 1: lower favours travel time")(
+      "gamma", po::value<std::string>()->default_value(params::showNumber(gamma))->notifier([this](const std::string& v) { setGamma(v); }),
+      "DP stage cost (gamma fuel + (1 - gamma)) dt, 0 .. 1: lower favours travel time; auto: calibrated on the "
+      "route so that the open road's trip takes its minimum time plus --time-slack (docs/CONTROLLER.md, \"The time "
+      "price\")")(
+      "time-slack", number(&time_slack),
+      "with --gamma auto: the open road's trip time over its minimum, a share 0 .. 1 (0.05: 5 %)")(
       "cache-dir", po::value(&cache_dir), "route-DP cache directory (default $XDG_CACHE_HOME/ecodrive)")(
       "record-mpc", po::value(&record_path), "dp-mpc: write every horizon solve to FILE (for ecodrive mpc-replay)");
 }
@@ -57,7 +62,8 @@ void DpMpcConfig::validate() const {
   params::requireRange("--corridor-margin", corridor_margin_s, 0.0, 60.0, "s");
   params::requireRange("--late-cost", late_cost_per_s, 0.0, 1.0e6, "per s");
   params::requireAboveUpTo("--accel-max", accel_max_mps2, 0.0, kProfileAccelMax_mps2, "m/s^2");
-  params::requireRange("--gamma", gamma, 0.0, 1.0, "");
+  if (!gamma_auto) params::requireRange("--gamma", gamma, 0.0, 1.0, "");
+  params::requireRange("--time-slack", time_slack, 0.0, 1.0, "");
   params::requireAboveUpTo("resolve_interval_s", resolve_interval_s, 0.0, 3600.0, "s");
   params::requireAboveUpTo("filter_decel_mps2", filter_decel_mps2, 0.0, 10.0, "m/s^2");
   if (!(std::isfinite(trip_time_budget_s) && trip_time_budget_s >= 0.0)) {
@@ -77,6 +83,20 @@ void DpMpcConfig::validate() const {
   }
   if (backend != "auto") dp::parseBackend(backend);  // throws with the name; auto probes CUDA when built
   dp::checkHorizonWork(grid, horizon_steps);
+}
+
+void DpMpcConfig::setGamma(const std::string& text) {
+  gamma_auto = text == "auto";
+  if (gamma_auto) return;
+  size_t used = 0;
+  try {
+    gamma = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) {
+    throw std::invalid_argument("--gamma '" + text + "': expected auto or a number in [0, 1]");
+  }
 }
 
 dp::DpSettings DpMpcConfig::settings() const {
@@ -99,11 +119,41 @@ dp::GridOptions DpMpcConfig::gridOptions(const route::Route& route) const {
   return go;
 }
 
-std::unique_ptr<DpMpc> makeDpMpc(const DpMpcConfig& config, const route::Route& route, const DpMpcContext& context) {
-  config.validate();
+namespace {
+
+dp::GridSpec horizonGrid(const DpMpcConfig& config, const route::Route& route, const DpMpcContext& context) {
   dp::GridOptions go = config.gridOptions(route);
   if (context.v_max_mps > 0.0f) go.v_max_mps = context.v_max_mps;
-  const dp::GridSpec grid = dp::makeGrid(go, context.vehicle);
+  return dp::makeGrid(go, context.vehicle);
+}
+
+dp::CorridorOptions corridorOptions(const DpMpcConfig& config, const DpMpcContext& context) {
+  dp::CorridorOptions co;
+  co.green_end_margin_s = static_cast<float>(config.corridor_margin_s);
+  co.soc_nominal = context.soc_start;
+  co.soc_correction_efficiency = context.soc_correction_efficiency;
+  co.late_cost_per_s = static_cast<float>(config.late_cost_per_s);
+  return co;
+}
+
+}  // namespace
+
+dp::TimePrice resolveGamma(DpMpcConfig* config, const route::Route& route, const DpMpcContext& context) {
+  config->validate();
+  if (!config->gamma_auto) return {config->gamma, 0.0, 0.0};
+  dp::DpSettings settings = config->settings();
+  settings.v_min_moving_mps = context.v_min_moving_mps;
+  const dp::TimePrice tp = dp::calibrateTimePrice(route, horizonGrid(*config, route, context), context.vehicle,
+                                                  settings, corridorOptions(*config, context), config->time_slack);
+  config->gamma = tp.gamma;
+  config->gamma_auto = false;
+  return tp;
+}
+
+std::unique_ptr<DpMpc> makeDpMpc(const DpMpcConfig& given, const route::Route& route, const DpMpcContext& context) {
+  DpMpcConfig config = given;
+  resolveGamma(&config, route, context);
+  const dp::GridSpec grid = horizonGrid(config, route, context);
   dp::DpSettings settings = config.settings();
   settings.v_min_moving_mps = context.v_min_moving_mps;
   dp::RouteValue terminal =
@@ -114,11 +164,7 @@ std::unique_ptr<DpMpc> makeDpMpc(const DpMpcConfig& config, const route::Route& 
   la.soc_target = context.soc_start;
   la.soc_correction_efficiency = context.soc_correction_efficiency;
   la.cache_dir = config.cache_dir;
-  dp::CorridorOptions co;
-  co.green_end_margin_s = static_cast<float>(config.corridor_margin_s);
-  co.soc_nominal = context.soc_start;
-  co.soc_correction_efficiency = context.soc_correction_efficiency;
-  co.late_cost_per_s = static_cast<float>(config.late_cost_per_s);
+  const dp::CorridorOptions co = corridorOptions(config, context);
   return std::make_unique<DpMpc>(route, grid, context.vehicle, settings, std::move(terminal),
                                  dp::parseBackend(config.backend), config.lookahead_steps > 0 ? &la : nullptr,
                                  config.corridor_dp ? &co : nullptr);

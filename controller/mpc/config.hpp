@@ -11,6 +11,7 @@
 #include "dp/corridor_dp.hpp"
 #include "dp/grid.hpp"
 #include "dp/horizon_problem.hpp"
+#include "dp/time_price.hpp"
 #include "model/vehicle_params.hpp"
 #include "mpc/dp_mpc.hpp"
 #include "mpc/lookahead.hpp"
@@ -35,7 +36,11 @@ struct DpMpcConfig {
   double corridor_margin_s = 0.0;                                   // its green windows end this much earlier
   double late_cost_per_s = dp::CorridorOptions{}.late_cost_per_s;  // its price of a second late
   double accel_max_mps2 = dp::kDefaultAccelMax_mps2;               // a_max of the DP
-  double gamma = dp::kDefaultGamma;                                 // stage-cost weight of fuel vs time
+  // The stage cost's weight of fuel vs time; gamma_auto (--gamma auto): calibrated on the route so that the open
+  // road's trip takes its minimum time plus time_slack (dp/time_price.hpp, resolveGamma).
+  bool gamma_auto = false;
+  double gamma = dp::kDefaultGamma;
+  double time_slack = dp::kDefaultTimeSlack;
   std::string cache_dir;  // route-DP cache ("" = the default)
   // Write every horizon solve to this file (the MPC input and the command it gave), for `ecodrive mpc-replay`.
   std::string record_path;
@@ -52,6 +57,8 @@ struct DpMpcConfig {
   // The safety filter's braking and the yellow rule's a_comf.
   double filter_decel_mps2 = dp::DpSettings{}.yellow_decel_mps2;
 
+  // --gamma's text: auto, or the number (checked by validate); throws std::invalid_argument naming the option.
+  void setGamma(const std::string& text);
   // Adds the options above to desc, each bound to its field, with its default and documented range.
   void addOptions(boost::program_options::options_description& desc);
   // Every value finite and in its documented range, the options consistent with each other; throws
@@ -72,7 +79,11 @@ struct DpMpcContext {
   float v_min_moving_mps = dp::DpSettings{}.v_min_moving_mps;  // DpSettings::v_min_moving_mps
 };
 
-// The DP-MPC of config on route: validates config, builds the grid, loads or solves the route DP (the
+// With config->gamma_auto: calibrates gamma on route (dp::calibrateTimePrice with the MPC's grid, model and corridor
+// options) and clears gamma_auto; returns the calibration (gamma alone when it was given).
+dp::TimePrice resolveGamma(DpMpcConfig* config, const route::Route& route, const DpMpcContext& context);
+
+// The DP-MPC of config on route (gamma resolved first, resolveGamma): validates config, builds the grid, loads or solves the route DP (the
 // terminal cost), adds the look-ahead or corridor DP. Throws std::invalid_argument / std::runtime_error
 // naming what is wrong.
 std::unique_ptr<DpMpc> makeDpMpc(const DpMpcConfig& config, const route::Route& route, const DpMpcContext& context);

@@ -169,6 +169,7 @@ bool finite(double v) { return v == v && v - v == 0.0; }  // neither NaN nor inf
 void readGridLine(LineReader& r, int version, Header* h) {
   auto is = r.next();
   mpc::DpMpcConfig& c = h->config;
+  c.gamma_auto = false;  // a record holds the gamma its run used
   std::string k[15];
   if (!(is >> k[0] >> c.grid >> k[1] >> c.horizon_steps >> k[2] >> c.dd_m >> k[3] >> c.tf_s >> k[4] >>
         h->v_max_mps >> k[5] >> c.filter_decel_mps2 >> k[6] >> h->soc_start >> k[7] >> c.gamma >> k[8] >>

@@ -84,6 +84,9 @@ struct OracleOptions {
 std::unique_ptr<EgoController> makeDpMpcController(const RouteGeometry& geometry, const params::VehicleConfig& cfg,
                                                    const mpc::DpMpcConfig& config, float soc_start,
                                                    double corridor_forecast_s, const OracleOptions* oracle = nullptr);
+// mpc::resolveGamma on the ego's route as makeDpMpcController builds it.
+dp::TimePrice resolveDpMpcGamma(const RouteGeometry& geometry, const params::VehicleConfig& cfg, float soc_start,
+                                mpc::DpMpcConfig* config);
 
 // The stopping speed: the highest speed for the next step from which the car still stops within dist_m
 // braking at b_mps2, with SUMO's Euler update (it first moves v dt).

@@ -84,20 +84,30 @@ bool changed(const SpatForecast& a, const SpatForecast& b, double a_end_s) {
   return false;
 }
 
+eco::route::Route egoRoute(const RouteGeometry& g, double dd_m) {
+  return eco::route::buildRoute(g.toRouteSpec("ego_route", dd_m));
+}
+
+mpc::DpMpcContext contextOf(const params::VehicleConfig& cfg, float soc_start) {
+  mpc::DpMpcContext context;
+  context.vehicle = cfg.vehicle;
+  context.soc_start = soc_start;
+  context.soc_correction_efficiency = cfg.plant.soc_correction_efficiency;
+  return context;
+}
+
 class DpMpcController final : public EgoController {
  public:
   DpMpcController(const RouteGeometry& g, const params::VehicleConfig& cfg, const mpc::DpMpcConfig& config,
                   float soc_start, double corridor_forecast_s, const OracleOptions* oracle)
       : config_(config),
         corridor_forecast_s_(corridor_forecast_s),
-        route_(eco::route::buildRoute(g.toRouteSpec("ego_route", config.dd_m))),
+        route_(egoRoute(g, config.dd_m)),
         oracle_(oracle != nullptr) {
     if (oracle && !oracle->signal_log.empty()) logged_ = readLoggedTimings(oracle->signal_log, g, kRepeatUntil_s);
     if (oracle) oracle_log_ = oracle->signal_log;
-    mpc::DpMpcContext context;
-    context.vehicle = cfg.vehicle;
-    context.soc_start = soc_start;
-    context.soc_correction_efficiency = cfg.plant.soc_correction_efficiency;
+    const mpc::DpMpcContext context = contextOf(cfg, soc_start);
+    mpc::resolveGamma(&config_, route_, context);  // the record holds the gamma the DP uses
     mpc_ = mpc::makeDpMpc(config_, route_, context);
     if (!config_.record_path.empty()) openRecord(g, context);
     for (const auto& s : g.signals) signal_pos_m_.push_back(s.position_m);
@@ -512,6 +522,11 @@ class DpMpcController final : public EgoController {
 };
 
 }  // namespace
+
+dp::TimePrice resolveDpMpcGamma(const RouteGeometry& geometry, const params::VehicleConfig& cfg, float soc_start,
+                                mpc::DpMpcConfig* config) {
+  return mpc::resolveGamma(config, egoRoute(geometry, config->dd_m), contextOf(cfg, soc_start));
+}
 
 std::unique_ptr<EgoController> makeDpMpcController(const RouteGeometry& geometry, const params::VehicleConfig& cfg,
                                                    const mpc::DpMpcConfig& config, float soc_start,

@@ -164,11 +164,19 @@ std::unique_ptr<EgoController> makeController(const ScenarioConfig& c, const Rou
   sum->backend = c.mpc.backend;
   sum->trip_time_budget_s = c.mpc.trip_time_budget_s;
   sum->late_cost_per_s = c.mpc.late_cost_per_s;
+  mpc::DpMpcConfig m = c.mpc;
+  const bool calibrated = m.gamma_auto;
+  const dp::TimePrice tp = resolveDpMpcGamma(geom, vcfg, soc0, &m);
+  sum->gamma = m.gamma;
+  if (calibrated) {
+    std::fprintf(stderr, "ecodrive: --gamma auto -> %.4f: the open road's trip %.1f s, its minimum %.1f s + %.0f %%\n",
+                 m.gamma, tp.t_open_s, tp.t_min_s, 100.0 * m.time_slack);
+  }
   if (c.controller == "oracle") {
     const OracleOptions oracle{c.oracle_signal_log};
-    return makeDpMpcController(geom, vcfg, c.mpc, soc0, corridorForecast_s(geom), &oracle);
+    return makeDpMpcController(geom, vcfg, m, soc0, corridorForecast_s(geom), &oracle);
   }
-  return makeDpMpcController(geom, vcfg, c.mpc, soc0, corridorForecast_s(geom));
+  return makeDpMpcController(geom, vcfg, m, soc0, corridorForecast_s(geom));
 }
 
 // Warms the background traffic up until depart_s, inserts the ego and steps until it is in the network.
@@ -453,7 +461,7 @@ std::string summaryJson(const RunSummary& s) {
       {"distance_m", s.distance_m}, {"fuel_g", s.fuel_g}, {"fuel_l_per_100km", s.fuel_l_per_100km}, {"mpg", s.mpg},
       {"fuel_corrected_g", s.fuel_corrected_g}, {"fuel_corrected_l_per_100km", s.fuel_corrected_l_per_100km},
       {"travel_time_s", s.travel_time_s}, {"trip_time_budget_s", s.trip_time_budget_s},
-      {"late_cost_per_s", s.late_cost_per_s}, {"stops", s.stops}, {"soc_start", s.soc_start},
+      {"late_cost_per_s", s.late_cost_per_s}, {"gamma", s.gamma}, {"stops", s.stops}, {"soc_start", s.soc_start},
       {"soc_end", s.soc_end}, {"soc_min", s.soc_min}, {"soc_max", s.soc_max}, {"soc_in_window", s.soc_in_window},
       // safety and what the controller and SUMO did
       {"red_light_violations", s.red_light_violations}, {"yellow_entries", s.yellow_entries},

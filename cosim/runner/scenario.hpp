@@ -87,6 +87,7 @@ struct RunSummary {
   double travel_time_s = 0.0;
   double trip_time_budget_s = 0.0;  // dp-mpc's (DpMpcConfig::trip_time_budget_s); 0: none
   double late_cost_per_s = 0.0;     // dp-mpc's price of a second late (DpMpcConfig::late_cost_per_s)
+  double gamma = 0.0;               // dp-mpc's and the oracle's time weight (--gamma auto: as calibrated); 0: none
   int stops = 0;
   double soc_start = 0.0, soc_end = 0.0, soc_min = 0.0, soc_max = 0.0;
   bool soc_in_window = true;

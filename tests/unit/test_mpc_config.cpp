@@ -69,6 +69,22 @@ TEST(MpcConfig, CommandLineSetsTheFields) {
   EXPECT_EQ(errorOf(c), "");
 }
 
+TEST(MpcConfig, GammaAutoIsCalibratedLater) {
+  const DpMpcConfig c = parsed({"--gamma", "auto", "--time-slack", "0.1"});
+  EXPECT_TRUE(c.gamma_auto);
+  EXPECT_EQ(c.time_slack, 0.1);
+  EXPECT_EQ(errorOf(c), "");
+  EXPECT_FALSE(parsed({}).gamma_auto);
+  try {
+    parsed({"--gamma", "0.5x"});
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--gamma '0.5x': expected auto or a number in [0, 1]");
+  }
+  EXPECT_EQ(errorOf(parsed({"--gamma", "auto", "--time-slack", "2"})),
+            "--time-slack 2: expected a finite value in [0, 1]");
+}
+
 TEST(MpcConfig, BadValuesNameTheOptionTheValueAndTheRange) {
   EXPECT_EQ(errorOf(parsed({"--gamma", "nan"})), "--gamma nan: expected a finite value in [0, 1]");
   EXPECT_EQ(errorOf(parsed({"--accel-max", "3"})), "--accel-max 3: expected a finite value in (0, 2.5] m/s^2");

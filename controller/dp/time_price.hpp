@@ -1,0 +1,36 @@
+#pragma once
+// A time price calibrated on the route (`--gamma auto`): the stage cost's weight gamma (gamma fuel + (1 - gamma) dt) chosen so that the DP's own
+// trip over the open road takes the free-flow time plus a stated slack. The open road is the corridor DP's V_open
+// (dp/corridor_dp.hpp: the route's limits, grades and stop signs, every signal open), its trip the one its policy
+// drives from rest at the route's start (CorridorDp::openPlanTime_s). With T(gamma) that trip's time (T(0) = T_min,
+// every cost a second: the limits and a_max) the calibrated weight is
+//
+//   gamma* = max { gamma in [0, 1] : T(gamma) <= (1 + slack) T_min }     (bisection, T non-decreasing in gamma)
+//
+// so that time is worth what keeps the car near the schedule a driver at the limits keeps, on every route
+// whatever its limits. It is a price, not a deadline: a car held up by traffic or a red is not asked to win
+// the time back (docs/CONTROLLER.md, "The time price").
+#include "dp/corridor_dp.hpp"
+#include "dp/grid.hpp"
+#include "dp/horizon_problem.hpp"
+#include "model/vehicle_params.hpp"
+#include "route/route.hpp"
+
+namespace eco::dp {
+
+// The default slack over the open road's minimum time.
+constexpr double kDefaultTimeSlack = 0.05;
+
+struct TimePrice {
+  double gamma = 0.0;
+  double t_min_s = 0.0;   // T(0)
+  double t_open_s = 0.0;  // T(gamma)
+};
+
+// gamma* above on this route with the corridor DP's grid, model and options (settings: all but gamma). Throws
+// std::invalid_argument for a slack outside [0, 10], std::runtime_error naming the route when the open road has no
+// trip from rest.
+TimePrice calibrateTimePrice(const route::Route& route, const GridSpec& horizon_grid, const model::VehicleParams& vp,
+                             const DpSettings& settings, const CorridorOptions& opt, double slack);
+
+}  // namespace eco::dp
