@@ -25,7 +25,7 @@ plant::PlantStepOutput EgoPlant::step(float v0_mps, float accel_mps2, float grad
   plant::PlantStepInput in{std::max(v0_mps, 0.0f), accel_mps2, grade_rad, dt_s, std::nullopt};
   if (!split) {
     const plant::PlantStepOutput o = plant_.step(in);
-    balance_.add(cfg_.vehicle, o, in.speed_mps, dt_s);
+    book(in, o);
     return o;
   }
   const auto& p = cfg_.vehicle;
@@ -81,8 +81,13 @@ plant::PlantStepOutput EgoPlant::step(float v0_mps, float accel_mps2, float grad
   }
   in.split = plant::TorqueSplitRequest{engine_on, t_eng, t_bsg};
   const plant::PlantStepOutput o = plant_.step(in);
-  balance_.add(cfg_.vehicle, o, in.speed_mps, dt_s);
+  book(in, o);
   return o;
+}
+
+void EgoPlant::book(const plant::PlantStepInput& in, const plant::PlantStepOutput& o) {
+  balance_.add(cfg_.vehicle, o, in.speed_mps, in.dt_s);
+  if (gap_) gap_->add(in, o);
 }
 
 }  // namespace eco::cosim

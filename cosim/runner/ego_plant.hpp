@@ -20,6 +20,7 @@
 
 #include "params/vehicle_config.hpp"
 #include "plant/energy_balance.hpp"
+#include "plant/model_gap.hpp"
 #include "plant/plant.hpp"
 
 namespace eco::cosim {
@@ -41,12 +42,19 @@ class EgoPlant {
   float maxEngineCorrection_nm() const { return max_correction_nm_; }
   // Where the fuel's energy went over the steps so far.
   const plant::EnergyBalance& balance() const { return balance_; }
+  // From now on, every step also evaluates the DP's model along the driven trace, in spatial steps of dd_m.
+  void meterModelGap(float dd_m) { gap_.emplace(cfg_.vehicle, dd_m); }
+  // The plant's fuel against the DP's model over the metered steps (nullopt: not metered).
+  std::optional<plant::ModelGap> modelGap() const { return gap_ ? std::optional(gap_->gap()) : std::nullopt; }
 
  private:
   params::VehicleConfig cfg_;
   plant::Plant plant_;
   float max_correction_nm_ = 0.0f;
   plant::EnergyBalance balance_;
+  std::optional<plant::ModelGapMeter> gap_;
+  // Books a step that ran into the balance and the model-gap meter.
+  void book(const plant::PlantStepInput& in, const plant::PlantStepOutput& o);
 };
 
 }  // namespace eco::cosim

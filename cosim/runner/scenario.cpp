@@ -412,6 +412,7 @@ void finishSummary(const params::VehicleConfig& vcfg, const EgoPlant& plant, con
   }
   sum->engine_correction_max_nm = plant.maxEngineCorrection_nm();
   sum->balance = plant.balance();
+  sum->model_gap = plant.modelGap().value_or(plant::ModelGap{});
   sum->sim_end_s = t_end_s;
 }
 
@@ -466,6 +467,8 @@ std::string summaryJson(const RunSummary& s) {
       {"engine_correction_max_nm", s.engine_correction_max_nm}, {"time_demand_not_met_s", s.time_demand_not_met_s}};
   ordered_json& balance = j["energy_balance"] = ordered_json::object();
   for (const plant::BalanceRow& r : plant::balanceRows(s.balance)) balance[r.key] = r.value_j;
+  ordered_json& gap = j["model_gap"] = ordered_json::object();
+  for (const plant::ModelGapRow& r : plant::modelGapRows(s.model_gap)) gap[r.key] = r.value;
   j["sim_end_s"] = s.sim_end_s;
   j["wall_s"] = s.wall_s;
   j["real_time_factor"] = s.real_time_factor;
@@ -560,6 +563,7 @@ void runBody(const ScenarioConfig& c, const fs::path& out, RunState& st) {
   if (commandsSpeed(c.controller)) sim.setEgoSpeedMode(c.strict ? kSpeedModeStrict : kSpeedModeDefault);
   if (!out.empty()) st.trace.open(out / "trace.csv");
   EgoPlant plant(vcfg, soc0, c.engine_temp_c);
+  plant.meterModelGap(static_cast<float>(c.mpc.dd_m));
   sum.soc_start = sum.soc_min = sum.soc_max = soc0;
   const SpatFeed* feed = st.spat_feed ? &*st.spat_feed : nullptr;
   RunParts parts{c, sim, st.geom, *ctl, plant, st.signal_log, st.trace, sum, ego.id, feed, st.spat_record.get()};

@@ -24,6 +24,7 @@
 #include "cosim/runner/eco_approach.hpp"
 #include "mpc/config.hpp"
 #include "plant/energy_balance.hpp"
+#include "plant/model_gap.hpp"
 #include "plant/plant_types.hpp"
 
 namespace eco::cosim {
@@ -112,6 +113,7 @@ struct RunSummary {
   double wall_s = 0.0;
   double real_time_factor = 0.0;  // simulated ego drive time / wall time of the whole run
   plant::EnergyBalance balance;   // the plant's energy accounts over the ego's drive
+  plant::ModelGap model_gap;      // the plant's fuel against the DP's model along the drive (plant/model_gap.hpp)
 };
 
 // Runs one scenario. Throws ScenarioError (after writing summary.json with complete = false when an out
