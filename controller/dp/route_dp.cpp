@@ -19,7 +19,7 @@ namespace eco::dp {
 namespace {
 
 // Cache file: magic, key, dims[3], soc_target, the value table, then the FNV-1a hash of the table (format 3).
-constexpr char kMagic[8] = {'E', 'C', 'O', 'R', 'D', 'P', '3', '\0'};
+constexpr char kMagic[8] = {'E', 'C', 'O', 'R', 'D', 'P', '4', '\0'};
 
 struct Fnv {
   std::uint64_t h = 1469598103934665603ull;

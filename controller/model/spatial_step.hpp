@@ -1,8 +1,10 @@
 #pragma once
 // One spatial step of the DP's vehicle model (paper eq. 6): from speed v_s under controls
 // (T_eng, T_bsg) over a distance dd, the speed at the end, the time taken, the fuel burnt and the
-// battery terminal power. Evaluated at the speed at the start of the step, as the paper's first
-// kernel does. The SoC update needs the SoC and so is applied by the caller (batteryCurrent_a).
+// battery terminal power. Gear, torque limits and acceleration are evaluated at the speed at the start of
+// the step, as the paper's first kernel does; fuel and BSG power at the crank speed of the step's mean speed
+// (docs/CONTROLLER.md, "The DP's model against the plant"). The SoC update needs the SoC and so is applied by
+// the caller (batteryCurrent_a).
 #include <math.h>
 
 #include "model/battery.hpp"
@@ -39,13 +41,9 @@ ECO_HD StepResult spatialStep(const VehicleParams& p, float v_mps, float t_eng_c
   r.accel_mps2 = 0.0f;
   r.feasible = false;
 
-  // Gear from the shift map at the demanded load (first guess from the light-load gear).
-  int gear = gearForSpeed(p, v_mps, 0.0f);
-  float w_crank = crankSpeed_radps(p, v_mps, gear);
-  const float demand_nm = t_eng_cmd_nm + t_bsg_nm * p.bsg_belt_ratio;
-  const float load = demand_nm / engineMaxTorque_nm(p, w_crank);
-  gear = gearForSpeed(p, v_mps, load);
-  w_crank = crankSpeed_radps(p, v_mps, gear);
+  // Gear from the shift map at the demanded load, the plant's pedal.
+  const int gear = gearForCrankTorque(p, v_mps, t_eng_cmd_nm + t_bsg_nm * p.bsg_belt_ratio);
+  const float w_crank = crankSpeed_radps(p, v_mps, gear);
   r.gear = gear;
   if (w_crank > p.eng_max_speed_radps) return r;
 
@@ -72,11 +70,21 @@ ECO_HD StepResult spatialStep(const VehicleParams& p, float v_mps, float t_eng_c
   const float v_mean = 0.5f * (v_mps + v1);
   if (v_mean < 1e-3f) return r;
 
+  // The engine and the BSG run at the step's mean speed: their work over the step, torque x crank speed x
+  // dd / v_mean, is then the torques' work over dd. At the start speed it would be v_start / v_mean of it (a
+  // launch from rest ran at idle speed for its whole step).
+  const float w_mean = crankSpeed_radps(p, v_mean, gear);
+  if (w_mean > p.eng_max_speed_radps) return r;
+  const float t_eng_mean = braking ? engineClosedThrottleTorque_nm(p, w_mean) : t_eng;
+  if (t_eng_mean > engineMaxTorque_nm(p, w_mean)) return r;
+  const float w_bsg_mean = bsgSpeed_radps(p, w_mean);
+  if (t_bsg_nm > bsgMaxTorque_nm(p, w_bsg_mean) || t_bsg_nm < bsgMinTorque_nm(p, w_bsg_mean)) return r;
+
   r.v_next_mps = v1;
   r.dt_s = dd_m / v_mean;
   r.accel_mps2 = (v1_sq - v_mps * v_mps) / (2.0f * dd_m);
-  r.fuel_g = engineFuelRate_gps(p, w_crank, t_eng) * r.dt_s;  // t_eng = t_ct when braking: fuel cut
-  r.bat_power_w = bsgElectricalPower_w(p, w_bsg, t_bsg_nm) + p.aux_power_w;
+  r.fuel_g = engineFuelRate_gps(p, w_mean, t_eng_mean) * r.dt_s;  // closed throttle when braking: fuel cut
+  r.bat_power_w = bsgElectricalPower_w(p, w_bsg_mean, t_bsg_nm) + p.aux_power_w;
   r.feasible = true;
   return r;
 }

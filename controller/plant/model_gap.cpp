@@ -35,11 +35,7 @@ ModelPoint modelPoint(const model::VehicleParams& p, float v_mps, float accel_mp
                       model::roadLoadForce_n(p, v_mps, grade_rad);
     return model::inputTorqueForWheel_nm(p, f_n * p.wheel_radius_m, g);
   };
-  if (gear < 0) {
-    const int g0 = model::gearForSpeed(p, v_mps, 0.0f);
-    const float load = crank_demand_nm(g0) / model::engineMaxTorque_nm(p, model::crankSpeed_radps(p, v_mps, g0));
-    gear = model::gearForSpeed(p, v_mps, load);
-  }
+  if (gear < 0) gear = model::gearForCrankTorque(p, v_mps, crank_demand_nm(model::gearForSpeed(p, v_mps, 0.0f)));
   const float w = std::min(model::crankSpeed_radps(p, v_mps, gear), p.eng_max_speed_radps);
   const float t_max = model::engineMaxTorque_nm(p, w);
   const float t_ct = model::engineClosedThrottleTorque_nm(p, w);
