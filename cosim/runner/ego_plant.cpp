@@ -15,6 +15,17 @@ constexpr float kEngineTorqueLow_nm = -1000.0f;  // below any closed-throttle to
 constexpr float kEngineTorqueHigh_nm = 1000.0f;  // above any full-load torque: the plant clamps
 constexpr float kBsgTorqueLow_nm = -1000.0f;     // below any generating limit: the plant clamps
 
+// The least x in [lo, hi] with ok(x) within 2^-kBisections of the bracket, ok false below it and true above
+// (hi when ok holds on the whole bracket).
+template <class Ok>
+float leastWith(float lo, float hi, Ok ok) {
+  for (int i = 0; i < kBisections; ++i) {
+    const float mid = 0.5f * (lo + hi);
+    (ok(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
 }  // namespace
 
 EgoPlant::EgoPlant(const params::VehicleConfig& cfg, float soc_start, float engine_temp_c)
@@ -40,44 +51,39 @@ plant::PlantStepOutput EgoPlant::step(float v0_mps, float accel_mps2, float grad
     return copy.step(t);
   };
   float t_eng = split->engine_torque_nm;
+  float t_bsg = split->bsg_torque_nm;
   if (engine_on) {
-    const plant::PlantStepOutput first = trial(t_eng, split->bsg_torque_nm);
-    if (!first.demand_met) {
+    const plant::PlantStepOutput first = trial(t_eng, t_bsg);
+    if (!first.demand_met && first.fuel_cut && t_bsg < 0.0f) {
+      // Braking harder than SUMO's deceleration on a planned fuel cut: the BSG generates less (the least
+      // reduction that delivers it), the engine stays cut. Firing it instead would burn fuel to charge
+      // the battery in a deceleration the DP planned without fuel (a station crossed within a plant step
+      // asks for a deceleration the DP's 10 m step did not).
+      const auto met = [&](float tb) { return trial(t_eng, tb).demand_met; };
+      t_bsg = met(0.0f) ? leastWith(t_bsg, 0.0f, met) : 0.0f;
+    }
+    if (!trial(t_eng, t_bsg).demand_met) {
       // Short of SUMO's acceleration: the least engine torque that delivers it (or full load).
-      float lo = t_eng, hi = kEngineTorqueHigh_nm;
-      if (trial(hi, split->bsg_torque_nm).demand_met) {
-        for (int i = 0; i < kBisections; ++i) {
-          const float mid = 0.5f * (lo + hi);
-          (trial(mid, split->bsg_torque_nm).demand_met ? hi : lo) = mid;
-        }
-      }
-      t_eng = hi;
+      const auto met = [&](float te) { return trial(te, t_bsg).demand_met; };
+      if (met(kEngineTorqueHigh_nm)) t_eng = leastWith(t_eng, kEngineTorqueHigh_nm, met);
+      else t_eng = kEngineTorqueHigh_nm;
     } else if (in.speed_mps > 0.05f && first.brake_force_n < -kForceTolerance_n) {
       // The brakes would burn powertrain work: the engine torque at which the powertrain just delivers
       // the wanted force (hi keeps a hair of braking, so the demand stays met; closed throttle if even
       // that is too much, and then the brakes do work, as they would for any driver).
-      float lo = kEngineTorqueLow_nm, hi = t_eng;
-      for (int i = 0; i < kBisections; ++i) {
-        const float mid = 0.5f * (lo + hi);
-        const plant::PlantStepOutput o = trial(mid, split->bsg_torque_nm);
-        (o.demand_met && o.brake_force_n < -kForceTolerance_n ? hi : lo) = mid;
-      }
-      t_eng = hi;
+      t_eng = leastWith(kEngineTorqueLow_nm, t_eng, [&](float te) {
+        const plant::PlantStepOutput o = trial(te, t_bsg);
+        return o.demand_met && o.brake_force_n < -kForceTolerance_n;
+      });
     }
     max_correction_nm_ = std::max(max_correction_nm_, std::fabs(t_eng - split->engine_torque_nm));
   }
-  float t_bsg = split->bsg_torque_nm;
   if (engine_on && in.speed_mps > 0.05f && trial(t_eng, t_bsg).brake_force_n < -kForceTolerance_n) {
     // Still braking with the engine at closed throttle: the BSG takes the brakes' work as far as it can
     // (the least BSG torque at which the demand is still met; the plant clamps it to the generating and SoC
     // limits), as the baseline's energy management does in overrun. Without this the DP's torque, chosen
     // for its own 10 m step, would leave to the friction brakes energy that the powertrain could recover.
-    float lo = kBsgTorqueLow_nm, hi = t_bsg;
-    for (int i = 0; i < kBisections; ++i) {
-      const float mid = 0.5f * (lo + hi);
-      (trial(t_eng, mid).demand_met ? hi : lo) = mid;
-    }
-    t_bsg = hi;
+    t_bsg = leastWith(kBsgTorqueLow_nm, t_bsg, [&](float tb) { return trial(t_eng, tb).demand_met; });
   }
   in.split = plant::TorqueSplitRequest{engine_on, t_eng, t_bsg};
   const plant::PlantStepOutput o = plant_.step(in);
