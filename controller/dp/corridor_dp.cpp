@@ -397,6 +397,23 @@ float CorridorDp::openValue(int station, float v_mps) const {
   return bilerp(j, cellRows(openGrid(grid_), pv.i, pv.f, 0, 0.0f), 0);
 }
 
+namespace {
+
+// f(extra of the end's (v, t) node, terminal cost) for every state of the horizon's end.
+template <class F>
+void forEachEnd(const HorizonProblem& h, const std::vector<float>& extra, F f) {
+  const GridSpec& hg = h.grid;
+  for (int iv = 0; iv < hg.n_v; ++iv) {
+    for (int it = 0; it < hg.n_t; ++it) {
+      for (int isoc = 0; isoc < hg.n_soc; ++isoc) {
+        f(extra[static_cast<size_t>(iv) * hg.n_t + it], h.terminal_cost[hg.stateIndex(iv, isoc, it)]);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 void CorridorDp::addToTerminal(HorizonProblem* h) const {
   const int s_end = h->start_station + h->n_steps;
   if (!solved() || s_end < first_station_ || s_end >= route_.stations()) {
@@ -422,6 +439,12 @@ void CorridorDp::addToTerminal(HorizonProblem* h) const {
       if (e < kFeasibleLimit) worst_feasible = std::max(worst_feasible, e);
     }
   }
+  // The end's whole terminal (the route value, its SoC price included, plus the extra) with a way on, at its
+  // worst: an end with no way on costs at least that plus kCorridorInfeasibleCost, whatever its own route value.
+  float worst_total = 0.0f;
+  forEachEnd(*h, extra, [&](float e, float c) {
+    if (e < kFeasibleLimit && c < kFeasibleLimit) worst_total = std::max(worst_total, c + e);
+  });
   const float no_way_on = worst_feasible + kCorridorInfeasibleCost;
   for (int iv = 0; iv < hg.n_v; ++iv) {
     for (int it = 0; it < hg.n_t; ++it) {
@@ -431,7 +454,7 @@ void CorridorDp::addToTerminal(HorizonProblem* h) const {
         if (e >= kInfeasibleCost) {
           c = kInfeasibleCost;
         } else if (c < kFeasibleLimit) {
-          c += e < kFeasibleLimit ? e : no_way_on;
+          c = e < kFeasibleLimit ? c + e : std::max(c + no_way_on, worst_total + kCorridorInfeasibleCost);
         }
       }
     }

@@ -71,7 +71,11 @@ void ModelGapMeter::add(const PlantStepInput& in, const PlantStepOutput& out) {
   } else {
     gap_.gear_g += at_plant_g - own_g;
     if (own.gear != out.gear) gap_.gear_differs_s += dt;
-    if (out.tc_locked) {
+    const float t_ct = model::engineClosedThrottleTorque_nm(p_, out.engine_speed_radps);
+    if (run_g > 0.0f && out.engine_speed_radps >= p_.eng_min_fire_speed_radps &&
+        out.engine_torque_nm < t_ct + kFuelCutTolerance_nm) {
+      gap_.closed_throttle_g += run_g - at_plant_g;
+    } else if (out.tc_locked) {
       gap_.locked_residual_g += run_g - at_plant_g;
     } else {
       gap_.converter_g += run_g - at_plant_g;
@@ -149,6 +153,7 @@ std::vector<ModelGapRow> modelGapRows(const ModelGap& g) {
           {"rolling_engine_off_g", g.rolling_engine_off_g},
           {"converter_g", g.converter_g},
           {"gear_g", g.gear_g},
+          {"closed_throttle_g", g.closed_throttle_g},
           {"locked_residual_g", g.locked_residual_g},
           {"integration_g", g.integration_g},
           {"standing_engine_on_s", g.standing_engine_on_s},

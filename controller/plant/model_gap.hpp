@@ -15,6 +15,8 @@
 //   rolling engine off start-stop while the car still rolls: minus the model's fuel over those steps;
 //   converter          the converter open (below lock-up): the plant's fuel less the model's at the plant's gear;
 //   gear               the model at the plant's gear less the model at its own, over the steps the engine runs;
+//   closed throttle    the plant's engine fired within kFuelCutTolerance_nm of closed throttle, where the model
+//                      cuts fuel (the baseline EMS's overrun split recomputed in float lands just above it);
 //   locked residual    the converter locked: the plant's fuel less the model's at the plant's gear (a cold
 //                      engine's friction, the plant's full-load and battery limits);
 // and integration is the DP's steps less the time-domain model. Battery energy is the same on both sides
@@ -37,6 +39,7 @@ struct ModelGap {
   double rolling_engine_off_g = 0.0;
   double converter_g = 0.0;
   double gear_g = 0.0;
+  double closed_throttle_g = 0.0;
   double locked_residual_g = 0.0;
   double integration_g = 0.0;  // model_steps_g - model_time_g
   // What the drive was.

@@ -200,11 +200,9 @@ Plant::Drive Plant::drive(const Demand& d, const PlantStepInput& in, PlantStepOu
     dr.t_eng_nm = s.engine_torque_nm;
     dr.t_bsg_nm = s.bsg_torque_nm;
   }
-  const float t_bsg_asked_nm = dr.t_bsg_nm;
   dr.t_bsg_nm = limitBsgByBattery(dr.w_bsg_radps, dr.t_bsg_nm, d.crank_w, &dr.current_a, &dr.bsg_el_w);
-  // The baseline's engine makes up what the battery would not let the BSG give. Only then: recomputed from
-  // an unchanged split, an engine at closed throttle lands an ulp above it and fires instead of cutting fuel.
-  if (!in.split && dr.t_bsg_nm != t_bsg_asked_nm) dr.t_eng_nm = std::clamp(crank_want - belt * dr.t_bsg_nm, t_ct, t_max);
+  // The baseline's engine makes up what the battery would not let the BSG give.
+  if (!in.split) dr.t_eng_nm = std::clamp(crank_want - belt * dr.t_bsg_nm, t_ct, t_max);
   dr.crank_del_nm = dr.t_eng_nm + belt * dr.t_bsg_nm;
   dr.turbine_free_nm = turbineTorque_nm(cp, d.w_turb_radps, dr.crank_del_nm);
   dr.turbine_nm = dr.turbine_free_nm - dr.inertia_nm_per_mps2 * in.accel_mps2;

@@ -6,8 +6,9 @@
 # and dp-mpc. All in strict mode (SUMO's safe-speed and red-light checks off for the commanded ego, so the
 # controller alone keeps it legal and safe). dp-mpc's SoC must also end within 0.02 of its start: on
 # smoke it runs on the paper grid, the default (on the coarse grid's SoC axis smoke at medium density ends 0.036
-# low); urban runs on the coarse grid, so the label stays well inside 15 minutes on the
-# 2-core machine (measured: smoke runs 1-2 s, 20-40 s for dp-mpc on the paper grid, urban dp-mpc ~5 s). Seed 42
+# low); urban runs on the coarse grid with the paper's 26 SoC nodes (on the coarse grid's 6, whose neutrality
+# threshold lies half a node, 0.05, below the target, urban at light density ended 0.042 low), so the label stays
+# well inside 15 minutes on the 2-core machine (measured: smoke runs 1-2 s, 20-40 s for dp-mpc on the paper grid, urban dp-mpc ~5 s). Seed 42
 # (the run's default).
 #
 # Added from tests/CMakeLists.txt only with ECO_HAS_SUMO; they also need the co-simulation (eco_cosim, which
@@ -85,6 +86,6 @@ add_test(NAME scenario.smoke.none.gamma.oracle.objective
 set_tests_properties(scenario.smoke.none.gamma.oracle.objective PROPERTIES LABELS scenario TIMEOUT 60
                      FIXTURES_REQUIRED "scenario.smoke.none.gamma.dp-mpc;scenario.smoke.none.gamma.oracle")
 foreach(controller baseline dp-mpc)
-  eco_scenario_run(urban light ${controller} --grid coarse)
+  eco_scenario_run(urban light ${controller} --grid 14,26,20,11,5)
 endforeach()
 eco_scenario_saving(urban light)

@@ -30,9 +30,9 @@ ModelGap gapOver(const std::string& cycle) {
   const ModelGap g = meter.gap();
   EXPECT_NEAR(g.plant_g, res.summary.fuel_g, 1e-6 * res.summary.fuel_g) << cycle;
   std::printf("%s: plant %.1f g, model %.1f g (time domain), %.1f g (DP steps); idle %.2f, restarts %.2f, rolling "
-              "engine off %.2f, converter %.2f, gear %.2f, locked residual %.2f, integration %.2f g\n",
+              "engine off %.2f, converter %.2f, gear %.2f, closed throttle %.2f, locked residual %.2f, integration %.2f g\n",
               cycle.c_str(), g.plant_g, g.model_time_g, g.model_steps_g, g.standing_idle_g, g.restarts_g,
-              g.rolling_engine_off_g, g.converter_g, g.gear_g, g.locked_residual_g, g.integration_g);
+              g.rolling_engine_off_g, g.converter_g, g.gear_g, g.closed_throttle_g, g.locked_residual_g, g.integration_g);
   return g;
 }
 
@@ -41,7 +41,7 @@ class EveryCycle : public ::testing::TestWithParam<const char*> {};
 TEST_P(EveryCycle, CausesAddUpToTheDifference) {
   const ModelGap g = gapOver(GetParam());
   const double causes = g.standing_idle_g + g.restarts_g + g.rolling_engine_off_g + g.converter_g + g.gear_g +
-                        g.locked_residual_g;
+                        g.closed_throttle_g + g.locked_residual_g;
   EXPECT_NEAR(causes, g.plant_g - g.model_time_g, 1e-6 * g.plant_g);
   EXPECT_NEAR(g.integration_g, g.model_steps_g - g.model_time_g, 1e-9);
   EXPECT_GT(g.segments, 0);
