@@ -5,9 +5,9 @@
 //   time domain     at the plant's step, with the plant's BSG torque, the model's gear (shift map without
 //                   hysteresis), crank speed (locked converter, idle floor), crank inertia and fuel cut; a
 //                   standing car burns nothing (the DP's wait: engine off) and each stop costs one restart;
-//   DP's steps      model::spatialStep over segments of at least dd_m (one ends where the car comes to rest),
-//                   evaluated at the segment's start speed, with the engine torque that gives the segment's end
-//                   speed and the segment's mean BSG torque: the DP's own integration.
+//   DP's steps      model::spatialStep over segments of at least dd_m (one ends where the car comes to rest)
+//                   from the segment's start speed, with the engine torque that gives the segment's end speed and
+//                   the segment's mean BSG torque: the DP's own integration.
 // The plant's fuel less the time-domain model's is split by what the plant did in each step, so that the
 // terms add up to the difference exactly:
 //   standing idle      fuel of the engine running while the car stands (the model: none);
@@ -15,7 +15,7 @@
 //   rolling engine off start-stop while the car still rolls: minus the model's fuel over those steps;
 //   converter          the converter open (below lock-up): the plant's fuel less the model's at the plant's gear;
 //   gear               the model at the plant's gear less the model at its own, over the steps the engine runs;
-//   closed throttle    the plant's engine fired within kFuelCutTolerance_nm of closed throttle, where the model
+//   closed throttle    the plant's engine fired within 1 N m of closed throttle, where the model
 //                      cuts fuel (the baseline EMS's overrun split recomputed in float lands just above it);
 //   locked residual    the converter locked: the plant's fuel less the model's at the plant's gear (a cold
 //                      engine's friction, the plant's full-load and battery limits);
