@@ -152,7 +152,7 @@ Plant::Demand Plant::demand(const PlantStepInput& in, PlantStepOutput* out) cons
   d.f_want_n = d.mass_kg * in.accel_mps2 + d.f_road_n;
   d.standing = d.v_mps < kStandstill_mps;
   d.standing_braking = d.standing && in.accel_mps2 <= 0.0f;
-  const float f_full = fullLoadWheelForce_n(p_, d.v_mps);
+  const float f_full = model::fullLoadWheelForce_n(p_, d.v_mps);
   out->pedal = f_full > 0.0f ? d.f_want_n / f_full : 0.0f;
 
   d.gear = d.standing ? 0 : nextGear(p_, state_.gear, d.v_mps, std::clamp(out->pedal, 0.0f, 1.0f));
