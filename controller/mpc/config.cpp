@@ -43,7 +43,10 @@ void DpMpcConfig::addOptions(po::options_description& desc) {
       "the corridor DP's price of each second of arrival after the trip-time budget, in stage-cost units "
       "(gamma fuel_g + (1 - gamma) s): at gamma 0.8, 10 is 12.5 g/s")(
       "accel-max", number(&accel_max_mps2), "DP acceleration limit a_max [m/s^2], (0, 2.5]")(
-      "gamma", po::value<std::string>()->default_value(params::showNumber(gamma))->notifier([this](const std::string& v) { setGamma(v); }),
+      "gamma",
+      po::value<std::string>()
+          ->default_value(params::showNumber(gamma))
+          ->notifier([this](const std::string& v) { setGamma(v); }),
       "DP stage cost (gamma fuel + (1 - gamma)) dt, 0 .. 1: lower favours travel time; auto: calibrated on the "
       "route so that the open road's trip takes its minimum time plus --time-slack (docs/CONTROLLER.md, \"The time "
       "price\")")(
