@@ -1,6 +1,8 @@
 #include "mpc/leader_constraint.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "dp/transition.hpp"
 
@@ -9,6 +11,7 @@ namespace eco::mpc {
 namespace {
 
 constexpr float kOpenEnd_s = 1.0e6f;  // "from here on": beyond any time axis (problem_builder's open end)
+constexpr double kStandingLeader_mps = 0.1;  // LeaderPrediction's slowest speed extrapolated backwards
 
 // Cuts the windows w of one signal position to [t_min, inf): a window ending before t_min goes, one
 // straddling it starts there; the kept windows stay sorted, the freed pairs unused (start = end = 0).
@@ -26,10 +29,34 @@ void cutWindows(float t_min_s, float* w) {
   std::copy(kept, kept + dp::kGreenWindowFloats, w);
 }
 
+// The earliest the car's front can pass x_m ahead of position 0 (from the measured speed at a_max up to the
+// horizon's fastest limit): a leader window opening no later than this constrains nothing, and a position
+// turned into a line changes the DP's value there (a plan 0.8 m/s slower behind a leader 60 m ahead at the
+// same speed), so such positions are left as they are.
+double earliestPossible_s(const dp::HorizonProblem& p, double x_m) {
+  const double v_top = std::max<double>(*std::max_element(p.v_max_mps.begin(), p.v_max_mps.end()), 0.1);
+  const double v_0 = std::min<double>(std::max(p.initial.v_mps, 0.0f), v_top);
+  const double a = std::max<double>(p.accel_max_mps2, 0.1);
+  const double x_acc = (v_top * v_top - v_0 * v_0) / (2.0 * a);
+  if (x_m <= x_acc) return (std::sqrt(v_0 * v_0 + 2.0 * a * x_m) - v_0) / a;
+  return (v_top - v_0) / a + (x_m - x_acc) / v_top;
+}
+
 }  // namespace
 
+double FollowRule::headway_s(double h_0_s, double t_l_s) const {
+  const double t_0 = std::clamp(h_0_s, min_headway_s, time_headway_s);
+  return t_0 + (time_headway_s - t_0) * std::clamp(t_l_s / headway_recovery_s, 0.0, 1.0);
+}
+
+double FollowRule::measuredHeadway_s(double gap_m, double speed_mps) const {
+  if (!(speed_mps > kStandingLeader_mps)) return std::numeric_limits<double>::infinity();
+  return (gap_m - standstill_gap_m) / speed_mps;
+}
+
 double earliestArrival_s(const LeaderPrediction& leader, const FollowRule& rule, double x_m) {
-  return leader.timeAt(x_m + rule.standstill_gap_m) + rule.time_headway_s;
+  const double t_l = leader.timeAt(x_m + rule.standstill_gap_m);
+  return t_l + rule.headway_s(rule.measuredHeadway_s(leader.gap_m(), leader.speed_mps(0.0)), t_l);
 }
 
 double earliestDeparture_s(const LeaderPrediction& leader, const FollowRule& rule, double x_m, double dd_m,
@@ -49,9 +76,9 @@ int applyLeaderConstraint(const LeaderPrediction& leader, const FollowRule& rule
   // full headway.
   const double slack_s = 0.5 * p->grid.dt_grid_s;
   for (int k = 0; k < p->n_steps; ++k) {
-    const double t_min =
-        earliestDeparture_s(leader, rule, (k + 1) * dd - ahead_m, dd, p->grid.vMax()) - slack_s;
-    if (t_min <= 0.0) continue;
+    const double x_m = (k + 1) * dd - ahead_m;
+    const double t_min = earliestDeparture_s(leader, rule, x_m, dd, p->grid.vMax()) - slack_s;
+    if (t_min <= earliestPossible_s(*p, x_m)) continue;
     const float t_min_f = static_cast<float>(std::min(t_min, static_cast<double>(kOpenEnd_s)));
     float* w = p->green_windows.data() + static_cast<size_t>(k) * dp::kGreenWindowFloats;
     if (p->end_feature[k] == dp::kEndSignal) {

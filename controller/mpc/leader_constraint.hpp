@@ -1,8 +1,9 @@
 #pragma once
 // The leader as a constraint of the horizon problem (docs/CONTROLLER.md, "Following a leader"). With t_L(y)
 // the time the predicted leader's rear reaches y (LeaderPrediction::timeAt; before now for a y it has passed),
-// s_0 the standstill gap and T_h the time headway, the car's front may
-//   pass x moving no earlier than   t_L(x + s_0) + T_h   (IDM-like safe following on the leader's time axis)
+// s_0 the standstill gap and T the time headway (T_h, or recovering towards it after a cut-in: FollowRule),
+// the car's front may
+//   pass x moving no earlier than   t_L(x + s_0) + T   (IDM-like safe following on the leader's time axis)
 //   stand at x no earlier than      t_L(x + s_0)
 // The DP checks a window at a position's arrival when the car moves through it, and only the departure when
 // it stops there; so position k (x_k ahead of the car's front) gets the window [W_k, inf) with
@@ -10,7 +11,8 @@
 // the second term keeping any arrival at position k+1 (at most v_top = the speed grid's top over dd after
 // leaving k), a stop included, at or after the time standing there is admissible. Expressed with the
 // problem's own fields, so that every backend solves it unchanged: at a signal position the green windows
-// are cut to [W_k, inf); a position without a stop line where W_k > 0 becomes a stop line whose only window
+// are cut to [W_k, inf); a position without a stop line where W_k is later than the car could get there (at a_max
+// from its speed, up to the horizon's fastest limit) becomes a stop line whose only window
 // is [W_k, inf), so that the DP may stop there and wait for the leader (its stop-and-wait is at lines only),
 // with the route's minimum speed (the car may follow a slow queue). A stop sign is left as it is. A leader
 // that stays within the horizon beyond its time axis leaves it infeasible: the caller relaxes.
@@ -25,6 +27,17 @@ struct FollowRule {
   // urban's medium traffic at the same travel time (docs/CONTROLLER.md, "Following a leader").
   double standstill_gap_m = 3.0;  // s_0
   double time_headway_s = 1.0;    // T_h
+  // A car that cuts in leaves a headway h_0 = (gap - s_0) / v_L short of T_h. The headway then recovers
+  // instead of being restored at once (at once: braking 15.4 -> 11.2 m/s for a car 1.5 m/s faster, 15.8 m ahead):
+  //   T(t_L) = T_0 + (T_h - T_0) clamp(t_L / recovery_s, 0, 1),   T_0 = clamp(h_0, min_headway_s, T_h)
+  // on the leader's time axis t_L, so the car never closes in below h_0 (nor below min_headway_s).
+  double min_headway_s = 0.5;
+  double headway_recovery_s = 5.0;
+
+  // The headway at the leader's time t_l_s for a measured headway h_0_s (+inf: none short of T_h).
+  double headway_s(double h_0_s, double t_l_s) const;
+  // h_0 of a leader gap_m ahead at speed_mps (+inf for a standing leader: its gap is s_0's alone).
+  double measuredHeadway_s(double gap_m, double speed_mps) const;
 };
 
 // Applies the constraint to p (built by dp::buildHorizonProblem from `route`) for a car whose front is

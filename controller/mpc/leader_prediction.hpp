@@ -37,6 +37,7 @@ class LeaderPrediction {
   double position_m(double t_s) const;  // the rear's distance ahead of the car's front at t = 0
   double speed_mps(double t_s) const;
   double timeAt(double y_m) const;  // first t with position_m(t) >= y_m; kLeaderNever_s beyond the span
+  double gap_m() const { return state_.gap_m; }
 
  private:
   LeaderState state_;

@@ -60,8 +60,9 @@ bool leaderHolds(const ControlInput& in, double next_m, double cap_mps, double s
 void capForFollowRule(const LeaderInfo& leader, double dt_s, double* v_cmd_mps, std::string* filter) {
   if (!leader.present) return;
   const mpc::FollowRule rule;
-  const double cap = std::max(0.0, (leader.gap_m + leader.speed_mps * dt_s - rule.standstill_gap_m) /
-                                       (rule.time_headway_s + dt_s));
+  const double headway_s = rule.headway_s(rule.measuredHeadway_s(leader.gap_m, leader.speed_mps), 0.0);
+  const double cap =
+      std::max(0.0, (leader.gap_m + leader.speed_mps * dt_s - rule.standstill_gap_m) / (headway_s + dt_s));
   if (cap < *v_cmd_mps) {
     *v_cmd_mps = cap;
     *filter = "leader";

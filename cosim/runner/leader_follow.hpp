@@ -20,8 +20,9 @@ mpc::MpcInput::Leader leaderInput(const ControlInput& in, double station_m);
 bool leaderHolds(const ControlInput& in, double next_m, double cap_mps, double span_s, double accel_max_mps2);
 
 // The command's share of the horizon's following rule (mpc::FollowRule): caps *v_cmd_mps so that after the
-// step the gap is at least s_0 + T_h v_cmd with the leader at its measured speed,
-//   v_cmd <= (gap + v_L dt - s_0) / (T_h + dt),
+// step the gap is at least s_0 + T_0 v_cmd with the leader at its measured speed,
+//   v_cmd <= (gap + v_L dt - s_0) / (T_0 + dt),
+// T_0 the rule's headway now (T_h, or the measured one after a cut-in, not below its minimum),
 // and names the cap "leader" in *filter when it binds. Between the horizon's stations the plan keeps the gap
 // it planned at them (SUMO's car-following model brakes a command that closes in further).
 void capForFollowRule(const LeaderInfo& leader, double dt_s, double* v_cmd_mps, std::string* filter);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -135,6 +136,41 @@ TEST(LeaderConstraint, PlanNeverClosesUnderTheGapOfAConstantSpeedLeader) {
       EXPECT_GE(leader.position_m(arrival) - x, rule.standstill_gap_m + v_lead * rule.time_headway_s - slack_m - 1e-3)
           << "v_lead " << v_lead << ", position " << pt.k << " at " << arrival << " s";
     }
+  }
+}
+
+TEST(FollowRule, HeadwayRecoversFromACutInWithoutGoingBelowIt) {
+  const FollowRule rule;
+  EXPECT_DOUBLE_EQ(rule.headway_s(0.8, -1.0), 0.8) << "not closed in below the measured headway";
+  EXPECT_DOUBLE_EQ(rule.headway_s(0.8, 0.5 * rule.headway_recovery_s), 0.9);
+  EXPECT_DOUBLE_EQ(rule.headway_s(0.8, 2.0 * rule.headway_recovery_s), rule.time_headway_s);
+  EXPECT_DOUBLE_EQ(rule.headway_s(0.1, 0.0), rule.min_headway_s) << "never below the minimum";
+  EXPECT_DOUBLE_EQ(rule.headway_s(3.0, 0.0), rule.time_headway_s) << "a longer gap keeps the rule's";
+  EXPECT_TRUE(std::isinf(rule.measuredHeadway_s(20.0, 0.0))) << "a standing leader: the standstill gap alone";
+  EXPECT_DOUBLE_EQ(rule.measuredHeadway_s(19.0, 16.0), 1.0);
+}
+
+TEST(LeaderConstraint, AFasterCarCuttingInChangesNothingItNeedNot) {
+  const Fixture f;
+  const FollowRule rule;
+  const float v_car = 12.0f;
+  // 13.5 m/s, 12 m ahead: 0.67 s of headway, 1.5 m/s faster than the car, so the gap opens by itself (the full
+  // headway at once would need 9.3 m/s over the first 10 m).
+  const LeaderPrediction leader(LeaderState{12.0, 13.5, 0.0, 13.9}, f.g.tf_s());
+  const dp::HorizonTrajectory free = plan(f, f.problem(kFreeStation, 0.0, v_car));
+  HorizonProblem p = f.problem(kFreeStation, 0.0, v_car);
+  applyLeaderConstraint(leader, rule, f.sc.route, 0.0, &p);
+  const dp::HorizonTrajectory tr = plan(f, p);
+  ASSERT_GE(tr.points.size(), static_cast<size_t>(p.n_steps / 2)) << tr.violation;
+  const double h_0 = rule.measuredHeadway_s(12.0, 13.5);
+  for (size_t i = 1; i < std::min(tr.points.size(), free.points.size()); ++i) {
+    const dp::HorizonPoint& pt = tr.points[i];
+    EXPECT_NEAR(pt.v_mps, free.points[i].v_mps, 0.5f) << "position " << pt.k << ": the free road's plan";
+    const double x = pt.k * f.g.dd_m;
+    const double arrival = pt.t_rel_s - pt.wait_s;
+    const double t_l = leader.timeAt(x + rule.standstill_gap_m);
+    EXPECT_GE(arrival, t_l + rule.headway_s(h_0, t_l) - 0.5 * f.g.dt_grid_s - 1e-3)
+        << "closer than the recovering headway at position " << pt.k;
   }
 }
 
