@@ -22,6 +22,7 @@ struct LibsumoApi {
   using Edge = libsumo::Edge;
   using Lane = libsumo::Lane;
   using TrafficLight = libsumo::TrafficLight;
+  using InductionLoop = libsumo::InductionLoop;
 };
 
 // libsumo's simulation is process-wide; this flag keeps two LibsumoSims from sharing it by accident.

@@ -81,6 +81,14 @@ void likelyDuration(const SpatHistory* history, const std::string& tls, int phas
   *var_s2 = st.var_s2 + s0 * s0 / (st.n + 1);
 }
 
+// How much longer a running green holds for a car that passes the link's detector by the next switch
+// (spat_forecast.hpp, the car's own extension); 0 where the link has no detector known.
+double ownExtension_s(const SignalProgram& program, int link_index) {
+  if (link_index >= static_cast<int>(program.detector_lead_s.size())) return 0.0;
+  const double lead_s = program.detector_lead_s[link_index];
+  return lead_s > 0.0 ? std::min(lead_s, std::max(program.max_gap_s, 0.0)) : 0.0;
+}
+
 // The running phase's event: its remaining time's bounds, and its start where known.
 void runningPhase(const SignalProgram& program, int link_index, double t_now_s, const SpatHistory* history,
                   PhaseSums* out) {
@@ -103,7 +111,12 @@ void runningPhase(const SignalProgram& program, int link_index, double t_now_s, 
                    rem_min + spent, rem_max + spent, rem_min + spent, &likely, &var);
     likely -= spent;
   }
-  out->push(ph0.state[link_index], rem_min, rem_max, likely, var, start_s);
+  const char state = ph0.state[link_index];
+  if (program.type == SignalProgramType::kActuated && isGreenState(state)) {
+    rem_min = std::min(rem_max, std::max(rem_min, to_switch + ownExtension_s(program, link_index)));
+    likely = std::max(likely, rem_min);
+  }
+  out->push(state, rem_min, rem_max, likely, var, start_s);
 }
 
 // The crossing intervals, consecutive ones of equal colour merged: an interval pushed after one of its

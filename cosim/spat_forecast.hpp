@@ -14,6 +14,12 @@
 // switch (the logic will not decide before) and min duration minus the time already spent (when known),
 // its latest end is max duration minus the time spent (or the full max when the time spent is unknown).
 // Phases are taken in index order (the `next` lists of NEMA-like programs are not followed).
+// The car's own extension (time-gap actuation, SignalProgram::detector_lead_s): a running green on the car's
+// link ends no earlier than the next switch, and a car that passes its detector by then holds it max_gap
+// longer. A crossing at the line by next switch + min(lead, max_gap), the lead the detector-to-line time at the
+// lane's limit, has passed the detector by the next switch at any speed up to the limit, and its own gap holds
+// the green while it drives the rest at no less than the detector's distance over max_gap (10 m/s for 31 m and
+// 3 s); so that is the running green's earliest end for the car.
 //
 // What it knows, as a roadside unit's SPaT message (SAE J2735 MovementEvent) says it: for each coming phase
 // (PhaseEvent), and so for each block (SpatEvent), a minimum, a maximum and a likely end time with a

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <set>
 #include <sstream>
@@ -340,7 +341,39 @@ class SumoSimBase : public TrafficSim {
     std::string program_id;
     SignalProgramType type = SignalProgramType::kFixedTime;
     std::vector<SignalPhase> phases;
+    std::vector<double> detector_lead_s;
+    double max_gap_s = 3.0;
   };
+
+  // An actuated program's own detectors (SUMO names the loops it builds for a program "TLS_PROGRAM_D..."): per
+  // controlled link, the time from the loop on its incoming lane to the stop line at the lane's limit; and
+  // the program's max-gap (SUMO's default 3 s where the program sets none).
+  void actuatedDetectors(const std::string& tls_id, LogicCache* cache) {
+    const std::string prefix = tls_id + "_" + cache->program_id + "_D";
+    std::map<std::string, double> loop_pos_m;  // incoming lane -> the program's loop nearest the line
+    for (const auto& id : guard("inductionloop.getIDList", "", [&] { return Api::InductionLoop::getIDList(); })) {
+      if (id.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string lane = guard("inductionloop.getLaneID", id, [&] { return Api::InductionLoop::getLaneID(id); });
+      const double pos = guard("inductionloop.getPosition", id, [&] { return Api::InductionLoop::getPosition(id); });
+      auto it = loop_pos_m.find(lane);
+      if (it == loop_pos_m.end() || pos > it->second) loop_pos_m[lane] = pos;
+    }
+    const auto links =
+        guard("trafficlight.getControlledLinks", tls_id, [&] { return Api::TrafficLight::getControlledLinks(tls_id); });
+    cache->detector_lead_s.assign(links.size(), 0.0);
+    for (size_t i = 0; i < links.size(); ++i) {
+      if (links[i].empty()) continue;
+      const auto it = loop_pos_m.find(links[i].front().fromLane);
+      if (it == loop_pos_m.end()) continue;
+      const LaneInfo li = laneInfo(it->first);
+      if (li.max_speed_mps > 0.0) cache->detector_lead_s[i] = std::max(0.0, li.length_m - it->second) / li.max_speed_mps;
+    }
+    const std::string gap = guard("trafficlight.getParameter", tls_id,
+                                  [&] { return Api::TrafficLight::getParameter(tls_id, "max-gap"); });
+    char* end = nullptr;
+    const double g = std::strtod(gap.c_str(), &end);
+    if (!gap.empty() && end && *end == '\0' && g >= 0.0) cache->max_gap_s = g;
+  }
 
   void collectEvents(const std::vector<libsumo::TraCINextTLSData>& before) {
     for (const auto& c : guard("simulation.getCollisions", "", [&] { return Api::Simulation::getCollisions(); })) {
@@ -432,9 +465,13 @@ class SumoSimBase : public TrafficSim {
         if (cache.type == SignalProgramType::kFixedTime) sp.min_duration_s = sp.max_duration_s = sp.duration_s;
         cache.phases.push_back(sp);
       }
+      cache.detector_lead_s.clear();
+      if (cache.type == SignalProgramType::kActuated) actuatedDetectors(tls_id, &cache);
     }
     p.type = cache.type;
     p.phases = cache.phases;
+    p.detector_lead_s = cache.detector_lead_s;
+    p.max_gap_s = cache.max_gap_s;
     p.current_phase = guard("trafficlight.getPhase", tls_id, [&] { return Api::TrafficLight::getPhase(tls_id); });
     p.time_to_next_switch_s =
         guard("trafficlight.getNextSwitch", tls_id, [&] { return Api::TrafficLight::getNextSwitch(tls_id); }) - time_s_;

@@ -24,6 +24,7 @@ struct TraciApi {
   using Edge = libtraci::Edge;
   using Lane = libtraci::Lane;
   using TrafficLight = libtraci::TrafficLight;
+  using InductionLoop = libtraci::InductionLoop;
 };
 
 class TraciSim final : public detail::SumoSimBase<TraciApi> {

@@ -96,6 +96,11 @@ struct SignalProgram {
   // t = 0 because of the program's offset); the forecast then uses no min-duration bound for it.
   double elapsed_in_phase_s = 0.0;
   bool elapsed_known = false;
+  // Actuated (time gaps): per controlled link, the time from its detector to the stop line at the lane's limit
+  // (the program's own induction loop; empty or 0: none known), and the program's max-gap. A car that passes
+  // the detector holds the green max_gap_s longer (spat_forecast.hpp, the car's own extension).
+  std::vector<double> detector_lead_s;
+  double max_gap_s = 3.0;
 };
 
 // A signal on the ego's route ahead of it, as SUMO reports it for the ego (vehicle.getNextTLS).

@@ -143,6 +143,37 @@ TEST(SpatForecast, ActuatedIsGreenOnlyWhereGreenIsCertain) {
   EXPECT_EQ(w.green.size(), 1u);
 }
 
+TEST(SpatForecast, ACarPassingItsDetectorHoldsTheRunningActuatedGreen) {
+  SignalProgram p;
+  p.tls_id = "A";
+  p.type = SignalProgramType::kActuated;
+  p.phases = {phase("G", 20, 10, 40), phase("y", 4), phase("r", 20, 10, 30)};
+  p.current_phase = 0;
+  p.time_to_next_switch_s = 1.0;  // past its minimum: the next switch is the gap-out
+  p.elapsed_in_phase_s = 12.0;
+  p.elapsed_known = true;
+  auto greenEnd = [&](const SignalProgram& q) { return forecastSignal(q, 0, 0.0, 200.0, 10.0, opts(200.0)).green.at(0).end_s; };
+  EXPECT_DOUBLE_EQ(greenEnd(p), 1.0) << "no detector known";
+  p.detector_lead_s = {2.0};
+  EXPECT_DOUBLE_EQ(greenEnd(p), 3.0) << "crossing by 1 + 2 s it passed its detector before the gap-out";
+  p.max_gap_s = 1.5;
+  EXPECT_DOUBLE_EQ(greenEnd(p), 2.5) << "its own gap holds the green no longer than max-gap";
+  p.elapsed_in_phase_s = 38.5;
+  p.max_gap_s = 3.0;
+  EXPECT_DOUBLE_EQ(greenEnd(p), 1.5) << "nor beyond the phase's max duration";
+  p.current_phase = 2;  // red: nothing to hold
+  p.elapsed_in_phase_s = 12.0;
+  SignalProgram no_detector = p;
+  no_detector.detector_lead_s.clear();
+  const auto red = forecastSignal(p, 0, 0.0, 200.0, 10.0, chanceOpts(200.0));
+  const auto red_without = forecastSignal(no_detector, 0, 0.0, 200.0, 10.0, chanceOpts(200.0));
+  ASSERT_EQ(red.green.size(), red_without.green.size());
+  for (size_t i = 0; i < red.green.size(); ++i) {
+    EXPECT_DOUBLE_EQ(red.green[i].start_s, red_without.green[i].start_s);
+    EXPECT_DOUBLE_EQ(red.green[i].end_s, red_without.green[i].end_s);
+  }
+}
+
 TEST(SpatForecast, ActuatedWithUnknownElapsedTrustsOnlyTheNextSwitch) {
   SignalProgram p;
   p.tls_id = "A";
