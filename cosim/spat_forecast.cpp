@@ -84,6 +84,7 @@ void likelyDuration(const SpatHistory* history, const std::string& tls, int phas
 // How much longer a running green holds for a car that passes the link's detector by the next switch
 // (spat_forecast.hpp, the car's own extension); 0 where the link has no detector known.
 double ownExtension_s(const SignalProgram& program, int link_index) {
+  if (program.type != SignalProgramType::kActuated) return 0.0;
   if (link_index >= static_cast<int>(program.detector_lead_s.size())) return 0.0;
   const double lead_s = program.detector_lead_s[link_index];
   return lead_s > 0.0 ? std::min(lead_s, std::max(program.max_gap_s, 0.0)) : 0.0;
@@ -111,12 +112,7 @@ void runningPhase(const SignalProgram& program, int link_index, double t_now_s, 
                    rem_min + spent, rem_max + spent, rem_min + spent, &likely, &var);
     likely -= spent;
   }
-  const char state = ph0.state[link_index];
-  if (program.type == SignalProgramType::kActuated && isGreenState(state)) {
-    rem_min = std::min(rem_max, std::max(rem_min, to_switch + ownExtension_s(program, link_index)));
-    likely = std::max(likely, rem_min);
-  }
-  out->push(state, rem_min, rem_max, likely, var, start_s);
+  out->push(ph0.state[link_index], rem_min, rem_max, likely, var, start_s);
 }
 
 // The crossing intervals, consecutive ones of equal colour merged: an interval pushed after one of its
@@ -256,7 +252,8 @@ std::vector<PhaseEvent> phaseEvents(const SignalProgram& program, int link_index
 }
 
 SignalWindows signalWindows(const std::string& tls_id, int link_index, std::vector<PhaseEvent> phases, bool exact,
-                            double t_now_s, double distance_m, double speed_mps, const SpatOptions& options) {
+                            double t_now_s, double distance_m, double speed_mps, const SpatOptions& options,
+                            double own_extension_s) {
   if (phases.empty()) throw std::invalid_argument("SPaT: signal '" + tls_id + "': a message without phases");
   SignalWindows w;
   w.tls_id = tls_id;
@@ -270,6 +267,14 @@ SignalWindows signalWindows(const std::string& tls_id, int link_index, std::vect
   w.yellow_as_green = isYellowState(w.state_now) && cannot_stop;
   const double y = options.yellow_entry_decel_mps2 > 0.0 ? speed_mps / (2.0 * options.yellow_entry_decel_mps2) : 0.0;
   w.events = crossingIntervals(phases, t_now_s, cannot_stop, y, options.horizon_s);
+  // The car's own extension of a running green: E + min(lead, max-gap), or the permissive yellow's E + entry
+  // where that is later, never both (a car late for the detector meets the yellow at E).
+  if (own_extension_s > 0.0 && isGreenState(w.state_now) && w.events.front().green) {
+    SpatEvent& g = w.events.front();
+    g.min_end_s = std::max(g.min_end_s, std::min(phases.front().max_end_s, phases.front().min_end_s + own_extension_s));
+    g.likely_end_s = std::max(g.likely_end_s, g.min_end_s);
+    g.max_end_s = std::max(g.max_end_s, g.min_end_s);
+  }
   w.green = greenWindows(w.events, t_now_s, options);
   w.phases = std::move(phases);
   return w;
@@ -278,7 +283,8 @@ SignalWindows signalWindows(const std::string& tls_id, int link_index, std::vect
 SignalWindows forecastSignal(const SignalProgram& program, int link_index, double t_now_s, double distance_m,
                              double speed_mps, const SpatOptions& options, const SpatHistory* history) {
   return signalWindows(program.tls_id, link_index, phaseEvents(program, link_index, t_now_s, options, history),
-                       program.type == SignalProgramType::kFixedTime, t_now_s, distance_m, speed_mps, options);
+                       program.type == SignalProgramType::kFixedTime, t_now_s, distance_m, speed_mps, options,
+                       ownExtension_s(program, link_index));
 }
 
 std::vector<SignalWindows> LiveSpat::forecast(const std::vector<SignalAhead>& ahead, double t_now_s,

@@ -19,7 +19,8 @@
 // longer. A crossing at the line by next switch + min(lead, max_gap), the lead the detector-to-line time at the
 // lane's limit, has passed the detector by the next switch at any speed up to the limit, and its own gap holds
 // the green while it drives the rest at no less than the detector's distance over max_gap (10 m/s for 31 m and
-// 3 s); so that is the running green's earliest end for the car.
+// 3 s); so that is the running green's earliest end for the car, unless the permissive yellow entry below
+// already reaches later (the two do not add: a car late for the detector meets the yellow at the next switch).
 //
 // What it knows, as a roadside unit's SPaT message (SAE J2735 MovementEvent) says it: for each coming phase
 // (PhaseEvent), and so for each block (SpatEvent), a minimum, a maximum and a likely end time with a
@@ -138,10 +139,12 @@ std::vector<PhaseEvent> phaseEvents(const SignalProgram& program, int link_index
                                     const SpatOptions& options, const SpatHistory* history = nullptr);
 
 // A signal's forecast from its message (phases: the running one first, begun by t_now_s): the yellow rule
-// against the car's speed_mps and distance_m, then greenWindows. exact: the signal is fixed-time. Throws
-// std::invalid_argument (naming the signal) when phases is empty.
+// against the car's speed_mps and distance_m, the car's own extension of a running green (own_extension_s:
+// min(detector lead, max-gap), 0 where none is known), then greenWindows. exact: the signal is fixed-time.
+// Throws std::invalid_argument (naming the signal) when phases is empty.
 SignalWindows signalWindows(const std::string& tls_id, int link_index, std::vector<PhaseEvent> phases, bool exact,
-                            double t_now_s, double distance_m, double speed_mps, const SpatOptions& options);
+                            double t_now_s, double distance_m, double speed_mps, const SpatOptions& options,
+                            double own_extension_s = 0.0);
 
 // The green windows of a message (the robust or the chance-constrained reading of SpatOptions), clipped to
 // [t_now_s, t_now_s + options.horizon_s]. The running interval is events[0] and began before t_now_s.

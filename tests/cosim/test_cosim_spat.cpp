@@ -161,6 +161,17 @@ TEST(SpatForecast, ACarPassingItsDetectorHoldsTheRunningActuatedGreen) {
   p.elapsed_in_phase_s = 38.5;
   p.max_gap_s = 3.0;
   EXPECT_DOUBLE_EQ(greenEnd(p), 1.5) << "nor beyond the phase's max duration";
+  // With a permissive yellow entry (1 s at 9 m/s and 4.5 m/s^2) the later of the two, never their sum.
+  p.elapsed_in_phase_s = 12.0;
+  SpatOptions permissive = opts(200.0);
+  permissive.yellow_entry_decel_mps2 = 4.5;
+  auto entryEnd = [&](const SignalProgram& q) {
+    return forecastSignal(q, 0, 0.0, 200.0, 9.0, permissive).green.at(0).end_s;
+  };
+  EXPECT_DOUBLE_EQ(entryEnd(p), 3.0);
+  p.detector_lead_s = {0.5};
+  EXPECT_DOUBLE_EQ(entryEnd(p), 2.0);
+  p.detector_lead_s = {2.0};
   p.current_phase = 2;  // red: nothing to hold
   p.elapsed_in_phase_s = 12.0;
   SignalProgram no_detector = p;
