@@ -124,15 +124,21 @@ TEST(SpatForecast, UsesTheEgosLinkOfAMultiLinkProgram) {
   EXPECT_THROW(forecastSignal(p, 3, 0.0, 200.0, 10.0, opts()), std::invalid_argument);
 }
 
-TEST(SpatForecast, ActuatedIsGreenOnlyWhereGreenIsCertain) {
+// An actuated program in its green (10-40 s), then yellow and red (10-30 s), elapsed_s into the green.
+SignalProgram actuatedGreen(double to_switch_s, double elapsed_s) {
   SignalProgram p;
   p.tls_id = "A";
   p.type = SignalProgramType::kActuated;
   p.phases = {phase("G", 20, 10, 40), phase("y", 4), phase("r", 20, 10, 30)};
   p.current_phase = 0;
-  p.time_to_next_switch_s = 1.0;
-  p.elapsed_in_phase_s = 5.0;
+  p.time_to_next_switch_s = to_switch_s;
+  p.elapsed_in_phase_s = elapsed_s;
   p.elapsed_known = true;
+  return p;
+}
+
+TEST(SpatForecast, ActuatedIsGreenOnlyWhereGreenIsCertain) {
+  const SignalProgram p = actuatedGreen(1.0, 5.0);
   const auto w = forecastSignal(p, 0, 0.0, 200.0, 10.0, opts(200.0));
   EXPECT_FALSE(w.exact);
   ASSERT_FALSE(w.green.empty());
@@ -144,14 +150,7 @@ TEST(SpatForecast, ActuatedIsGreenOnlyWhereGreenIsCertain) {
 }
 
 TEST(SpatForecast, ACarPassingItsDetectorHoldsTheRunningActuatedGreen) {
-  SignalProgram p;
-  p.tls_id = "A";
-  p.type = SignalProgramType::kActuated;
-  p.phases = {phase("G", 20, 10, 40), phase("y", 4), phase("r", 20, 10, 30)};
-  p.current_phase = 0;
-  p.time_to_next_switch_s = 1.0;  // past its minimum: the next switch is the gap-out
-  p.elapsed_in_phase_s = 12.0;
-  p.elapsed_known = true;
+  SignalProgram p = actuatedGreen(1.0, 12.0);  // past its minimum: the next switch is the gap-out
   auto greenEnd = [&](const SignalProgram& q) { return forecastSignal(q, 0, 0.0, 200.0, 10.0, opts(200.0)).green.at(0).end_s; };
   EXPECT_DOUBLE_EQ(greenEnd(p), 1.0) << "no detector known";
   p.detector_lead_s = {2.0};
