@@ -275,7 +275,7 @@ TEST(CosimSumo, SpatForecastHoldsOnUrbanFixedAndActuated) {
   std::vector<Made> made;
   SpatOptions o;
   o.horizon_s = 80.0;
-  long checked_fixed = 0, checked_actuated_green = 0, wrong_fixed = 0, wrong_actuated = 0;
+  long checked_fixed = 0, checked_actuated_green = 0, wrong_fixed = 0, wrong_actuated = 0, leads_seen = 0;
   const auto ids = sim->signalIds();
   while (sim->time_s() < 600.0) {
     sim->step();
@@ -304,7 +304,14 @@ TEST(CosimSumo, SpatForecastHoldsOnUrbanFixedAndActuated) {
     }
     if (std::fmod(t + 1e-6, 3.0) < 0.1 && t < 520.0) {
       for (const auto& id : ids) {
-        const SignalProgram p = sim->signalProgram(id);
+        SignalProgram p = sim->signalProgram(id);
+        // No car passes these links' detectors on the forecast's account: the message's windows alone (the
+        // car's own extension holds only for a car that does, spat_forecast.hpp).
+        if (p.type == SignalProgramType::kActuated) {
+          for (const double lead_s : p.detector_lead_s) leads_seen += lead_s > 1.5 && lead_s < 2.5 ? 1 : 0;
+          EXPECT_DOUBLE_EQ(p.max_gap_s, 3.0) << id;
+        }
+        p.detector_lead_s.clear();
         for (int link = 0; link < static_cast<int>(p.phases[0].state.size()); ++link) {
           made.push_back(Made{forecastSignal(p, link, t, 500.0, 0.0, o), t, p.type != SignalProgramType::kFixedTime});
         }
@@ -314,6 +321,7 @@ TEST(CosimSumo, SpatForecastHoldsOnUrbanFixedAndActuated) {
   sim->close();
   std::printf("fixed-time checks %ld (wrong %ld); actuated certain-green checks %ld (wrong %ld)\n", checked_fixed,
               wrong_fixed, checked_actuated_green, wrong_actuated);
+  EXPECT_GT(leads_seen, 0) << "the actuated programs' own loops, 2 s (detector-gap) before their lines";
   EXPECT_GT(checked_fixed, 100000);
   EXPECT_GT(checked_actuated_green, 10000);
   EXPECT_EQ(wrong_fixed, 0) << "of " << checked_fixed;
