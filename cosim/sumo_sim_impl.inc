@@ -366,7 +366,8 @@ class SumoSimBase : public TrafficSim {
       const auto it = loop_pos_m.find(links[i].front().fromLane);
       if (it == loop_pos_m.end()) continue;
       const LaneInfo li = laneInfo(it->first);
-      if (li.max_speed_mps > 0.0) cache->detector_lead_s[i] = std::max(0.0, li.length_m - it->second) / li.max_speed_mps;
+      if (li.max_speed_mps <= 0.0) continue;
+      cache->detector_lead_s[i] = std::max(0.0, li.length_m - it->second) / li.max_speed_mps;
     }
     const std::string gap = guard("trafficlight.getParameter", tls_id,
                                   [&] { return Api::TrafficLight::getParameter(tls_id, "max-gap"); });

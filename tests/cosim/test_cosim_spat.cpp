@@ -151,7 +151,9 @@ TEST(SpatForecast, ActuatedIsGreenOnlyWhereGreenIsCertain) {
 
 TEST(SpatForecast, ACarPassingItsDetectorHoldsTheRunningActuatedGreen) {
   SignalProgram p = actuatedGreen(1.0, 12.0);  // past its minimum: the next switch is the gap-out
-  auto greenEnd = [&](const SignalProgram& q) { return forecastSignal(q, 0, 0.0, 200.0, 10.0, opts(200.0)).green.at(0).end_s; };
+  auto greenEnd = [&](const SignalProgram& q) {
+    return forecastSignal(q, 0, 0.0, 200.0, 10.0, opts(200.0)).green.at(0).end_s;
+  };
   EXPECT_DOUBLE_EQ(greenEnd(p), 1.0) << "no detector known";
   p.detector_lead_s = {2.0};
   EXPECT_DOUBLE_EQ(greenEnd(p), 3.0) << "crossing by 1 + 2 s it passed its detector before the gap-out";
