@@ -11,7 +11,6 @@ namespace eco::mpc {
 namespace {
 
 constexpr float kOpenEnd_s = 1.0e6f;  // "from here on": beyond any time axis (problem_builder's open end)
-constexpr double kStandingLeader_mps = 0.1;  // LeaderPrediction's slowest speed extrapolated backwards
 
 // Cuts the windows w of one signal position to [t_min, inf): a window ending before t_min goes, one
 // straddling it starts there; the kept windows stay sorted, the freed pairs unused (start = end = 0).
@@ -33,14 +32,21 @@ void cutWindows(float t_min_s, float* w) {
 // horizon's fastest limit): a leader window opening no later than this constrains nothing, and a position
 // turned into a line changes the DP's value there (a plan 0.8 m/s slower behind a leader 60 m ahead at the
 // same speed), so such positions are left as they are.
-double earliestPossible_s(const dp::HorizonProblem& p, double x_m) {
-  const double v_top = std::max<double>(*std::max_element(p.v_max_mps.begin(), p.v_max_mps.end()), 0.1);
-  const double v_0 = std::min<double>(std::max(p.initial.v_mps, 0.0f), v_top);
-  const double a = std::max<double>(p.accel_max_mps2, 0.1);
-  const double x_acc = (v_top * v_top - v_0 * v_0) / (2.0 * a);
-  if (x_m <= x_acc) return (std::sqrt(v_0 * v_0 + 2.0 * a * x_m) - v_0) / a;
-  return (v_top - v_0) / a + (x_m - x_acc) / v_top;
-}
+class EarliestPossible {
+ public:
+  explicit EarliestPossible(const dp::HorizonProblem& p)
+      : v_top_(std::max<double>(*std::max_element(p.v_max_mps.begin(), p.v_max_mps.end()), 0.1)),
+        v_0_(std::min<double>(std::max(p.initial.v_mps, 0.0f), v_top_)),
+        a_(std::max<double>(p.accel_max_mps2, 0.1)),
+        x_acc_((v_top_ * v_top_ - v_0_ * v_0_) / (2.0 * a_)) {}
+  double at_s(double x_m) const {
+    if (x_m <= x_acc_) return (std::sqrt(v_0_ * v_0_ + 2.0 * a_ * x_m) - v_0_) / a_;
+    return (v_top_ - v_0_) / a_ + (x_m - x_acc_) / v_top_;
+  }
+
+ private:
+  double v_top_, v_0_, a_, x_acc_;
+};
 
 }  // namespace
 
@@ -50,7 +56,7 @@ double FollowRule::headway_s(double h_0_s, double t_l_s) const {
 }
 
 double FollowRule::measuredHeadway_s(double gap_m, double speed_mps) const {
-  if (!(speed_mps > kStandingLeader_mps)) return std::numeric_limits<double>::infinity();
+  if (!(speed_mps > kBackwardSpeed_mps)) return std::numeric_limits<double>::infinity();
   return (gap_m - standstill_gap_m) / speed_mps;
 }
 
@@ -75,10 +81,11 @@ int applyLeaderConstraint(const LeaderPrediction& leader, const FollowRule& rule
   // before. Half a node of slack keeps such plans feasible; the command's cap (capForFollowRule) holds the
   // full headway.
   const double slack_s = 0.5 * p->grid.dt_grid_s;
+  const EarliestPossible earliest(*p);
   for (int k = 0; k < p->n_steps; ++k) {
     const double x_m = (k + 1) * dd - ahead_m;
     const double t_min = earliestDeparture_s(leader, rule, x_m, dd, p->grid.vMax()) - slack_s;
-    if (t_min <= earliestPossible_s(*p, x_m)) continue;
+    if (t_min <= earliest.at_s(x_m)) continue;
     const float t_min_f = static_cast<float>(std::min(t_min, static_cast<double>(kOpenEnd_s)));
     float* w = p->green_windows.data() + static_cast<size_t>(k) * dp::kGreenWindowFloats;
     if (p->end_feature[k] == dp::kEndSignal) {

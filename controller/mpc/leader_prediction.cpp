@@ -10,7 +10,6 @@ namespace eco::mpc {
 namespace {
 
 constexpr double kStopped_mps = 0.05;      // below this the prediction counts the leader as standing
-constexpr double kBackwardSpeed_mps = 0.1;  // the slowest speed extrapolated backwards (timeAt below gap_m)
 
 }  // namespace
 

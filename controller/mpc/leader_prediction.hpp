@@ -15,6 +15,9 @@
 namespace eco::mpc {
 
 inline constexpr double kLeaderNever_s = 1.0e9;  // "not within the prediction's span"
+// The slowest speed timeAt extrapolates backwards with (a position the leader has passed): a leader slower than
+// this is standing.
+inline constexpr double kBackwardSpeed_mps = 0.1;
 
 struct LeaderState {
   double gap_m = 0.0;                  // the leader's rear ahead of the car's front, now
