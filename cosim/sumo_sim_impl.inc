@@ -467,6 +467,7 @@ class SumoSimBase : public TrafficSim {
         cache.phases.push_back(sp);
       }
       cache.detector_lead_s.clear();
+      cache.max_gap_s = LogicCache{}.max_gap_s;
       if (cache.type == SignalProgramType::kActuated) actuatedDetectors(tls_id, &cache);
     }
     p.type = cache.type;
