@@ -126,7 +126,13 @@ std::vector<std::string> splitFileList(const std::string& list) {
 
 std::string joinFileList(const std::vector<std::string>& files) {
   std::string out;
-  for (const auto& f : files) out += (out.empty() ? "" : ",") + f;
+  for (const auto& f : files) {
+    if (f.find(',') != std::string::npos) {
+      throw std::invalid_argument("file '" + f + "': SUMO reads ',' as its file-list separator, so this path cannot "
+                                  "be given to it (choose an --out directory and files without ',')");
+    }
+    out += (out.empty() ? "" : ",") + f;
+  }
   return out;
 }
 

@@ -44,7 +44,7 @@ std::string lastValue(const std::vector<SumoOption>& options, const std::string&
 // Splits a SUMO file list ("a.xml, b.xml") at commas, trimming blanks and dropping empty entries.
 std::vector<std::string> splitFileList(const std::string& list);
 
-// Joins file names with commas (SUMO's list syntax).
+// Joins file names with commas (SUMO's list syntax); std::invalid_argument naming a file whose path has a comma.
 std::string joinFileList(const std::vector<std::string>& files);
 
 }  // namespace eco::cosim

@@ -53,6 +53,16 @@ TEST(SumoArgs, FileListsAreTakenOutAndSplit) {
   EXPECT_THROW(parseSumoArgs({"extra.add.xml"}), std::invalid_argument);
 }
 
+TEST(SumoArgs, AFileWhosePathHasACommaIsNamedNotSplitBySumo) {
+  EXPECT_EQ(joinFileList({"a/x.xml", "b/y.xml"}), "a/x.xml,b/y.xml");
+  try {
+    joinFileList({"a/x.xml", "out/grid-35,26/ego.add.xml"});
+    FAIL() << "a comma in a path went through";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("out/grid-35,26/ego.add.xml"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SumoConfig, ReadsOptionsInAndOutsideSectionsAndResolvesFiles) {
   const fs::path d = scratch("cfg");
   const std::string cfg = write(d / "my.sumocfg", R"(<configuration>
