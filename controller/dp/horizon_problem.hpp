@@ -34,7 +34,9 @@ namespace eco::dp {
 
 constexpr int kGreenWindowFloats = 2 * kMaxGreenWindows;
 
-// The defaults of the two settings the DP-MPC exposes as options (mpc/config.hpp's --gamma, --accel-max).
+// The defaults of the two settings the DP-MPC exposes as options (mpc/config.hpp's --gamma, --accel-max). The
+// DP-MPC calibrates its gamma on the route unless one is given (--gamma auto, dp/time_price.hpp); 0.8 is the
+// weight of the bench, the tests and a DpSettings made without one.
 inline constexpr double kDefaultGamma = 0.8;
 // The baseline's driver (SUMO's default passenger car) accelerates at up to 2.6 m/s^2; at 1.5 the DP could
 // not keep the baseline's schedule through mixed's signals (docs/CONTROLLER.md).

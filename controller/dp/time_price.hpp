@@ -18,8 +18,11 @@
 
 namespace eco::dp {
 
-// The default slack over the open road's minimum time.
-constexpr double kDefaultTimeSlack = 0.05;
+// The default slack over the open road's minimum time. The open road's schedule is tighter than the baseline's,
+// which stops at reds: at 0.10 the calibrated weight holds every built corridor's time within +5 % of the
+// baseline's with no traffic (mixed -6.5 %); at 0.05 urban lost 4 points of saving, at 0.15 mixed took the later
+// greens of its last signals (+16 %) (docs/CONTROLLER.md, "The time price").
+constexpr double kDefaultTimeSlack = 0.10;
 
 struct TimePrice {
   double gamma = 0.0;

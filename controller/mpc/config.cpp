@@ -45,13 +45,13 @@ void DpMpcConfig::addOptions(po::options_description& desc) {
       "accel-max", number(&accel_max_mps2), "DP acceleration limit a_max [m/s^2], (0, 2.5]")(
       "gamma",
       po::value<std::string>()
-          ->default_value(params::showNumber(gamma))
+          ->default_value(gamma_auto ? "auto" : params::showNumber(gamma))
           ->notifier([this](const std::string& v) { setGamma(v); }),
-      "DP stage cost (gamma fuel + (1 - gamma)) dt, 0 .. 1: lower favours travel time; auto: calibrated on the "
-      "route so that the open road's trip takes its minimum time plus --time-slack (docs/CONTROLLER.md, \"The time "
-      "price\")")(
+      "DP stage cost (gamma fuel + (1 - gamma)) dt: a number 0 .. 1 (lower favours travel time), or auto: "
+      "calibrated on the route so that the open road's trip takes its minimum time plus --time-slack "
+      "(docs/CONTROLLER.md, \"The time price\")")(
       "time-slack", number(&time_slack),
-      "with --gamma auto: the open road's trip time over its minimum, a share 0 .. 1 (0.05: 5 %)")(
+      "with --gamma auto: the open road's trip time over its minimum, a share 0 .. 1 (0.1: 10 %)")(
       "cache-dir", po::value(&cache_dir), "route-DP cache directory (default $XDG_CACHE_HOME/ecodrive)")(
       "record-mpc", po::value(&record_path), "dp-mpc: write every horizon solve to FILE (for ecodrive mpc-replay)");
 }

@@ -36,9 +36,10 @@ struct DpMpcConfig {
   double corridor_margin_s = 0.0;                                   // its green windows end this much earlier
   double late_cost_per_s = dp::CorridorOptions{}.late_cost_per_s;  // its price of a second late
   double accel_max_mps2 = dp::kDefaultAccelMax_mps2;               // a_max of the DP
-  // The stage cost's weight of fuel vs time; gamma_auto (--gamma auto): calibrated on the route so that the open
-  // road's trip takes its minimum time plus time_slack (dp/time_price.hpp, resolveGamma).
-  bool gamma_auto = false;
+  // The stage cost's weight of fuel vs time; gamma_auto (--gamma auto, the default): calibrated on the route so
+  // that the open road's trip takes its minimum time plus time_slack (dp/time_price.hpp, resolveGamma); gamma is
+  // then set by resolveGamma, and is the weight a given --gamma sets otherwise.
+  bool gamma_auto = true;
   double gamma = dp::kDefaultGamma;
   double time_slack = dp::kDefaultTimeSlack;
   std::string cache_dir;  // route-DP cache ("" = the default)

@@ -169,7 +169,8 @@ std::unique_ptr<EgoController> makeController(const ScenarioConfig& c, const Rou
   const dp::TimePrice tp = resolveDpMpcGamma(geom, vcfg, soc0, &m);
   sum->gamma = m.gamma;
   if (calibrated) {
-    std::fprintf(stderr, "ecodrive: --gamma auto -> %.4f: the open road's trip %.1f s, its minimum %.1f s + %.0f %%\n",
+    std::fprintf(stderr,
+                 "ecodrive: gamma %.4f (--gamma auto): the open road's trip %.1f s, its minimum %.1f s + %.0f %%\n",
                  m.gamma, tp.t_open_s, tp.t_min_s, 100.0 * m.time_slack);
   }
   if (c.controller == "oracle") {

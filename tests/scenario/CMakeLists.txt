@@ -67,14 +67,14 @@ add_test(NAME scenario.smoke.none.eco-approach.saving
 set_tests_properties(scenario.smoke.none.eco-approach.saving PROPERTIES LABELS scenario TIMEOUT 60 FIXTURES_REQUIRED
                      "scenario.smoke.none.baseline;scenario.smoke.none.eco-approach")
 # The oracle (the whole-trip DP, paper grid: ~10 s on smoke) against dp-mpc with no traffic, both pricing time
-# by gamma alone (0.8, the default; dp-mpc without its arrival target, --trip-time-budget none): no red, and no
-# more cost of the objective both minimise.
+# by the same gamma alone (0.8, the objective check's; dp-mpc without its arrival target, --trip-time-budget none):
+# no red, and no more cost of the objective both minimise.
 function(eco_scenario_gamma_run controller)
   set(name scenario.smoke.none.gamma.${controller})
   add_test(NAME ${name}
            COMMAND ${ECO_SYSTEM_PYTHON} ${check} run --ecodrive $<TARGET_FILE:ecodrive> --work ${work} --tag gamma
                    --corridor smoke --density none --controller ${controller} --seed 42 --strict
-                   --ini ${CMAKE_SOURCE_DIR}/config/vehicle.ini -- ${ARGN})
+                   --ini ${CMAKE_SOURCE_DIR}/config/vehicle.ini -- --gamma 0.8 ${ARGN})
   set_tests_properties(${name} PROPERTIES LABELS scenario TIMEOUT 600 FIXTURES_SETUP ${name}
                        ENVIRONMENT SUMO_HOME=/usr/share/sumo)
 endfunction()

@@ -45,11 +45,12 @@ TEST(MpcConfig, HelpShowsTheDefaultsTheControllerUses) {
   c.addOptions(desc);
   std::ostringstream help;
   help << desc;
-  EXPECT_NE(help.str().find("--gamma arg (=0.8)"), std::string::npos) << help.str();
+  EXPECT_NE(help.str().find("--gamma arg (=auto)"), std::string::npos) << help.str();
+  EXPECT_NE(help.str().find("--time-slack arg (=0.1)"), std::string::npos) << help.str();
   EXPECT_NE(help.str().find("--accel-max arg (=2.5)"), std::string::npos) << help.str();
   EXPECT_NE(help.str().find("--corridor-dp arg (=on)"), std::string::npos) << help.str();
   EXPECT_EQ(help.str().find("=-1"), std::string::npos) << help.str();
-  // The defaults are the DP's own.
+  // The defaults are the DP's own (gamma: until resolveGamma calibrates it).
   const eco::dp::DpSettings s = c.settings();
   EXPECT_EQ(s.gamma, eco::dp::DpSettings{}.gamma);
   EXPECT_EQ(s.accel_max_mps2, eco::dp::DpSettings{}.accel_max_mps2);
@@ -74,7 +75,9 @@ TEST(MpcConfig, GammaAutoIsCalibratedLater) {
   EXPECT_TRUE(c.gamma_auto);
   EXPECT_EQ(c.time_slack, 0.1);
   EXPECT_EQ(errorOf(c), "");
-  EXPECT_FALSE(parsed({}).gamma_auto);
+  EXPECT_TRUE(parsed({}).gamma_auto);  // the default
+  EXPECT_EQ(parsed({}).time_slack, 0.1);
+  EXPECT_FALSE(parsed({"--gamma", "0.8"}).gamma_auto);
   try {
     parsed({"--gamma", "0.5x"});
     FAIL() << "no throw";
