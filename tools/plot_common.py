@@ -290,12 +290,19 @@ def describe_run(folder, controllers):
 
 
 def legend_report(fig, legend, axes):
-    """'legend: N entries, clear of the plots' (or 'over a plot'), measured on the laid-out figure: a legend
-    that lies over an axes can hide a curve."""
+    """'legend: N entries, clear of the plots' (or 'over a plot', or 'cut by the figure's edge'), measured on the
+    laid-out figure: a legend that lies over an axes can hide a curve, one wider than the figure loses its
+    entries' ends."""
     fig.canvas.draw()
     box = legend.get_window_extent()
-    over = any(box.overlaps(ax.get_window_extent()) for ax in axes)
-    return f"legend: {len(legend.get_texts())} entries, {'over a plot' if over else 'clear of the plots'}"
+    frame = fig.bbox
+    if box.x0 < frame.x0 or box.x1 > frame.x1 or box.y0 < frame.y0 or box.y1 > frame.y1:
+        where = "cut by the figure's edge"
+    elif any(box.overlaps(ax.get_window_extent()) for ax in axes):
+        where = "over a plot"
+    else:
+        where = "clear of the plots"
+    return f"legend: {len(legend.get_texts())} entries, {where}"
 
 
 def save(fig, out):

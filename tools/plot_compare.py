@@ -52,7 +52,7 @@ def main():
         ax[0].plot([], [], color="C1", ls=":", lw=1.2, label="stop sign")
     ax[0].set_ylabel("speed [km/h]")
     # Above the plots, so that it covers no curve.
-    legend = ax[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.01), ncol=3, fontsize=8, frameon=False)
+    legend = ax[0].legend(loc="lower center", bbox_to_anchor=(0.5, 1.01), ncol=2, fontsize=8, frameon=False)
     ax[1].set_ylabel("SoC [-]")
     ax[2].set_ylabel("cumulative fuel [g]")
     ax[2].set_xlabel("distance along the ego route [m]")
