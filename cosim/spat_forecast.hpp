@@ -66,6 +66,11 @@
 
 namespace eco::cosim {
 
+// SUMO's driver brakes for a yellow it can stop at with its vType's decel (SUMO's default passenger decel, which
+// the built corridors' ego keeps): what it could not stop for, the DP may plan to enter as well
+// (SpatOptions::yellow_entry_decel_mps2 of a run).
+constexpr double kYellowEntryDecel_mps2 = 4.5;
+
 struct SpatOptions {
   double horizon_s = 80.0;              // t_f (paper: 80 s for a 200 m horizon)
   double comfortable_decel_mps2 = 3.0;  // a_comf of the yellow rule (DpSettings::yellow_decel_mps2)

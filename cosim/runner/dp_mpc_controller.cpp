@@ -104,7 +104,10 @@ class DpMpcController final : public EgoController {
         corridor_forecast_s_(corridor_forecast_s),
         route_(egoRoute(g, config.dd_m)),
         oracle_(oracle != nullptr) {
-    if (oracle && !oracle->signal_log.empty()) logged_ = readLoggedTimings(oracle->signal_log, g, kRepeatUntil_s);
+    for (const auto& s : g.signals) oracle_entry_s_.push_back(oracleYellowEntry_s(s.position_m));
+    if (oracle && !oracle->signal_log.empty()) {
+      logged_ = readLoggedTimings(oracle->signal_log, g, kRepeatUntil_s, oracle_entry_s_);
+    }
     if (oracle) oracle_log_ = oracle->signal_log;
     const mpc::DpMpcContext context = contextOf(cfg, soc_start);
     mpc::resolveGamma(&config_, route_, context);  // the record holds the gamma the DP uses
@@ -371,13 +374,16 @@ class DpMpcController final : public EgoController {
   }
 
   // The oracle's whole-trip DP from here, once: every signal's true timings (a fixed-time program's from the
-  // bridge, an actuated one's from the first run's log). Throws std::runtime_error where an actuated signal has
+  // bridge, an actuated one's from the first run's log), each green with its permissive yellow at the limit. Throws std::runtime_error where an actuated signal has
   // no log, so the run fails with the reason instead of driving a wrong optimum. Returns its wall time, ms.
   double solveOracle(const ControlInput& in, int st) {
     std::vector<dp::CorridorSignal> sigs = corridorSignals(in, st);
     for (dp::CorridorSignal& c : sigs) {
       const SignalWindows* w = signalAt(in, c.signal_id);
-      if (w && w->exact) continue;
+      if (w && w->exact) {
+        addYellowEntry(&c, yellowIntervals(w->phases, in.t_s), oracle_entry_s_.at(c.signal_id));
+        continue;
+      }
       const std::string tls = w ? w->tls_id : "route signal " + std::to_string(c.signal_id);
       if (oracle_log_.empty()) {
         throw std::runtime_error("oracle: signal " + tls +
@@ -401,6 +407,11 @@ class DpMpcController final : public EgoController {
                  plan.points.empty() ? 0.0 : plan.points.back().fuel_g,
                  plan.points.empty() ? 0.0 : plan.points.back().soc, t.droppedWindows());
     return ms;
+  }
+
+  // The oracle's permissive yellow at a signal: the entry time at the lane's limit there (addYellowEntry).
+  double oracleYellowEntry_s(double position_m) const {
+    return route_.v_max_mps[route_.stationOf(static_cast<float>(position_m))] / (2.0 * kYellowEntryDecel_mps2);
   }
 
   // The route's signals after station st with their windows: a fixed-time signal's known over the bridge's
@@ -501,6 +512,7 @@ class DpMpcController final : public EgoController {
   bool oracle_ = false;                    // the oracle: the whole-trip DP instead of the receding horizon
   std::string oracle_log_;                 // its --oracle-signal-log ("" none)
   std::vector<dp::CorridorSignal> logged_;  // per route signal: its greens as the first run logged them
+  std::vector<double> oracle_entry_s_;      // per route signal: the oracle's permissive yellow (oracleYellowEntry_s)
   std::vector<double> signal_pos_m_;
   std::vector<double> line_m_;  // per station: the real stop line of its feature, -1 if none
   int station_ = -1;

@@ -1,6 +1,7 @@
 #include "cosim/runner/oracle_timings.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -39,13 +40,45 @@ void repeatLastCycle(dp::CorridorSignal* s, double until_s) {
   s->known_until_s = until_s;
 }
 
+// Appends [a, b) to w, merged with the last interval where they touch.
+void appendMerged(std::vector<route::GreenWindow>* w, double a, double b) {
+  if (!w->empty() && a - w->back().end_s < kContiguous_s) {
+    w->back().end_s = std::max(w->back().end_s, b);
+  } else {
+    w->push_back({a, b});
+  }
+}
+
 }  // namespace
 
+void addYellowEntry(dp::CorridorSignal* s, const std::vector<route::GreenWindow>& yellows, double entry_s) {
+  if (!(entry_s > 0.0)) return;
+  auto y = yellows.begin();
+  for (route::GreenWindow& g : s->green) {
+    // The yellow that ends after this green and began by its end (a green given part of it already included).
+    while (y != yellows.end() && y->end_s <= g.end_s + kContiguous_s) ++y;
+    if (y != yellows.end() && y->start_s <= g.end_s + kContiguous_s) {
+      g.end_s = std::max(g.end_s, std::min(y->start_s + entry_s, y->end_s));
+    }
+  }
+}
+
+std::vector<route::GreenWindow> yellowIntervals(const std::vector<PhaseEvent>& phases, double t_now_s) {
+  std::vector<route::GreenWindow> out;
+  double start_s = phases.empty() || std::isnan(phases.front().start_s) ? t_now_s : phases.front().start_s;
+  for (const PhaseEvent& p : phases) {
+    if (isYellowState(p.state)) appendMerged(&out, start_s, p.min_end_s);
+    start_s = p.min_end_s;
+  }
+  return out;
+}
+
 std::vector<dp::CorridorSignal> readLoggedTimings(const std::string& path, const RouteGeometry& g,
-                                                  double repeat_until_s) {
+                                                  double repeat_until_s, const std::vector<double>& yellow_entry_s) {
   std::ifstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot read the signal log (signals.csv of a first run)");
   std::vector<dp::CorridorSignal> out(g.signals.size());
+  std::vector<std::vector<route::GreenWindow>> yellow(g.signals.size());
   for (size_t i = 0; i < out.size(); ++i) out[i].signal_id = static_cast<int>(i);
   std::string line;
   if (!std::getline(f, line) || line != kHeader) {
@@ -67,14 +100,13 @@ std::vector<dp::CorridorSignal> readLoggedTimings(const std::string& path, const
     const double a = number(cell[2], where), b = number(cell[3], where);
     dp::CorridorSignal& s = out[id];
     s.known_until_s = std::max(s.known_until_s, b);
-    if (cell[4] != "G" && cell[4] != "g") continue;
-    if (!s.green.empty() && a - s.green.back().end_s < kContiguous_s) {
-      s.green.back().end_s = std::max(s.green.back().end_s, b);
-    } else {
-      s.green.push_back({a, b});
-    }
+    if (cell[4] == "G" || cell[4] == "g") appendMerged(&s.green, a, b);
+    if (cell[4] == "y" || cell[4] == "Y") appendMerged(&yellow[id], a, b);
   }
-  for (dp::CorridorSignal& s : out) repeatLastCycle(&s, repeat_until_s);
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (i < yellow_entry_s.size()) addYellowEntry(&out[i], yellow[i], yellow_entry_s[i]);
+    repeatLastCycle(&out[i], repeat_until_s);
+  }
   return out;
 }
 

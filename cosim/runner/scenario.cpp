@@ -57,9 +57,6 @@ constexpr double kSignalRangeExtra_m = 50.0;     // signals reported beyond the 
 constexpr double kBeyondSumo_m = 1000.0;
 constexpr double kWarnEvery_s = 60.0;            // progress line period
 constexpr double kCorridorSlowest_mps = 5.0;     // the corridor DP's forecast covers a trip at this mean speed
-// SUMO's driver brakes for a yellow it can stop at with its vType's decel (SUMO's default passenger decel,
-// which the built corridors' ego keeps): what it could not stop for, the DP may plan to enter as well.
-constexpr double kYellowEntryDecel_mps2 = 4.5;
 
 // A signal (interrupt.hpp) ends the run at the step it is noticed.
 void throwIfInterrupted() {

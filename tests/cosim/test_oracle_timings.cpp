@@ -39,6 +39,40 @@ TEST(OracleTimings, LoggedGreensThenTheLastCycleRepeated) {
   EXPECT_DOUBLE_EQ(s[0].known_until_s, 260.0);
 }
 
+// Each green a yellow follows ends the entry time into it, never past the yellow; one with a red after it keeps
+// its end. The logged cycle repeats with the longer greens.
+TEST(OracleTimings, AGreenEndsItsPermissiveYellowLaterWithinTheYellow) {
+  dp::CorridorSignal s{0, {{10, 40}, {70, 100}, {130, 150}}, 200};
+  addYellowEntry(&s, {{40, 43}, {100, 101}, {160, 163}}, 2.0);
+  EXPECT_DOUBLE_EQ(s.green[0].end_s, 42.0);
+  EXPECT_DOUBLE_EQ(s.green[1].end_s, 101.0);  // a 1 s yellow: entered within it only
+  EXPECT_DOUBLE_EQ(s.green[2].end_s, 150.0);  // red after it
+  addYellowEntry(&s, {{40, 43}}, 2.0);         // given again: no further
+  EXPECT_DOUBLE_EQ(s.green[0].end_s, 42.0);
+
+  const std::vector<PhaseEvent> phases = {{'G', 5.0, 40.0, 40.0, 40.0, 1.0},
+                                          {'y', kUnknownStart_s, 43.0, 43.0, 43.0, 1.0},
+                                          {'r', kUnknownStart_s, 70.0, 70.0, 70.0, 1.0},
+                                          {'G', kUnknownStart_s, 100.0, 100.0, 100.0, 1.0},
+                                          {'y', kUnknownStart_s, 103.0, 103.0, 103.0, 1.0}};
+  const std::vector<route::GreenWindow> y = yellowIntervals(phases, 20.0);
+  ASSERT_EQ(y.size(), 2u);
+  EXPECT_DOUBLE_EQ(y[0].start_s, 40.0);
+  EXPECT_DOUBLE_EQ(y[0].end_s, 43.0);
+  EXPECT_DOUBLE_EQ(y[1].start_s, 100.0);
+
+  const std::string path = writeLog("oracle_timings_yellow.csv",
+                                    "signal_id,position_m,t_start_s,t_end_s,state\n"
+                                    "tl,500.00,10.00,40.00,G\ntl,500.00,40.00,43.00,y\ntl,500.00,43.00,70.00,r\n"
+                                    "tl,500.00,70.00,100.00,G\ntl,500.00,100.00,103.00,y\ntl,500.00,103.00,130.00,r\n");
+  const std::vector<dp::CorridorSignal> logged = readLoggedTimings(path, oneSignalRoad(), 200.0, {2.5});
+  ASSERT_GE(logged[0].green.size(), 3u);
+  EXPECT_DOUBLE_EQ(logged[0].green[0].end_s, 42.5);
+  EXPECT_DOUBLE_EQ(logged[0].green[1].end_s, 102.5);
+  EXPECT_DOUBLE_EQ(logged[0].green[2].start_s, 130.0);
+  EXPECT_DOUBLE_EQ(logged[0].green[2].end_s, 162.5);
+}
+
 TEST(OracleTimings, BadLogsAreNamedWithTheLine) {
   const RouteGeometry g = oneSignalRoad();
   const std::string header = writeLog("oracle_timings_header.csv", "id,pos\n");
