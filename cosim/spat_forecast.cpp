@@ -265,7 +265,7 @@ SignalWindows signalWindows(const std::string& tls_id, int link_index, std::vect
   const double a = std::max(options.comfortable_decel_mps2, 1e-3);
   const bool cannot_stop = speed_mps * speed_mps / (2.0 * a) >= distance_m;
   w.yellow_as_green = isYellowState(w.state_now) && cannot_stop;
-  const double y = options.yellow_entry_decel_mps2 > 0.0 ? speed_mps / (2.0 * options.yellow_entry_decel_mps2) : 0.0;
+  const double y = yellowEntry_s(speed_mps, options.yellow_entry_decel_mps2);
   w.events = crossingIntervals(phases, t_now_s, cannot_stop, y, options.horizon_s);
   // The car's own extension of a running green: E + min(lead, max-gap), or the permissive yellow's E + entry
   // where that is later, never both (a car late for the detector meets the yellow at E).

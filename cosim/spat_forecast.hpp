@@ -71,6 +71,12 @@ namespace eco::cosim {
 // (SpatOptions::yellow_entry_decel_mps2 of a run).
 constexpr double kYellowEntryDecel_mps2 = 4.5;
 
+// The permissive yellow's entry time of a car at speed_mps: the first v / (2 b) s of a yellow count as green
+// (SpatOptions::yellow_entry_decel_mps2 = b; 0: none).
+inline double yellowEntry_s(double speed_mps, double decel_mps2) {
+  return decel_mps2 > 0.0 ? speed_mps / (2.0 * decel_mps2) : 0.0;
+}
+
 struct SpatOptions {
   double horizon_s = 80.0;              // t_f (paper: 80 s for a 200 m horizon)
   double comfortable_decel_mps2 = 3.0;  // a_comf of the yellow rule (DpSettings::yellow_decel_mps2)

@@ -104,11 +104,13 @@ class DpMpcController final : public EgoController {
         corridor_forecast_s_(corridor_forecast_s),
         route_(egoRoute(g, config.dd_m)),
         oracle_(oracle != nullptr) {
-    for (const auto& s : g.signals) oracle_entry_s_.push_back(oracleYellowEntry_s(s.position_m));
-    if (oracle && !oracle->signal_log.empty()) {
-      logged_ = readLoggedTimings(oracle->signal_log, g, kRepeatUntil_s, oracle_entry_s_);
+    if (oracle) {
+      for (const auto& s : g.signals) oracle_entry_s_.push_back(oracleYellowEntry_s(s.position_m));
+      if (!oracle->signal_log.empty()) {
+        logged_ = readLoggedTimings(oracle->signal_log, g, kRepeatUntil_s, oracle_entry_s_);
+      }
+      oracle_log_ = oracle->signal_log;
     }
-    if (oracle) oracle_log_ = oracle->signal_log;
     const mpc::DpMpcContext context = contextOf(cfg, soc_start);
     mpc::resolveGamma(&config_, route_, context);  // the record holds the gamma the DP uses
     mpc_ = mpc::makeDpMpc(config_, route_, context);
@@ -374,8 +376,9 @@ class DpMpcController final : public EgoController {
   }
 
   // The oracle's whole-trip DP from here, once: every signal's true timings (a fixed-time program's from the
-  // bridge, an actuated one's from the first run's log), each green with its permissive yellow at the limit. Throws std::runtime_error where an actuated signal has
-  // no log, so the run fails with the reason instead of driving a wrong optimum. Returns its wall time, ms.
+  // bridge, an actuated one's from the first run's log), each green with its permissive yellow at the limit.
+  // Throws std::runtime_error where an actuated signal has no log, so the run fails with the reason instead of
+  // driving a wrong optimum. Returns its wall time, ms.
   double solveOracle(const ControlInput& in, int st) {
     std::vector<dp::CorridorSignal> sigs = corridorSignals(in, st);
     for (dp::CorridorSignal& c : sigs) {
@@ -411,7 +414,7 @@ class DpMpcController final : public EgoController {
 
   // The oracle's permissive yellow at a signal: the entry time at the lane's limit there (addYellowEntry).
   double oracleYellowEntry_s(double position_m) const {
-    return route_.v_max_mps[route_.stationOf(static_cast<float>(position_m))] / (2.0 * kYellowEntryDecel_mps2);
+    return yellowEntry_s(route_.v_max_mps[route_.stationOf(static_cast<float>(position_m))], kYellowEntryDecel_mps2);
   }
 
   // The route's signals after station st with their windows: a fixed-time signal's known over the bridge's
