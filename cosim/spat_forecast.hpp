@@ -62,14 +62,14 @@
 
 #include "cosim/spat_history.hpp"
 #include "cosim/traffic_sim.hpp"
+#include "dp/horizon_problem.hpp"
 #include "route/route.hpp"
 
 namespace eco::cosim {
 
-// SUMO's driver brakes for a yellow it can stop at with its vType's decel (SUMO's default passenger decel, which
-// the built corridors' ego keeps): what it could not stop for, the DP may plan to enter as well
-// (SpatOptions::yellow_entry_decel_mps2 of a run).
-constexpr double kYellowEntryDecel_mps2 = 4.5;
+// SUMO's driver brakes for a yellow it can stop at with its vType's decel (dp::kDriverStopDecel_mps2): what it
+// could not stop for, the DP may plan to enter as well (SpatOptions::yellow_entry_decel_mps2 of a run).
+constexpr double kYellowEntryDecel_mps2 = dp::kDriverStopDecel_mps2;
 
 // The permissive yellow's entry time of a car at speed_mps: the first v / (2 b) s of a yellow count as green
 // (SpatOptions::yellow_entry_decel_mps2 = b; 0: none).

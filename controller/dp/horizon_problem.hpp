@@ -42,6 +42,10 @@ inline constexpr double kDefaultGamma = 0.8;
 // not keep the baseline's schedule through mixed's signals (docs/CONTROLLER.md).
 inline constexpr double kDefaultAccelMax_mps2 = 2.5;
 
+// The deceleration at which the driver model brakes for a red or a yellow it can still stop at: SUMO's Krauss
+// driver at its vType's decel, 4.5 m/s^2 for SUMO's default passenger car, which the built corridors' ego keeps.
+inline constexpr double kDriverStopDecel_mps2 = 4.5;
+
 // Weights of the stage cost and comfort limits; not vehicle data, set by the controller configuration.
 struct DpSettings {
   // stage cost (gamma * mdot_f + (1 - gamma)) * dt; mdot_f in g/s, dt in s
@@ -53,6 +57,12 @@ struct DpSettings {
   // cheapest way to lose time is a crawl or a pulse-and-glide between 1.5 and 5.5 m/s in first gear, which
   // the plant pays with converter slip and an engine restart per pulse (docs/CONTROLLER.md).
   float v_min_moving_mps = 4.0f;
+  // A car nearer a red stop line than v^2 / (2 b) is braked by its driver model even where the green comes
+  // before it would arrive: the DP's crossings of a green still to come start v_lim / (2 b) after its start
+  // (v_lim the limit at the line), so that a plan meeting a green's start is not braked short of the line.
+  // Urban, no traffic: 327.6 g without, 323.1 g with a lead of 1 s, 319.6 g with v_lim / 9 = 1.54 s
+  // (docs/CONTROLLER.md). 0: a green counts from its start.
+  float red_check_decel_mps2 = static_cast<float>(kDriverStopDecel_mps2);
 };
 
 // A route-long DP's step limits (the route DP, the corridor DP): the settings' weight and comfort limits, the

@@ -43,6 +43,14 @@ void departAtAxisEnd(const GridSpec& grid, float* w) {
   w[2 * n + 1] = kOpenEnd_s;
 }
 
+// Each green window of w still to come starts lead_s later (DpSettings::red_check_decel_mps2); one too short
+// for that is left as it is (a departure-only window).
+void delayComingGreens(float lead_s, float* w) {
+  for (int i = 0; i < kMaxGreenWindows && w[2 * i] < w[2 * i + 1]; ++i) {
+    if (w[2 * i] > 0.0f && w[2 * i + 1] - w[2 * i] > 2.0f * lead_s) w[2 * i] += lead_s;
+  }
+}
+
 }  // namespace
 
 void buildHorizonProblem(const route::Route& route, int station, double t_now_s, const route::SpatForecast& spat,
@@ -90,6 +98,9 @@ void buildHorizonProblem(const route::Route& route, int station, double t_now_s,
       const double end_s = spat.t_now_s + spat.horizon_s;
       float* w = p.green_windows.data() + static_cast<size_t>(k) * kGreenWindowFloats;
       route::relativeGreenWindows(*f, end_s, t_now_s, kMaxGreenWindows - (open_beyond_forecast ? 1 : 0), w);
+      if (settings.red_check_decel_mps2 > 0.0f) {
+        delayComingGreens(route.v_max_mps[s] / (2.0f * settings.red_check_decel_mps2), w);
+      }
       if (open_beyond_forecast) openBeyond(static_cast<float>(end_s - t_now_s), w);
       departAtAxisEnd(grid, w);
     }

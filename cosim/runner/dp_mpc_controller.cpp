@@ -192,6 +192,9 @@ class DpMpcController final : public EgoController {
     const auto has = [&](int k) { return k >= 0 && k <= last && route_.feature[k] != Feature::kNone; };
     if (st < last && has(st + 1) && line_m_[st + 1] >= 0.0 && line_m_[st + 1] <= d) ++st;
     if (st > 0 && has(st) && line_m_[st] > d) --st;
+    // A stop sign served stays passed while the car creeps to its line: planned again from before the line,
+    // the car would be stopped there once more at every step it moves (a stop-go chatter, a restart each).
+    if (st < last && served_stop_ == st + 1 && lineOf(st + 1) - d < kSnap_m) return st + 1;
     // Standing just before the next station: the car is there, unless that station holds it.
     if (st < last && lineOf(st + 1) - d < kSnap_m && in.ego.speed_mps < kStandingSpeed_mps) {
       *hold = holdsAt(in, st + 1);

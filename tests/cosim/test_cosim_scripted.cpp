@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "cosim/route_geometry.hpp"
 #include "cosim/scripted_sim.hpp"
@@ -215,6 +216,7 @@ struct ClosedLoopResult {
   bool arrived = false;
   int red = 0, solves = 0, not_met = 0;
   double soc_min = 1.0, soc_max = 0.0;
+  std::vector<double> halts_m;  // where the command fell to 0 from a speed (the car told to stop)
 };
 
 // Drives the scripted road with the dp-mpc controller and the plant adapter in closed loop, in strict speed
@@ -240,6 +242,7 @@ ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, mpc::DpMpcConfig o, d
   SpatOptions spat;
   spat.horizon_s = o.corridor_dp ? corridor_forecast_s : o.tf_s;
   ClosedLoopResult res;
+  double last_cmd_mps = -1.0;
   EgoState s = sim.egoState();
   while (sim.egoInNetwork() && sim.time_s() < 400.0) {
     ControlInput in;
@@ -253,6 +256,8 @@ ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, mpc::DpMpcConfig o, d
     in.soc = plant.soc();
     const ControlOutput co = ctl->step(in);
     res.solves += co.solved ? 1 : 0;
+    if (co.speed_cmd_mps == 0.0 && last_cmd_mps > 0.0) res.halts_m.push_back(s.distance_m);
+    last_cmd_mps = co.speed_cmd_mps;
     sim.setEgoSpeed(co.speed_cmd_mps);
     const double v0 = s.speed_mps;
     sim.step();
@@ -282,6 +287,19 @@ TEST(ScriptedSim, DpMpcClosedLoopInStrictMode) {
   EXPECT_LE(res.not_met, 5);
   EXPECT_GE(res.soc_min, cfg.vehicle.soc_min);
   EXPECT_LE(res.soc_max, cfg.vehicle.soc_max);
+}
+
+// A stop sign is served once: the car is told to stop at its line once, then creeps over it and leaves
+// without being stopped again (planned from before the line at every step it moves, it would be).
+TEST(ScriptedSim, DpMpcStopsOnceAtAStopSign) {
+  mpc::DpMpcConfig o;
+  o.corridor_dp = false;
+  const ClosedLoopResult res = driveClosedLoop(road(), o, 0.0, 250.0);
+  EXPECT_TRUE(res.arrived);
+  EXPECT_EQ(res.red, 0);
+  const auto at_sign = std::count_if(res.halts_m.begin(), res.halts_m.end(),
+                                     [](double x_m) { return std::fabs(x_m - 700.0) < 5.0; });
+  EXPECT_EQ(at_sign, 1) << res.halts_m.size() << " halts in all";
 }
 
 // With the corridor DP, a fixed-time signal beyond the sensing range at the start (SUMO reports about 3 km

@@ -46,6 +46,44 @@ TEST(Spat, YellowRuleAndRelativeWindows) {
   EXPECT_EQ(route::relativeGreenWindows(near, 25.0 + 80.0, 26.0, 1, w), 1);
 }
 
+// A green still to come is crossed from v_lim / (2 b) after its start (the driver model's red check); a
+// green already running, and a window too short for the lead, keep their start.
+TEST(Spat, ComingGreensStartAfterTheRedCheckLead) {
+  const GridSpec g = coarseGrid();
+  const BenchScenario sc = makeBenchScenario(g, vehicle());
+  DpSettings plain;
+  plain.red_check_decel_mps2 = 0.0f;
+  const DpSettings led;
+  const RouteValue rv = solveRouteDp(sc.route, g, vehicle(), plain, sc.soc_start);
+  int moved = 0, kept_open = 0;
+  for (int station : {0, 10, 40, 80, 120}) {
+    for (double t_s : {0.0, 17.0, 41.0}) {
+      const CarState x{8.0f, sc.soc_start, 0.0f};
+      const route::SpatForecast f = forecastFixedTime(sc.route, sc.signals, station, t_s, x.v_mps, g.tf_s(), plain);
+      HorizonProblem a, b;
+      buildHorizonProblem(sc.route, station, t_s, f, rv, g, plain, x, &a);
+      buildHorizonProblem(sc.route, station, t_s, f, rv, g, led, x, &b);
+      for (int k = 0; k < a.n_steps; ++k) {
+        if (!a.signalWindows(k)) continue;
+        const float lead_s = sc.route.v_max_mps[station + k + 1] / (2.0f * led.red_check_decel_mps2);
+        ASSERT_GT(lead_s, 0.5f);
+        for (int w = 0; w < kMaxGreenWindows; ++w) {
+          const float a0 = a.windows(k)[2 * w], a1 = a.windows(k)[2 * w + 1];
+          const float b0 = b.windows(k)[2 * w], b1 = b.windows(k)[2 * w + 1];
+          if (a0 + lead_s > g.t(g.n_t - 1)) continue;  // past the axis' last node: a departure there
+          EXPECT_FLOAT_EQ(b1, a1);
+          const bool coming = a0 > 0.0f && a1 - a0 > 2.0f * lead_s;
+          EXPECT_FLOAT_EQ(b0, coming ? a0 + lead_s : a0) << "station " << station << " t " << t_s << " window " << w;
+          moved += coming ? 1 : 0;
+          kept_open += a0 == 0.0f && a1 > 0.0f ? 1 : 0;
+        }
+      }
+    }
+  }
+  EXPECT_GT(moved, 5);
+  EXPECT_GT(kept_open, 0);
+}
+
 TEST(Transition, LerpFeasibleRoundsTheBoundaryToTheNearerNode) {
   EXPECT_FLOAT_EQ(lerpFeasible(10.0f, 20.0f, 0.25f), 12.5f);
   EXPECT_FLOAT_EQ(lerpFeasible(10.0f, kInfeasibleCost, 0.4f), 10.0f);
