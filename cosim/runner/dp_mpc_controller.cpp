@@ -24,6 +24,13 @@ constexpr double kStopMargin_m = 0.5;       // a planned stop ends this far befo
 constexpr double kStopSignServed_s = 1.0;   // standing at a stop sign this long serves it
 constexpr double kFilterRange_m = 150.0;    // signals farther than this are the DP's business only
 constexpr double kProfileDecelMax_mps2 = 4.5;
+// A stop planned at a line from a crawl (a queue that moved up; the car behind a stop sign's queue) is closed
+// up as a driver does: at up to this speed, braking at kCloseUpDecel_mps2 to the line. The plan's one step
+// into the stop stands for a v^2-linear glide that the DP did not choose for its time (1 m/s over 8 m:
+// 16 s, with the engine on); below its lowest moving speed between lines (DpSettings::v_min_moving_mps) the
+// DP has no other way to reach the line.
+constexpr double kCloseUpSpeed_mps = 4.0;
+constexpr double kCloseUpDecel_mps2 = 1.5;
 // The fallback's eco-approach: towards a signal not green at arrival, brake at this rate to stop at its line
 // (harder only where the car is already closer than this rate needs).
 constexpr double kEcoApproachDecel_mps2 = 2.0;
@@ -294,7 +301,10 @@ class DpMpcController final : public EgoController {
     const double a =
         std::clamp((v_t * v_t - v * v) / (2.0 * rem), -kProfileDecelMax_mps2, mpc::kProfileAccelMax_mps2);
     if (v_t < 0.05 && s_t - d < 0.3) return 0.0;
-    return a * in.dt_s + std::sqrt(a * a * in.dt_s * in.dt_s + v * v);
+    const double v_profile = a * in.dt_s + std::sqrt(a * a * in.dt_s * in.dt_s + v * v);
+    if (!(v_t < 0.05 && v < kCloseUpSpeed_mps)) return v_profile;
+    const double v_close = std::min(kCloseUpSpeed_mps, std::sqrt(2.0 * kCloseUpDecel_mps2 * std::max(s_t - d, 0.0)));
+    return std::max(v_profile, std::min(v_close, v + mpc::kProfileAccelMax_mps2 * in.dt_s));
   }
 
   // The safety filter's signal rule: before the nearest signal within kFilterRange_m, stop unless the car

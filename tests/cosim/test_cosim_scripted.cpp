@@ -217,6 +217,7 @@ struct ClosedLoopResult {
   int red = 0, solves = 0, not_met = 0;
   double soc_min = 1.0, soc_max = 0.0;
   std::vector<double> halts_m;  // where the command fell to 0 from a speed (the car told to stop)
+  std::vector<EgoState> trace;  // the car's state after every step
 };
 
 // Drives the scripted road with the dp-mpc controller and the plant adapter in closed loop, in strict speed
@@ -264,6 +265,7 @@ ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, mpc::DpMpcConfig o, d
     res.red += static_cast<int>(sim.lastEvents().ego_red_light.size());
     if (!sim.egoInNetwork()) break;
     s = sim.egoState();
+    res.trace.push_back(s);
     const auto po = plant.step(static_cast<float>(v0), static_cast<float>((s.speed_mps - v0) / in.dt_s), 0.0f,
                                static_cast<float>(in.dt_s), co.split);
     res.not_met += po.demand_met ? 0 : 1;
@@ -300,6 +302,29 @@ TEST(ScriptedSim, DpMpcStopsOnceAtAStopSign) {
   const auto at_sign = std::count_if(res.halts_m.begin(), res.halts_m.end(),
                                      [](double x_m) { return std::fabs(x_m - 700.0) < 5.0; });
   EXPECT_EQ(at_sign, 1) << res.halts_m.size() << " halts in all";
+}
+
+// Behind a leader slower than the DP's lowest moving speed, the stop planned at a stop sign is closed up at a
+// driver's pace, not glided into over the plan's last step (2 m/s over 10 m: 10 s).
+TEST(ScriptedSim, DpMpcClosesUpToAStopSignFromACrawl) {
+  ScriptedRoad r = road();
+  r.signals.clear();
+  r.leader = ScriptedLeader{"lead", 40.0, 2.0, 5.0};
+  mpc::DpMpcConfig o;
+  o.corridor_dp = false;
+  const ClosedLoopResult res = driveClosedLoop(r, o, 0.0, 250.0);
+  double t_10m = -1.0, t_stand = -1.0;
+  for (size_t k = 0; k < res.trace.size(); ++k) {
+    const EgoState& e = res.trace[k];
+    if (t_10m < 0.0 && e.distance_m >= 690.0) t_10m = 0.1 * static_cast<double>(k);
+    if (t_10m >= 0.0 && e.speed_mps < 0.01 && e.distance_m > 695.0) {
+      t_stand = 0.1 * static_cast<double>(k);
+      break;
+    }
+  }
+  ASSERT_GE(t_10m, 0.0);
+  ASSERT_GE(t_stand, 0.0) << "no standstill at the stop sign";
+  EXPECT_LT(t_stand - t_10m, 6.3) << "5.1 s closed up, 7.4 s glided";
 }
 
 // With the corridor DP, a fixed-time signal beyond the sensing range at the start (SUMO reports about 3 km

@@ -66,9 +66,11 @@ add_test(NAME scenario.smoke.none.eco-approach.saving
                  --baseline baseline)
 set_tests_properties(scenario.smoke.none.eco-approach.saving PROPERTIES LABELS scenario TIMEOUT 60 FIXTURES_REQUIRED
                      "scenario.smoke.none.baseline;scenario.smoke.none.eco-approach")
-# The oracle (the whole-trip DP, paper grid: ~10 s on smoke) against dp-mpc with no traffic, both pricing time
-# by the same gamma alone (0.8, the objective check's; dp-mpc without its arrival target, --trip-time-budget none):
-# no red, and no more cost of the objective both minimise.
+# The oracle (the whole-trip DP on the paper grid with a 1 s time axis: ~4 s on smoke) against dp-mpc with no
+# traffic, both pricing time by the same gamma alone (0.8, the objective check's; dp-mpc without its arrival
+# target, --trip-time-budget none): no red, and no more cost of the objective both minimise. The paper grid's 2 s
+# axis, fixed at the oracle's one solve, rounds a green's start by up to half a node against it: 81.20 there
+# against dp-mpc's 81.11 (80.63 on 1 s).
 function(eco_scenario_gamma_run controller)
   set(name scenario.smoke.none.gamma.${controller})
   add_test(NAME ${name}
@@ -78,7 +80,7 @@ function(eco_scenario_gamma_run controller)
   set_tests_properties(${name} PROPERTIES LABELS scenario TIMEOUT 600 FIXTURES_SETUP ${name}
                        ENVIRONMENT SUMO_HOME=/usr/share/sumo)
 endfunction()
-eco_scenario_gamma_run(oracle)
+eco_scenario_gamma_run(oracle --grid 35,26,80,23,30)
 eco_scenario_gamma_run(dp-mpc --trip-time-budget none)
 add_test(NAME scenario.smoke.none.gamma.oracle.objective
          COMMAND ${ECO_SYSTEM_PYTHON} ${check} objective --dir ${work}/smoke/none.gamma --controller oracle
