@@ -22,6 +22,7 @@ add_library(eco_cosim_core STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/dp_mpc_controller.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/eco_approach.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/leader_follow.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/runner/lane_choice.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/signal_log.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/oracle_timings.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/runner/interrupt.cpp

@@ -105,6 +105,7 @@ void ScriptedTrafficSim::insertEgo(const EgoSpec& ego) {
   ego_pending_ = true;
   ego_pos_m_ = ego.depart_pos_m;
   ego_v_mps_ = ego.depart_speed_mps;
+  ego_lane_ = 0;
 }
 
 void ScriptedTrafficSim::step() {
@@ -142,7 +143,7 @@ ScriptedTrafficSim::SpeedCaps ScriptedTrafficSim::ownSpeedCaps(double dt, double
   const double b = road_.ego_decel_mps2;
   SpeedCaps caps;
   caps.v_own_mps = std::min(road_.speed_limit_mps, v + road_.ego_accel_mps2 * dt);
-  if (road_.leader) {
+  if (road_.leader && ego_lane_ == 0) {
     const double gap = leaderPos_m() - road_.leader->length_m - ego_pos_m_ - road_.ego_min_gap_m;
     const double vl = road_.leader->speed_mps;
     if (leaderPos_m() - road_.leader->length_m > ego_pos_m_ - 1.0)
@@ -206,7 +207,7 @@ void ScriptedTrafficSim::bookEgoEvents(double old_pos_m, double t_next, double v
     if (isRedState(st)) events_.ego_red_light.push_back(RedLightEvent{sig.id, 0, st, t_next, v_new_mps});
     if (isYellowState(st)) events_.ego_yellow.push_back(RedLightEvent{sig.id, 0, st, t_next, v_new_mps});
   }
-  if (road_.leader) {
+  if (road_.leader && ego_lane_ == 0) {
     const double lead_back = road_.leader->start_pos_m + road_.leader->speed_mps * t_next - road_.leader->length_m;
     const double lead_back_before = lead_back - road_.leader->speed_mps * dt;
     if (lead_back < road_.length_m && ego_pos_m_ > lead_back && old_pos_m <= lead_back_before) {
@@ -240,7 +241,29 @@ EgoState ScriptedTrafficSim::egoState() {
   return s;
 }
 
-LeaderInfo ScriptedTrafficSim::leader(double range_m) {
+LeaderInfo ScriptedTrafficSim::leader(double range_m) { return ego_lane_ == 0 ? leaderOnLane0(range_m) : LeaderInfo{}; }
+
+NeighborLane ScriptedTrafficSim::neighborLane(int direction, double range_m) {
+  NeighborLane n;
+  const int target = ego_lane_ + direction;
+  n.usable = ego_in_ && road_.passing_lane && (target == 0 || target == 1);
+  if (n.usable && target == 0) n.leader = leaderOnLane0(range_m);
+  return n;
+}
+
+void ScriptedTrafficSim::changeEgoLane(int direction, double) {
+  const int target = ego_lane_ + direction;
+  if (!ego_in_ || !road_.passing_lane || (target != 0 && target != 1)) return;
+  if (target == 0 && road_.leader) {
+    const double lead_front = leaderPos_m(), lead_back = lead_front - road_.leader->length_m;
+    const double ego_back = ego_pos_m_ - road_.ego_length_m;
+    const bool clear = ego_pos_m_ + road_.ego_min_gap_m <= lead_back || ego_back >= lead_front + road_.ego_min_gap_m;
+    if (!clear) return;  // SUMO's change would wait for the gap
+  }
+  ego_lane_ = target;
+}
+
+LeaderInfo ScriptedTrafficSim::leaderOnLane0(double range_m) const {
   LeaderInfo info;
   if (!road_.leader || !ego_in_) return info;
   const double front = leaderPos_m();

@@ -1,7 +1,7 @@
 #pragma once
 // ScriptedTrafficSim: a TrafficSim without SUMO, for unit tests of the bridge and of the controllers.
 //
-// The road is straight and flat or on a constant grade, one lane, cut into edges "e0", "e1", ... at each
+// The road is straight and flat or on a constant grade, one lane (or two: ScriptedRoad::passing_lane), cut into edges "e0", "e1", ... at each
 // signal and stop sign (so the route geometry finds them through laneLinks(), as it does in SUMO). Signals
 // run fixed-time programs from their offset; an optional leader drives at a constant speed. The ego moves
 // like a SUMO vehicle with Euler integration: each step its speed becomes the commanded one (or its own
@@ -40,6 +40,9 @@ struct ScriptedRoad {
   std::vector<ScriptedSignal> signals;
   std::vector<double> stop_signs_m;  // stop lines of stop signs
   std::optional<ScriptedLeader> leader;
+  // A second lane left of the first, free of traffic (the leader keeps to lane 0); the ego changes into it
+  // at once when asked, and back when it is clear of the leader by its minGap.
+  bool passing_lane = false;
   double step_length_s = 0.1;
   // The ego's type.
   double ego_accel_mps2 = 2.6;
@@ -67,6 +70,8 @@ class ScriptedTrafficSim final : public TrafficSim {
   void setEgoSpeedMode(int mode) override { speed_mode_ = mode; }
   EgoState egoState() override;
   LeaderInfo leader(double range_m) override;
+  NeighborLane neighborLane(int direction, double range_m) override;
+  void changeEgoLane(int direction, double duration_s) override;
   std::vector<SignalAhead> signalsAhead(double range_m) override;
   double egoMinGap_m() override { return road_.ego_min_gap_m; }
   double egoLength_m() override { return road_.ego_length_m; }
@@ -87,10 +92,13 @@ class ScriptedTrafficSim final : public TrafficSim {
   SignalProgram programAt(const ScriptedSignal& s, double t_s) const;
   // The ego's front position on the road (tests).
   double egoPosition_m() const { return ego_pos_m_; }
+  int egoLane() const { return ego_lane_; }
 
  private:
   int edgeIndex(const std::string& edge_or_lane) const;
   double leaderPos_m() const;
+  // The leader within range_m ahead of the ego's front, were the ego on lane 0.
+  LeaderInfo leaderOnLane0(double range_m) const;
   // The own driver's speed for the next step and its parts (each a speed it can still stop from; 1e9: no cap).
   struct SpeedCaps {
     double v_own_mps = 0.0;   // limit, acceleration and every cap below
@@ -121,6 +129,7 @@ class ScriptedTrafficSim final : public TrafficSim {
   int speed_mode_ = kSpeedModeDefault;
   double stop_sign_wait_s_ = 0.0;  // time stopped at the current stop sign
   int stop_sign_done_ = -1;        // index of the last stop sign served
+  int ego_lane_ = 0;               // 1: the passing lane
   StepEvents events_;
 };
 

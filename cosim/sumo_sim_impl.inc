@@ -159,6 +159,42 @@ class SumoSimBase : public TrafficSim {
     return info;
   }
 
+  NeighborLane neighborLane(int direction, double range_m) override {
+    requireEgo("neighborLane");
+    const std::string& id = ego_.id;
+    NeighborLane n;
+    const std::string edge = guard("vehicle.getRoadID", id, [&] { return Api::Vehicle::getRoadID(id); });
+    if (edge.empty() || edge[0] == ':') return n;  // on a junction
+    const int target = guard("vehicle.getLaneIndex", id, [&] { return Api::Vehicle::getLaneIndex(id); }) + direction;
+    const std::string own = guard("vehicle.getLaneID", id, [&] { return Api::Vehicle::getLaneID(id); });
+    const std::string beside = edge + "_" + std::to_string(target);
+    double own_length = -1.0, beside_length = -1.0;
+    for (const auto& b : guard("vehicle.getBestLanes", id, [&] { return Api::Vehicle::getBestLanes(id); })) {
+      if (b.laneID == own) own_length = b.length;
+      if (b.laneID == beside && b.allowsContinuation) beside_length = b.length;
+    }
+    n.usable = beside_length >= 0.0 && beside_length >= own_length;
+    if (!n.usable) return n;
+    const int mode = direction > 0 ? 0b010 : 0b011;  // leaders (bit 1) on the left (bit 0 clear) or right lane
+    for (const auto& v : guard("vehicle.getNeighbors", id, [&] { return Api::Vehicle::getNeighbors(id, mode); })) {
+      const double gap = v.second + egoMinGap_m();  // measured like getLeader's: from the front plus minGap
+      if (v.first.empty() || gap > range_m || gap >= n.leader.gap_m) continue;
+      n.leader.present = true;
+      n.leader.id = v.first;
+      n.leader.gap_m = gap;
+      n.leader.speed_mps = guard("vehicle.getSpeed", v.first, [&] { return Api::Vehicle::getSpeed(v.first); });
+    }
+    return n;
+  }
+
+  void changeEgoLane(int direction, double duration_s) override {
+    requireEgo("changeEgoLane");
+    guard("vehicle.changeLaneRelative", ego_.id, [&] {
+      Api::Vehicle::changeLaneRelative(ego_.id, direction, duration_s);
+      return 0;
+    });
+  }
+
   std::vector<SignalAhead> signalsAhead(double range_m) override {
     requireEgo("signalsAhead");
     const auto next = guard("vehicle.getNextTLS", ego_.id, [&] { return Api::Vehicle::getNextTLS(ego_.id); });

@@ -121,6 +121,12 @@ struct LeaderInfo {
   double accel_mps2 = 0.0;  // SUMO's acceleration of the leader over the last step (the horizon's prediction)
 };
 
+// A lane beside the ego's, for the lane choice (runner/lane_choice.hpp).
+struct NeighborLane {
+  bool usable = false;  // it is on the ego's edge and continues the ego's route at least as far as its own lane
+  LeaderInfo leader;    // the nearest car ahead on it within the range asked for
+};
+
 // What the ego is doing after the last step.
 struct EgoState {
   double distance_m = 0.0;  // along the route (route_geometry.hpp), internal lanes included
@@ -230,6 +236,11 @@ class TrafficSim {
   virtual EgoState egoState() = 0;
   // The car ahead within range_m of the ego's front (present = false if none).
   virtual LeaderInfo leader(double range_m) = 0;
+  // The lane beside the ego's (direction +1 left, -1 right) and its leader within range_m.
+  virtual NeighborLane neighborLane(int direction, double range_m) = 0;
+  // Asks the ego's lane-change model for the lane beside its own (+1 left, -1 right), held for duration_s
+  // while it waits for a safe gap.
+  virtual void changeEgoLane(int direction, double duration_s) = 0;
   // The signals ahead on the ego's route within range_m, nearest first, with their live programs.
   virtual std::vector<SignalAhead> signalsAhead(double range_m) = 0;
   // The ego's minGap and length (from its vehicle type), metres.

@@ -340,6 +340,7 @@ DriveTotals drive(RunParts& r, double t_depart_s, SpatHistory history) {
   t.t_depart_s = t_depart_s;
   bool armed = false;
   double next_note = t_depart_s + kWarnEvery_s;
+  LaneChoice lanes(c.lane_choice);
   while (true) {
     throwIfInterrupted();
     ControlInput in;
@@ -354,7 +355,10 @@ DriveTotals drive(RunParts& r, double t_depart_s, SpatHistory history) {
     in.soc = r.plant.soc();
     const ControlOutput co = r.ctl.step(in);
     countSolve(co, &sum, &t);
-    if (commands) sim.setEgoSpeed(co.speed_cmd_mps);
+    if (commands) {
+      sim.setEgoSpeed(co.speed_cmd_mps);
+      if (chooseLane(sim, r.geom, dist, s, in.leader, &lanes) != 0) ++sum.lane_requests;
+    }
     const double v_prev = s.speed_mps;
     sim.step();
     countEvents(sim.lastEvents(), r.ego_id, &sum);
@@ -468,7 +472,7 @@ std::string summaryJson(const RunSummary& s) {
       {"teleports_all", s.teleports_all}, {"overrides", s.overrides}, {"override_causes", s.override_causes},
       {"filter_steps", s.filter_steps}, {"infeasible_horizons", s.infeasible_horizons},
       {"infeasible_causes", s.infeasible_causes}, {"incomplete_plans", s.incomplete_plans},
-      {"leader_horizons", s.leader_horizons}, {"leader_relaxed", s.leader_relaxed}, {"solves", s.solves},
+      {"leader_horizons", s.leader_horizons}, {"lane_requests", s.lane_requests}, {"leader_relaxed", s.leader_relaxed}, {"solves", s.solves},
       {"solver_ms_mean", s.solver_ms_mean}, {"solver_ms_var", s.solver_ms_var}, {"solver_ms_max", s.solver_ms_max},
       {"engine_correction_max_nm", s.engine_correction_max_nm}, {"time_demand_not_met_s", s.time_demand_not_met_s}};
   ordered_json& balance = j["energy_balance"] = ordered_json::object();

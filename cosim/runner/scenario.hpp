@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "cosim/runner/eco_approach.hpp"
+#include "cosim/runner/lane_choice.hpp"
 #include "mpc/config.hpp"
 #include "plant/energy_balance.hpp"
 #include "plant/model_gap.hpp"
@@ -68,6 +69,7 @@ struct ScenarioConfig {
   std::string spat_record, spat_feed;
   double spat_feed_max_age_s = 1.0;
   EcoApproachOptions eco;  // eco-approach
+  LaneChoiceOptions lane_choice;  // the commanded ego's lane changes (dp-mpc, eco-approach)
   mpc::DpMpcConfig mpc;    // dp-mpc and oracle (its options: mpc/config.hpp)
   std::string oracle_signal_log;  // oracle: the signals.csv of a first run (actuated signals' timings); "" none
   std::string vehicle_ini;  // "" = config/vehicle.ini
@@ -101,6 +103,7 @@ struct RunSummary {
   int overrides = 0;  // steps where SUMO applied a speed other than the command
   std::map<std::string, int> override_causes;
   std::map<std::string, int> infeasible_causes;  // ControlOutput::infeasible_cause -> horizons
+  int lane_requests = 0;  // lane changes the lane choice asked SUMO for (lane_choice.hpp)
   int filter_steps = 0;  // steps where the controller's own safety filter capped its command
   int infeasible_horizons = 0;
   int incomplete_plans = 0;  // horizons whose plan broke a constraint beyond the first step (first step applied)

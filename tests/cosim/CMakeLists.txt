@@ -1,5 +1,6 @@
 # Tests of the SUMO bridge (cosim/). Added from cosim/CMakeLists.txt, so only when SUMO is found.
-#   test_cosim_spat, test_spat_feed, test_cosim_scripted, test_ego_plant, test_eco_approach: no SUMO at run time (eco_cosim_core), label unit.
+#   test_cosim_spat, test_spat_feed, test_cosim_scripted, test_ego_plant, test_eco_approach, test_lane_choice: no SUMO
+#   at run time (eco_cosim_core), label unit.
 #   test_cosim_sumo: the integration test on tests/data/cosim_straight (libsumo and libtraci), label cosim.
 
 # The tiny test network, built by netconvert into the build tree (generated, never committed).
@@ -29,7 +30,7 @@ add_custom_command(
 add_custom_target(eco_cosim_test_net DEPENDS ${ECO_COSIM_TEST_NET_DIR}/straight.net.xml
                   ${ECO_COSIM_TEST_NET_DIR}/straight.rou.xml ${ECO_COSIM_TEST_NET_DIR}/straight.sumocfg)
 
-foreach(name test_cosim_spat test_spat_feed test_cosim_scripted test_ego_plant test_sumo_args test_eco_approach
+foreach(name test_cosim_spat test_spat_feed test_cosim_scripted test_ego_plant test_sumo_args test_eco_approach test_lane_choice
              test_input_guards test_oracle_timings)
   add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   target_link_libraries(${name} PRIVATE eco_cosim_core GTest::gtest_main)

@@ -196,6 +196,7 @@ TEST(ScriptedSim, ForecastMatchesWhatTheSignalThenShows) {
 
 #include "cosim/runner/controllers.hpp"
 #include "cosim/runner/ego_plant.hpp"
+#include "cosim/runner/lane_choice.hpp"
 #include "mpc/mpc_record.hpp"
 #include "params/vehicle_config.hpp"
 
@@ -214,7 +215,7 @@ ScriptedRoad twoSignalRoad(double length_m, double a_m, double b_m) {
 
 struct ClosedLoopResult {
   bool arrived = false;
-  int red = 0, solves = 0, not_met = 0;
+  int red = 0, solves = 0, not_met = 0, collisions = 0, lane_requests = 0;
   double soc_min = 1.0, soc_max = 0.0;
   std::vector<double> halts_m;  // where the command fell to 0 from a speed (the car told to stop)
   std::vector<EgoState> trace;  // the car's state after every step
@@ -223,8 +224,9 @@ struct ClosedLoopResult {
 // Drives the scripted road with the dp-mpc controller and the plant adapter in closed loop, in strict speed
 // mode (nothing but the controller keeps the car out of the reds), the signals sensed within sensing_m.
 // corridor_forecast_s: the bridge's forecast span with the corridor DP on (SpatOptions::horizon_s).
+// lanes: the lane choice, asked at every step as the co-simulation does (none: the car keeps its lane).
 ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, mpc::DpMpcConfig o, double corridor_forecast_s,
-                                 double sensing_m) {
+                                 double sensing_m, LaneChoice* lanes = nullptr) {
   ScriptedTrafficSim sim(road);
   sim.start(SimStartSpec{});
   const RouteGeometry g = buildRouteGeometry(sim, sim.routeEdges("ego_route"));
@@ -260,9 +262,11 @@ ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, mpc::DpMpcConfig o, d
     if (co.speed_cmd_mps == 0.0 && last_cmd_mps > 0.0) res.halts_m.push_back(s.distance_m);
     last_cmd_mps = co.speed_cmd_mps;
     sim.setEgoSpeed(co.speed_cmd_mps);
+    if (lanes) res.lane_requests += chooseLane(sim, g, s.distance_m, s, in.leader, lanes) != 0 ? 1 : 0;
     const double v0 = s.speed_mps;
     sim.step();
     res.red += static_cast<int>(sim.lastEvents().ego_red_light.size());
+    res.collisions += static_cast<int>(sim.lastEvents().collisions.size());
     if (!sim.egoInNetwork()) break;
     s = sim.egoState();
     res.trace.push_back(s);
@@ -325,6 +329,28 @@ TEST(ScriptedSim, DpMpcClosesUpToAStopSignFromACrawl) {
   ASSERT_GE(t_10m, 0.0);
   ASSERT_GE(t_stand, 0.0) << "no standstill at the stop sign";
   EXPECT_LT(t_stand - t_10m, 6.3) << "5.1 s closed up, 7.4 s glided";
+}
+
+// Behind a car at 8 m/s on a 17.9 m/s road with a free lane beside, the lane choice takes the car past it;
+// without it the car follows all the way.
+TEST(ScriptedSim, DpMpcPassesASlowCarOnTheLaneBeside) {
+  ScriptedRoad r;
+  r.length_m = 1500.0;
+  r.speed_limit_mps = 17.9;
+  r.leader = ScriptedLeader{"slow", 80.0, 8.0, 5.0};
+  r.passing_lane = true;
+  mpc::DpMpcConfig o;
+  o.corridor_dp = false;
+  LaneChoice lanes{LaneChoiceOptions{}};
+  const ClosedLoopResult passed = driveClosedLoop(r, o, 0.0, 250.0, &lanes);
+  const ClosedLoopResult followed = driveClosedLoop(r, o, 0.0, 250.0);
+  ASSERT_TRUE(passed.arrived);
+  EXPECT_EQ(passed.collisions, 0);
+  EXPECT_EQ(followed.collisions, 0);
+  EXPECT_GE(passed.lane_requests, 1);
+  // The slow car reaches the road's end at (1500 - 80) / 8 = 177.5 s.
+  EXPECT_LT(passed.trace.size() * 0.1, 150.0) << "the car did not pass";
+  EXPECT_TRUE(!followed.arrived || followed.trace.size() * 0.1 > 170.0) << "without the lane choice it followed";
 }
 
 // With the corridor DP, a fixed-time signal beyond the sensing range at the start (SUMO reports about 3 km

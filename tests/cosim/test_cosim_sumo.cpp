@@ -4,7 +4,7 @@
 //  - the route geometry (length, signal position and link, grade, limits) and the distance coordinate
 //    against SUMO's odometer, internal lane included;
 //  - the SPaT forecast made at one instant against the states SUMO then shows for 80 s;
-//  - the leader reading against SUMO's positions;
+//  - the leader reading against SUMO's positions, the lane beside and a lane-change request;
 //  - red-light violations only in strict mode; a dead TraCI port gives a fatal error.
 #include <gtest/gtest.h>
 #include <libsumo/libsumo.h>
@@ -81,6 +81,31 @@ TEST(CosimSumo, LeaderReadingMatchesSumoPositions) {
                               libsumo::Vehicle::getLanePosition("ego");
   EXPECT_NEAR(l.gap_m, expected_gap, 1e-6);
   EXPECT_FALSE(sim->leader(expected_gap - 5.0).present);
+  sim->close();
+}
+
+// The lane beside: on lane 0 of the two-lane arterial the left lane is usable and empty (the leader keeps to
+// lane 0), the right one does not exist; asked for the left lane, SUMO moves the ego there and the leader of
+// lane 0 is then the right lane's.
+TEST(CosimSumo, NeighborLaneAndLaneChangeRequest) {
+  auto sim = makeLibsumoSim();
+  startWithEgo(*sim);
+  const NeighborLane left = sim->neighborLane(1, 200.0);
+  EXPECT_TRUE(left.usable);
+  EXPECT_FALSE(left.leader.present);
+  EXPECT_FALSE(sim->neighborLane(-1, 200.0).usable);
+  ASSERT_TRUE(sim->leader(200.0).present);
+  sim->changeEgoLane(1, 3.0);
+  for (int k = 0; k < 50 && libsumo::Vehicle::getLaneIndex("ego") == 0; ++k) sim->step();
+  EXPECT_EQ(libsumo::Vehicle::getLaneIndex("ego"), 1);
+  const NeighborLane right = sim->neighborLane(-1, 200.0);
+  EXPECT_TRUE(right.usable);
+  ASSERT_TRUE(right.leader.present);
+  EXPECT_EQ(right.leader.id, "lead");
+  EXPECT_NEAR(right.leader.gap_m, libsumo::Vehicle::getLanePosition("lead") - libsumo::Vehicle::getLength("lead") -
+                                      libsumo::Vehicle::getLanePosition("ego"), 1e-6);
+  EXPECT_FALSE(sim->neighborLane(1, 200.0).usable);
+  EXPECT_FALSE(sim->leader(200.0).present);
   sim->close();
 }
 

@@ -113,7 +113,11 @@ void addScenarioOptions(po::options_description& desc, cosim::ScenarioConfig& c,
       "the configuration's own")(
       "sumo-output", po::bool_switch(&c.sumo_output), "also write SUMO's fcd.xml and tripinfo.xml (needs --out)")(
       "strict", po::bool_switch(&c.strict),
-      "switch SUMO's safe-speed and red-light checks off for the commanded ego: the controller alone keeps it safe");
+      "switch SUMO's safe-speed and red-light checks off for the commanded ego: the controller alone keeps it safe")(
+      "lane-choice", po::value(&c.lane_choice.enabled)->default_value(c.lane_choice.enabled, "on"),
+      "on | off: dp-mpc and eco-approach ask for the lane beside when the car ahead holds them 2 m/s below the "
+      "limit and that lane is faster (cosim/runner/lane_choice.hpp); off: SUMO's lane-change model alone, as "
+      "for the baseline");
   addControllerOptions(desc, c, text);
 }
 
