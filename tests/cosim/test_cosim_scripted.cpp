@@ -198,6 +198,7 @@ TEST(ScriptedSim, ForecastMatchesWhatTheSignalThenShows) {
 #include "cosim/runner/ego_plant.hpp"
 #include "cosim/runner/lane_choice.hpp"
 #include "mpc/mpc_record.hpp"
+#include "scripted_roads.hpp"
 #include "params/vehicle_config.hpp"
 
 namespace eco::cosim {
@@ -334,11 +335,7 @@ TEST(ScriptedSim, DpMpcClosesUpToAStopSignFromACrawl) {
 // Behind a car at 8 m/s on a 17.9 m/s road with a free lane beside, the lane choice takes the car past it;
 // without it the car follows all the way.
 TEST(ScriptedSim, DpMpcPassesASlowCarOnTheLaneBeside) {
-  ScriptedRoad r;
-  r.length_m = 1500.0;
-  r.speed_limit_mps = 17.9;
-  r.leader = ScriptedLeader{"slow", 80.0, 8.0, 5.0};
-  r.passing_lane = true;
+  const ScriptedRoad r = test::slowCarRoad(80.0, 8.0);
   mpc::DpMpcConfig o;
   o.corridor_dp = false;
   LaneChoice lanes{LaneChoiceOptions{}};

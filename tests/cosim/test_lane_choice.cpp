@@ -5,6 +5,7 @@
 #include "cosim/route_geometry.hpp"
 #include "cosim/runner/lane_choice.hpp"
 #include "cosim/scripted_sim.hpp"
+#include "scripted_roads.hpp"
 
 namespace eco::cosim {
 namespace {
@@ -88,12 +89,7 @@ TEST(LaneChoice, NotNearAJunctionNotInAQueueAndNotTooOften) {
 // Through the sim: on the scripted road's passing lane the request is made and carried out, and the slow
 // car ahead is no longer the ego's leader.
 TEST(LaneChoice, ChangesToThePassingLaneOfTheScriptedRoad) {
-  ScriptedRoad r;
-  r.length_m = 1500.0;
-  r.speed_limit_mps = 17.9;
-  r.leader = ScriptedLeader{"slow", 60.0, 9.0, 5.0};
-  r.passing_lane = true;
-  ScriptedTrafficSim sim(r);
+  ScriptedTrafficSim sim(test::slowCarRoad(60.0, 9.0));
   sim.start(SimStartSpec{});
   const RouteGeometry g = buildRouteGeometry(sim, sim.routeEdges("ego_route"));
   EgoSpec e;
