@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace eco::cosim {
@@ -239,6 +240,17 @@ eco::route::RouteSpec RouteGeometry::toRouteSpec(const std::string& name, double
   for (const auto& r : signals) spec.signals.push_back({r.id, static_cast<float>(r.position_m)});
   for (const auto& st : stop_signs) spec.stop_signs_m.push_back(static_cast<float>(st.position_m));
   return spec;
+}
+
+double RouteGeometry::distanceToNextLine_m(double s_m) const {
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& sig : signals) {
+    if (sig.position_m >= s_m) d = std::min(d, sig.position_m - s_m);
+  }
+  for (const auto& st : stop_signs) {
+    if (st.position_m >= s_m) d = std::min(d, st.position_m - s_m);
+  }
+  return d;
 }
 
 std::vector<SignalAhead> routeSignalsBeyond(TrafficSim& sim, const RouteGeometry& g, double distance_m,

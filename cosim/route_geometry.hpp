@@ -68,6 +68,8 @@ struct RouteGeometry {
   double elevationAt(double s_m) const;
   // The route signal with this tls id whose stop line is nearest position_m, within tol_m; -1 if none.
   int matchSignal(const std::string& tls_id, double position_m, double tol_m = 30.0) const;
+  // The distance from s_m to the nearest signal or stop-sign line at or ahead of it (+inf: none).
+  double distanceToNextLine_m(double s_m) const;
   // For eco::route::buildRoute: speed and grade zones, signals (ids as here) and stop signs.
   eco::route::RouteSpec toRouteSpec(const std::string& name, double dd_m) const;
 };

@@ -40,12 +40,7 @@ int chooseLane(TrafficSim& sim, const RouteGeometry& geom, double distance_m, co
   s.speed_mps = ego.speed_mps;
   s.limit_mps = geom.speedLimitAt(distance_m);
   s.leader = leader;
-  for (const auto& sig : geom.signals) {
-    if (sig.position_m >= distance_m) s.junction_ahead_m = std::min(s.junction_ahead_m, sig.position_m - distance_m);
-  }
-  for (const auto& st : geom.stop_signs) {
-    if (st.position_m >= distance_m) s.junction_ahead_m = std::min(s.junction_ahead_m, st.position_m - distance_m);
-  }
+  s.junction_ahead_m = geom.distanceToNextLine_m(distance_m);
   if (!choice->held(s)) return 0;  // the neighbours and the signal are read only for a car its leader holds
   const auto signals = sim.signalsAhead(choice->options().range_m);
   if (!signals.empty() && !isGreenState(signals.front().state)) s.red_ahead_m = signals.front().distance_m;

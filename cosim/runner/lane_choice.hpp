@@ -65,8 +65,7 @@ class LaneChoice {
   double last_request_s_ = -std::numeric_limits<double>::infinity();
 };
 
-// Reads the scene from the sim (the nearest junction from the route geometry's signals and stop signs past
-// distance_m), decides, and hands a request to the sim. Returns the direction asked for (0: none).
+// Reads the scene from the sim (the nearest junction from the route geometry), decides, and hands a request to the sim. Returns the direction asked for (0: none).
 int chooseLane(TrafficSim& sim, const RouteGeometry& geom, double distance_m, const EgoState& ego,
                const LeaderInfo& leader, LaneChoice* choice);
 

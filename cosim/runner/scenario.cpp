@@ -472,7 +472,8 @@ std::string summaryJson(const RunSummary& s) {
       {"teleports_all", s.teleports_all}, {"overrides", s.overrides}, {"override_causes", s.override_causes},
       {"filter_steps", s.filter_steps}, {"infeasible_horizons", s.infeasible_horizons},
       {"infeasible_causes", s.infeasible_causes}, {"incomplete_plans", s.incomplete_plans},
-      {"leader_horizons", s.leader_horizons}, {"lane_requests", s.lane_requests}, {"leader_relaxed", s.leader_relaxed}, {"solves", s.solves},
+      {"leader_horizons", s.leader_horizons}, {"lane_requests", s.lane_requests},
+      {"leader_relaxed", s.leader_relaxed}, {"solves", s.solves},
       {"solver_ms_mean", s.solver_ms_mean}, {"solver_ms_var", s.solver_ms_var}, {"solver_ms_max", s.solver_ms_max},
       {"engine_correction_max_nm", s.engine_correction_max_nm}, {"time_demand_not_met_s", s.time_demand_not_met_s}};
   ordered_json& balance = j["energy_balance"] = ordered_json::object();

@@ -52,6 +52,9 @@ TEST(ScriptedSim, RouteGeometryFindsSignalsStopSignsGradeAndLimits) {
   EXPECT_NEAR(g.distanceOf(1, "e1_0", 12.5), 412.5, 1e-9);
   EXPECT_EQ(g.matchSignal("J1", 395.0), 0);
   EXPECT_EQ(g.matchSignal("J1", 300.0), -1);
+  EXPECT_NEAR(g.distanceToNextLine_m(150.0), 250.0, 1e-9);  // the signal
+  EXPECT_NEAR(g.distanceToNextLine_m(450.0), 250.0, 1e-9);  // the stop sign
+  EXPECT_TRUE(std::isinf(g.distanceToNextLine_m(750.0)));
   // The DP's Route builds from it.
   const auto route = eco::route::buildRoute(g.toRouteSpec("scripted", 10.0));
   EXPECT_EQ(route.stations(), 101);
