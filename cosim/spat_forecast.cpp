@@ -70,7 +70,7 @@ void checkProgram(const SignalProgram& program, int link_index) {
 // at_least_s (spat_forecast.hpp); nominal_s when none was seen.
 void likelyDuration(const SpatHistory* history, const std::string& tls, int phase, double at_least_s, double mn,
                     double mx, double nominal_s, double* likely_s, double* var_s2) {
-  const double s0 = 0.5 * (mx - mn);
+  const double s0 = (mx - mn) / std::sqrt(12.0);
   if (mx - mn < 1e-9) {
     *likely_s = mn;
     *var_s2 = 0.0;

@@ -28,7 +28,7 @@ PhaseStats SpatHistory::stats(const std::string& tls_id, int phase, double at_le
   if (d == it->second.durations.end()) return st;
   double sum = 0.0, sq = 0.0;
   for (double x : d->second) {
-    if (x <= at_least_s) continue;
+    if (x < at_least_s - kSameDuration_s) continue;
     ++st.n;
     sum += x;
     sq += x * x;

@@ -25,10 +25,13 @@ struct PhaseStats {
 class SpatHistory {
  public:
   static constexpr int kKeep = 20;
+  // A duration seen counts for a running phase that has lasted up to this much longer (s): the phase that
+  // always ended at its minimum is, at its minimum, about to end again, not unknown.
+  static constexpr double kSameDuration_s = 0.5;
 
   void observe(const SignalProgram& program, double t_now_s);
-  // The durations of `phase` of signal tls_id seen to be longer than at_least_s (the time already spent in it
-  // when it runs; 0 for a coming phase). n = 0 when none.
+  // The durations of `phase` of signal tls_id seen to be at least at_least_s, to kSameDuration_s (the time
+  // already spent in it when it runs; 0 for a coming phase). n = 0 when none.
   PhaseStats stats(const std::string& tls_id, int phase, double at_least_s = 0.0) const;
 
  private:

@@ -287,6 +287,7 @@ TEST(SpatHistory, KeepsTheDurationsOfPhasesSeenToBeginAndEnd) {
   EXPECT_EQ(h.stats("A", 2).n, 3);
   EXPECT_NEAR(h.stats("A", 2).mean_s, 25.0, 1e-9);
   EXPECT_EQ(h.stats("A", 0, 20.0).n, 0);  // none lasted longer than 20 s
+  EXPECT_EQ(h.stats("A", 0, 17.0).n, 3);  // at the duration it always had, the phase is about to end again
   EXPECT_EQ(h.stats("B", 0).n, 0);
   // The phase running at the first observation began at an unknown time: it gives no duration.
   SpatHistory first;
@@ -318,6 +319,19 @@ TEST(SpatForecast, ActuatedEventsBoundTheLikelyEnd) {
   const SpatHistory h20 = learned(20, 22.0, 14.0);
   const auto w20 = forecastSignal(actuatedProgram(0, 12.0, 0.1), 0, 0.0, 300.0, 10.0, chanceOpts(200.0), &h20);
   EXPECT_GT(w20.events[0].confidence, g.confidence);
+}
+
+TEST(SpatForecast, ARunningPhaseAtItsUsualEndIsForecastToEndThere) {
+  // The cross green (red for the ego) ended at its minimum, 10 s, in each of 5 cycles; it is at 10 s now.
+  const SpatHistory h = learned(5, 10.0, 10.0);
+  const auto at_min = forecastSignal(actuatedProgram(2, 10.0, 0.0), 0, 0.0, 300.0, 10.0, chanceOpts(200.0), &h);
+  const auto before = forecastSignal(actuatedProgram(2, 9.0, 1.0), 0, 0.0, 300.0, 10.0, chanceOpts(200.0), &h);
+  ASSERT_FALSE(at_min.events.empty());
+  EXPECT_NEAR(at_min.events[0].likely_end_s, 2.0, 1e-9);  // now, then the 2 s all-red
+  EXPECT_GE(at_min.events[0].confidence, before.events[0].confidence);
+  ASSERT_FALSE(at_min.green.empty());
+  // 2 s + z s with s^2 = s0^2 / 6, s0 = 20 s / sqrt(12): 5.9 s; unknown (nothing seen that long), 18.5 s.
+  EXPECT_LT(at_min.green[0].start_s, 6.0);
 }
 
 TEST(SpatForecast, ChanceWindowsHoldTheRobustOnesAndGrowWithWhatIsLearned) {
