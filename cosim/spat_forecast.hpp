@@ -25,9 +25,10 @@
 // What it knows, as a roadside unit's SPaT message (SAE J2735 MovementEvent) says it: for each coming phase
 // (PhaseEvent), and so for each block (SpatEvent), a minimum, a maximum and a likely end time with a
 // confidence. The likely duration of a phase is learned from what the signal did earlier in the run
-// (SpatHistory): the mean d of the durations seen (for the running phase, of those longer than the time
-// already spent in it), with variance
-// s^2 = var_seen + s0^2 / (n + 1), s0 = (max - min) / 2 the spread known before any is seen, n the count;
+// (SpatHistory): the mean d of the durations seen (for the running phase, of those at least as long as the
+// time already spent in it), with variance
+// s^2 = var_seen + s0^2 / (n + 1), s0 = (max - min) / sqrt(12) the spread known before any is seen (a
+// duration equally likely anywhere in [min, max]), n the count;
 // with none seen, the program's nominal duration and s0. Blocks add means and variances. The confidence is
 // P(|end - likely| <= kLikelyTolerance_s) of a normal law with that spread (1 for an exact end).
 //
@@ -36,8 +37,8 @@
 //  - chance-constrained (SpatOptions::chance, the default): the green of block k is taken from the start
 //    quantile to the end quantile, [clamp(likely_start + z s_start, E_k, L_k), clamp(likely_end - z s_end,
 //    E_k + m_k, L_k + M_k)], z = SpatOptions::chance_z (1.645: each bound is passed with probability 5 %).
-//    It holds the robust window, and equals it for exact signals (s = 0) and before anything is learned
-//    (z s0 spans most of [min, max]). Where that is empty, a kDepartureOnly_s window at its start lets a
+//    It holds the robust window and equals it for exact signals (s = 0); before anything is learned z s0
+//    is about half of [min, max]. Where that is empty, a kDepartureOnly_s window at its start lets a
 //    car stopped at the line leave there in the DP's plan. A crossing so planned may meet the end of green early; the car then
 //    sees a yellow, which it crosses only where it cannot stop (the yellow rule below), else it stops.
 //
