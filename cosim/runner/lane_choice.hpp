@@ -19,7 +19,10 @@
 //   it moves faster than min_speed_mps, no signal or stop line is within junction_clear_m ahead,
 //   u(own) < limit - held_mps                    (the leader holds it),
 //   lane d is usable (exists on this edge and continues the route as far as the own lane),
-//   u(d) >= u(own) + gain_mps and lane d's leader is no nearer than the own one,
+//   u(d) >= u(own) + gain_mps, and lane d's leader is no nearer than the own one or leaves room to move in
+//   ahead of it (gap >= s_0 + T_min v, the standstill gap and the shortest headway the leader constraint
+//   accepts after a cut-in, mpc::FollowRule: a stream passing on the faster lane is joined, not waited out
+//   behind the slow car),
 // and not within hold_s of its last request.
 #include <limits>
 
@@ -61,6 +64,7 @@ class LaneChoice {
 
  private:
   double expectedSpeed_mps(const LeaderInfo& leader, const LaneScene& scene) const;
+  double minCutInGap_m(const LaneScene& scene) const;  // s_0 + T_min v
   LaneChoiceOptions o_;
   double last_request_s_ = -std::numeric_limits<double>::infinity();
 };

@@ -55,8 +55,14 @@ TEST(LaneChoice, TakesTheRightLaneWhenTheLeftIsNoFaster) {
   s.left.leader = car(50.0, 11.0);  // only 1 m/s faster: below the 1.5 m/s gain
   EXPECT_EQ(c.decide(s), -1);
   LaneChoice c2{LaneChoiceOptions{}};
-  s.right.leader = car(20.0, 17.0);  // faster, but nearer than the own leader
-  EXPECT_EQ(c2.decide(s), 0);
+  s.right.leader = car(20.0, 17.0);  // faster and nearer than the own leader, but 2 s ahead
+  EXPECT_EQ(c2.decide(s), -1);
+  LaneChoice c4{LaneChoiceOptions{}};
+  s.right.leader = car(7.0, 17.0);  // within 3 m + 0.5 s: no room to move in ahead of it
+  EXPECT_EQ(c4.decide(s), 0);
+  LaneChoice c5{LaneChoiceOptions{}};
+  s.right.leader = car(-2.0, 17.0);  // beside the car
+  EXPECT_EQ(c5.decide(s), 0);
   LaneChoice c3{LaneChoiceOptions{}};
   s.right.usable = false;
   s.right.leader = LeaderInfo{};
