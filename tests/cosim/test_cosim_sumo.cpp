@@ -283,8 +283,9 @@ namespace {
 
 // On the urban corridor with heavy traffic (detectors extend the actuated greens): forecasts made every
 // 3 s for every link of every signal must hold against what SUMO then shows: exact for fixed-time
-// signals, and for the actuated TL16 and TL19 green only where SUMO is green. SUMO's state read after a
-// step is the state during that step, [t - dt, t); the forecast is checked at mid-step.
+// signals, and for the actuated TL16 and TL19 green only where SUMO is green in the robust reading, and wrong
+// at most as often as the chance-constrained reading allows (5 % at each bound) with nothing learned. SUMO's
+// state read after a step is the state during that step, [t - dt, t); the forecast is checked at mid-step.
 TEST(CosimSumo, SpatForecastHoldsOnUrbanFixedAndActuated) {
   const std::string cfg = std::string(ECO_BINARY_DIR) + "/sumo_networks/urban/urban.sumocfg";
   auto sim = makeLibsumoSim();
@@ -293,14 +294,18 @@ TEST(CosimSumo, SpatForecastHoldsOnUrbanFixedAndActuated) {
   s.extra_args = {"--route-files", std::string(ECO_BINARY_DIR) + "/sumo_networks/urban/urban.heavy.rou.xml"};
   sim->start(s);
   struct Made {
-    SignalWindows w;
+    SignalWindows w, chance;
     double made_s;
     bool actuated;
   };
   std::vector<Made> made;
   SpatOptions o;
   o.horizon_s = 80.0;
+  o.chance = false;
+  SpatOptions oc = o;
+  oc.chance = true;
   long checked_fixed = 0, checked_actuated_green = 0, wrong_fixed = 0, wrong_actuated = 0, leads_seen = 0;
+  long checked_chance = 0, wrong_chance = 0;
   const auto ids = sim->signalIds();
   while (sim->time_s() < 600.0) {
     sim->step();
@@ -318,10 +323,11 @@ TEST(CosimSumo, SpatForecastHoldsOnUrbanFixedAndActuated) {
       const char c = state[m.w.tls_id][m.w.link_index];
       const bool green_fc = isGreenAt(m.w, t_mid);
       if (m.actuated) {
-        if (green_fc) {
-          ++checked_actuated_green;
-          if (!isGreenState(c)) ++wrong_actuated;
-        }
+        checked_actuated_green += green_fc ? 1 : 0;
+        wrong_actuated += green_fc && !isGreenState(c) ? 1 : 0;
+        const bool green_chance = isGreenAt(m.chance, t_mid);
+        checked_chance += green_chance ? 1 : 0;
+        wrong_chance += green_chance && !isGreenState(c) ? 1 : 0;
       } else {
         ++checked_fixed;
         if (green_fc != isGreenState(c)) ++wrong_fixed;
@@ -338,19 +344,22 @@ TEST(CosimSumo, SpatForecastHoldsOnUrbanFixedAndActuated) {
         }
         p.detector_lead_s.clear();
         for (int link = 0; link < static_cast<int>(p.phases[0].state.size()); ++link) {
-          made.push_back(Made{forecastSignal(p, link, t, 500.0, 0.0, o), t, p.type != SignalProgramType::kFixedTime});
+          made.push_back(Made{forecastSignal(p, link, t, 500.0, 0.0, o), forecastSignal(p, link, t, 500.0, 0.0, oc), t,
+                              p.type != SignalProgramType::kFixedTime});
         }
       }
     }
   }
   sim->close();
-  std::printf("fixed-time checks %ld (wrong %ld); actuated certain-green checks %ld (wrong %ld)\n", checked_fixed,
-              wrong_fixed, checked_actuated_green, wrong_actuated);
+  std::printf("fixed-time checks %ld (wrong %ld); actuated green checks %ld (wrong %ld), chance-constrained %ld (wrong %ld)\n",
+              checked_fixed, wrong_fixed, checked_actuated_green, wrong_actuated, checked_chance, wrong_chance);
   EXPECT_GT(leads_seen, 0) << "the actuated programs' own loops, 2 s (detector-gap) before their lines";
   EXPECT_GT(checked_fixed, 100000);
   EXPECT_GT(checked_actuated_green, 10000);
   EXPECT_EQ(wrong_fixed, 0) << "of " << checked_fixed;
   EXPECT_EQ(wrong_actuated, 0) << "of " << checked_actuated_green;
+  EXPECT_GT(checked_chance, 10000);
+  EXPECT_LE(wrong_chance, 0.05 * checked_chance);
 }
 
 }  // namespace
