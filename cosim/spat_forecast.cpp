@@ -66,8 +66,8 @@ void checkProgram(const SignalProgram& program, int link_index) {
   }
 }
 
-// Likely duration and variance of a phase lasting mn .. mx s, from the durations seen longer than
-// at_least_s (spat_forecast.hpp); nominal_s when none was seen.
+// Likely duration and variance of a phase lasting mn .. mx s, from the durations seen at least at_least_s
+// long (spat_forecast.hpp); nominal_s when none was seen.
 void likelyDuration(const SpatHistory* history, const std::string& tls, int phase, double at_least_s, double mn,
                     double mx, double nominal_s, double* likely_s, double* var_s2) {
   const double s0 = (mx - mn) / std::sqrt(12.0);

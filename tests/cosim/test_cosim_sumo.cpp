@@ -351,7 +351,7 @@ TEST(CosimSumo, SpatForecastHoldsOnUrbanFixedAndActuated) {
     }
   }
   sim->close();
-  std::printf("fixed-time checks %ld (wrong %ld); actuated green checks %ld (wrong %ld), chance-constrained %ld (wrong %ld)\n",
+  std::printf("fixed-time checks %ld (wrong %ld); actuated green checks %ld (wrong %ld), chance %ld (wrong %ld)\n",
               checked_fixed, wrong_fixed, checked_actuated_green, wrong_actuated, checked_chance, wrong_chance);
   EXPECT_GT(leads_seen, 0) << "the actuated programs' own loops, 2 s (detector-gap) before their lines";
   EXPECT_GT(checked_fixed, 100000);
