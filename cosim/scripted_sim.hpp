@@ -4,8 +4,8 @@
 // The road is straight and flat or on a constant grade, one lane (or two: ScriptedRoad::passing_lane), cut into
 // edges "e0", "e1", ... at each signal and stop sign (so the route geometry finds them through laneLinks(), as it
 // does in SUMO). Signals run fixed-time programs from their offset; an optional leader drives at a constant
-// speed. The ego moves like a SUMO vehicle with Euler integration: each step its speed becomes the commanded one (or its own
-// driver's) within the type's acceleration and deceleration, then position += speed * step.
+// speed. The ego moves like a SUMO vehicle with Euler integration: each step its speed becomes the commanded
+// one (or its own driver's) within the type's acceleration and deceleration, then position += speed * step.
 //
 // Its own driver (when no speed is commanded) is a plain stand-in for SUMO's: drive at the limit, keep a
 // stopping distance to the leader, stop at a red or a yellow it can stop for, stop at stop signs. With a

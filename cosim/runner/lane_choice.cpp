@@ -6,15 +6,19 @@
 #include "mpc/leader_constraint.hpp"
 
 namespace eco::cosim {
+namespace {
+
+// The shortest gap to a new lane's leader that leaves room to move in ahead of it: s_0 + T_min v.
+double minCutInGap_m(double speed_mps) {
+  const mpc::FollowRule rule;
+  return rule.standstill_gap_m + rule.min_headway_s * speed_mps;
+}
+
+}  // namespace
 
 double LaneChoice::expectedSpeed_mps(const LeaderInfo& leader, const LaneScene& s) const {
   if (s.red_ahead_m <= o_.range_m) return 0.0;
   return leader.present && leader.gap_m <= o_.range_m ? std::min(s.limit_mps, leader.speed_mps) : s.limit_mps;
-}
-
-double LaneChoice::minCutInGap_m(const LaneScene& s) const {
-  const mpc::FollowRule rule;
-  return rule.standstill_gap_m + rule.min_headway_s * s.speed_mps;
 }
 
 bool LaneChoice::held(const LaneScene& s) const {
@@ -29,7 +33,7 @@ int LaneChoice::decide(const LaneScene& s) {
   double u_best = expectedSpeed_mps(s.leader, s) + o_.gain_mps;
   for (const auto& [dir, lane] : {std::pair<int, const NeighborLane*>{1, &s.left}, {-1, &s.right}}) {
     if (!lane->usable) continue;
-    if (lane->leader.present && lane->leader.gap_m < std::min(s.leader.gap_m, minCutInGap_m(s))) continue;
+    if (lane->leader.present && lane->leader.gap_m < std::min(s.leader.gap_m, minCutInGap_m(s.speed_mps))) continue;
     const double u = expectedSpeed_mps(lane->leader, s);
     if (best == 0 ? u >= u_best : u > u_best) {  // the left lane wins a tie (overtaking on the left)
       best = dir;

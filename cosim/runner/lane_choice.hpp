@@ -64,7 +64,6 @@ class LaneChoice {
 
  private:
   double expectedSpeed_mps(const LeaderInfo& leader, const LaneScene& scene) const;
-  double minCutInGap_m(const LaneScene& scene) const;  // s_0 + T_min v
   LaneChoiceOptions o_;
   double last_request_s_ = -std::numeric_limits<double>::infinity();
 };
