@@ -15,7 +15,8 @@ namespace eco::cosim {
 std::unique_ptr<TrafficSim> makeLibsumoSim();
 bool libsumoBuiltIn();
 
-// The version of the linked libsumo, as it names itself ("SUMO 1.15.0"); needs no running simulation.
+// The version of the linked libsumo, as it names itself ("SUMO 1.15.0"); needs no running simulation. In the
+// client-only build: the server's, from its `--version`.
 std::string libsumoVersion();
 
 }  // namespace eco::cosim

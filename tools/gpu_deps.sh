@@ -1,11 +1,13 @@
 # Sourced by the GPU scripts (gpu_check.sh, gpu_cosim.sh): sets dep_args (CMake arguments) so that ecodrive builds
 # on a machine that lacks some of its Debian libraries (the GPU machine: Ubuntu, no internet). The .deb files in
 # .deps/debs/ are unpacked into /tmp/eco-deps and used where the system has no copy of its own:
-#   Boost.Program_options (libboost1.74-dev, libboost-program-options1.74-dev), Google Highway (libhwy-dev,
+#   Boost.Program_options (libboost1.74-dev, libboost-program-options1.74-dev and its shared library
+#   libboost-program-options1.74.0, which a machine with Boost of its own links), Google Highway (libhwy-dev,
 #   libhwy1), nlohmann-json (nlohmann-json3-dev), pugixml (libpugixml-dev, libpugixml1v5), OpenSSL (libssl-dev,
 #   libssl3). Fetch them once on a Debian 12 machine:
 #     mkdir -p .deps/debs && cd .deps/debs && apt-get download libboost1.74-dev libboost-program-options1.74-dev \
-#       libhwy-dev libhwy1 nlohmann-json3-dev libpugixml-dev libpugixml1v5 libssl-dev libssl3
+#       libboost-program-options1.74.0 libhwy-dev libhwy1 nlohmann-json3-dev libpugixml-dev libpugixml1v5 \
+#       libssl-dev libssl3
 # The unpacked shared libraries go on LD_LIBRARY_PATH for the binaries built against them.
 dep_args=()
 deps_root=/tmp/eco-deps
