@@ -289,10 +289,12 @@ class DpMpcController final : public EgoController {
   }
 
   // The planned speed profile to the next station: v^2 linear in distance towards the DP's speed there (to
-  // the real stop line for a planned stop), as the speed for the next SUMO step.
+  // the real stop line for a planned stop, and at least to the real line of its feature: between a station
+  // and its feature's line further on the car is still before that station), as the speed for the next
+  // SUMO step.
   double profileSpeed(const ControlInput& in, int st) const {
     const double d = in.distance_m, v = in.ego.speed_mps;
-    double s_t = (st + 1) * dd_m();
+    double s_t = std::max((st + 1) * dd_m(), lineOf(st + 1));
     const double v_t = std::max(0.0, static_cast<double>(v_target_));
     if (v_t < 0.05 && route_.feature[st + 1] != Feature::kNone) s_t = lineOf(st + 1) - kStopMargin_m;
     const double rem = std::max(s_t - d, 0.3);

@@ -335,6 +335,31 @@ TEST(ScriptedSim, DpMpcClosesUpToAStopSignFromACrawl) {
   EXPECT_LT(t_stand - t_10m, 6.3) << "5.1 s closed up, 7.4 s glided";
 }
 
+// Between a station and its signal's line a few metres on (line 254.5 m, station 250 m) the car is still before
+// that station: the speed profile aims at the line. Aimed at the station behind the car, it re-aimed the plan's
+// speed change over 0.3 m, a one-step brake at such a line; here the car slows through a green for a stop sign
+// 45 m on.
+TEST(ScriptedSim, DpMpcCrossesAGreenLineBeyondItsStationWithoutABrake) {
+  ScriptedRoad r;
+  r.length_m = 600.0;
+  r.speed_limit_mps = 13.89;
+  r.signals = {ScriptedSignal{"A", 254.5, {{"G", 300, 300, 300}, {"y", 3, 3, 3}, {"r", 27, 27, 27}}, 0.0}};
+  r.stop_signs_m = {300.0};
+  mpc::DpMpcConfig o;
+  o.corridor_dp = false;
+  const ClosedLoopResult res = driveClosedLoop(r, o, 0.0, 250.0);
+  ASSERT_TRUE(res.arrived);
+  double hardest_mps2 = 0.0, at_m = 0.0;
+  for (size_t k = 1; k < res.trace.size(); ++k) {
+    const double a_mps2 = (res.trace[k].speed_mps - res.trace[k - 1].speed_mps) / 0.1;
+    if (res.trace[k].distance_m > 245.0 && res.trace[k].distance_m < 260.0 && a_mps2 < hardest_mps2) {
+      hardest_mps2 = a_mps2;
+      at_m = res.trace[k].distance_m;
+    }
+  }
+  EXPECT_GT(hardest_mps2, -2.5) << "braked at " << hardest_mps2 << " m/s^2 at " << at_m << " m";
+}
+
 // Behind a car at 8 m/s on a 17.9 m/s road with a free lane beside, the lane choice takes the car past it;
 // without it the car follows all the way.
 TEST(ScriptedSim, DpMpcPassesASlowCarOnTheLaneBeside) {
