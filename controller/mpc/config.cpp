@@ -42,6 +42,9 @@ void DpMpcConfig::addOptions(po::options_description& desc) {
       "late-cost", number(&late_cost_per_s),
       "the corridor DP's price of each second of arrival after the trip-time budget, in stage-cost units "
       "(gamma fuel_g + (1 - gamma) s): at gamma 0.8, 10 is 12.5 g/s")(
+      "pace-cost", number(&pace_cost_per_s),
+      "behind a moving leader: the price of each second by which the time gap to it would grow over the "
+      "horizon (beyond 1 s), in stage-cost units; 0: off (mpc/leader_constraint.hpp, PaceCost)")(
       "accel-max", number(&accel_max_mps2), "DP acceleration limit a_max [m/s^2], (0, 2.5]")(
       "gamma",
       po::value<std::string>()
@@ -64,6 +67,7 @@ void DpMpcConfig::validate() const {
   params::requireRange("--lookahead-tf", lookahead_tf_s, 0.0, 7200.0, "s");
   params::requireRange("--corridor-margin", corridor_margin_s, 0.0, 60.0, "s");
   params::requireRange("--late-cost", late_cost_per_s, 0.0, 1.0e6, "per s");
+  params::requireRange("--pace-cost", pace_cost_per_s, 0.0, 1.0e6, "per s");
   params::requireAboveUpTo("--accel-max", accel_max_mps2, 0.0, kProfileAccelMax_mps2, "m/s^2");
   if (!gamma_auto) params::requireRange("--gamma", gamma, 0.0, 1.0, "");
   params::requireRange("--time-slack", time_slack, 0.0, 1.0, "");
@@ -168,9 +172,13 @@ std::unique_ptr<DpMpc> makeDpMpc(const DpMpcConfig& given, const route::Route& r
   la.soc_correction_efficiency = context.soc_correction_efficiency;
   la.cache_dir = config.cache_dir;
   const dp::CorridorOptions co = corridorOptions(config, context);
-  return std::make_unique<DpMpc>(route, grid, context.vehicle, settings, std::move(terminal),
-                                 dp::parseBackend(config.backend), config.lookahead_steps > 0 ? &la : nullptr,
-                                 config.corridor_dp ? &co : nullptr);
+  auto mpc = std::make_unique<DpMpc>(route, grid, context.vehicle, settings, std::move(terminal),
+                                     dp::parseBackend(config.backend), config.lookahead_steps > 0 ? &la : nullptr,
+                                     config.corridor_dp ? &co : nullptr);
+  PaceCost pace;
+  pace.cost_per_s = config.pace_cost_per_s;
+  mpc->setPaceCost(pace);
+  return mpc;
 }
 
 }  // namespace eco::mpc

@@ -35,6 +35,7 @@ struct DpMpcConfig {
   bool corridor_dp = true;        // the corridor DP (dp/corridor_dp.hpp) prices every signal ahead
   double corridor_margin_s = 0.0;                                   // its green windows end this much earlier
   double late_cost_per_s = dp::CorridorOptions{}.late_cost_per_s;  // its price of a second late
+  double pace_cost_per_s = PaceCost{}.cost_per_s;  // behind a moving leader: a second of growing gap (PaceCost)
   double accel_max_mps2 = dp::kDefaultAccelMax_mps2;               // a_max of the DP
   // The stage cost's weight of fuel vs time; gamma_auto (--gamma auto, the default): calibrated on the route so
   // that the open road's trip takes its minimum time plus time_slack (dp/time_price.hpp, resolveGamma); gamma is

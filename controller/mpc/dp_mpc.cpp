@@ -68,6 +68,7 @@ void DpMpc::buildProblem(const MpcInput& in, bool follow_leader, MpcOutput* out)
   ls.release_s = in.leader.release_s - in.t_s;
   const LeaderPrediction pred(ls, grid_.tf_s());
   out->leader_positions = applyLeaderConstraint(pred, FollowRule{}, route_, in.leader.ahead_m, &problem_);
+  addPaceCost(pred, FollowRule{}, pace_, in.leader.ahead_m, &problem_);
 }
 
 MpcOutput DpMpc::step(const MpcInput& in) {

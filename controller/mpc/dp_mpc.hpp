@@ -69,6 +69,8 @@ class DpMpc {
         const dp::DpSettings& settings, dp::RouteValue terminal, dp::Backend backend,
         const LookaheadOptions* lookahead = nullptr, const dp::CorridorOptions* corridor = nullptr);
   MpcOutput step(const MpcInput& in);
+  // The price of falling behind a moving leader (mpc/leader_constraint.hpp, PaceCost); its default unless set.
+  void setPaceCost(const PaceCost& pace) { pace_ = pace; }
   // (Re-)solves the corridor DP from (station, t_s) with these signal windows and the trip's arrival deadline
   // (dp::CorridorDp::solve); returns its wall time, ms.
   double solveCorridor(int station, double t_s, const std::vector<dp::CorridorSignal>& signals,
@@ -103,6 +105,7 @@ class DpMpc {
   std::unique_ptr<dp::CorridorDp> corridor_;
   dp::CorridorOptions corridor_options_;
   std::unique_ptr<TripOracle> trip_;
+  PaceCost pace_;
   dp::HorizonProblem problem_;
   dp::Policy policy_;
 

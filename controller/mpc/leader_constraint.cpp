@@ -106,4 +106,27 @@ int applyLeaderConstraint(const LeaderPrediction& leader, const FollowRule& rule
   return constrained;
 }
 
+bool addPaceCost(const LeaderPrediction& leader, const FollowRule& rule, const PaceCost& pace, double ahead_m,
+                 dp::HorizonProblem* p) {
+  const double h_0 = rule.measuredHeadway_s(leader.gap_m(), leader.speed_mps(0.0));
+  if (!(pace.cost_per_s > 0.0) || !std::isfinite(h_0)) return false;
+  const double x_end = p->n_steps * p->grid.dd_m - ahead_m;
+  const double t_leader = leader.timeAt(x_end + rule.standstill_gap_m);
+  if (!(t_leader < kLeaderNever_s)) return false;
+  const double t_keep = t_leader + std::max(h_0, rule.time_headway_s) + pace.tolerance_s;
+  const dp::GridSpec& g = p->grid;
+  for (int it = 0; it < g.n_t; ++it) {
+    const double late_s = g.t(it) - t_keep;
+    if (late_s <= 0.0) continue;
+    const float cost = static_cast<float>(pace.cost_per_s * late_s);
+    for (int iv = 0; iv < g.n_v; ++iv) {
+      for (int isoc = 0; isoc < g.n_soc; ++isoc) {
+        float& c = p->terminal_cost[g.stateIndex(iv, isoc, it)];
+        if (c < dp::kFeasibleLimit) c += cost;
+      }
+    }
+  }
+  return true;
+}
+
 }  // namespace eco::mpc

@@ -40,6 +40,26 @@ struct FollowRule {
   double measuredHeadway_s(double gap_m, double speed_mps) const;
 };
 
+// The platoon's pace. Behind a leader the horizon's terminal value is the open road's (the corridor DP's, a
+// free-road schedule, is left out there), which prices the horizon's time at the open road's slack pace and
+// nothing beyond it: in a platoon the car fell behind its leader by 1-3 s a segment and then missed a green the
+// platoon made (urban, medium traffic: 3 of 5 seeds lost a cycle, +8.8 % mean travel time; docs/CONTROLLER.md,
+// "Following a leader"). So the terminal cost prices each second by which the car's time gap to a moving leader
+// would have grown at the horizon's end:
+//   cost_per_s * max(0, t - t_keep),   t_keep = t_L(x_end + s_0) + max(h_0, T_h) + tolerance_s
+// with h_0 the measured headway (FollowRule::measuredHeadway_s): the car keeps the gap it has, it is not asked
+// to close up on a leader far ahead. A standing leader (h_0 infinite) or one that does not reach the horizon's
+// end within its prediction adds nothing.
+struct PaceCost {
+  double cost_per_s = 1.0;   // stage-cost units (gamma fuel_g + (1 - gamma) s) per second; 0: off
+  double tolerance_s = 1.0;  // the growth of the gap that costs nothing
+};
+
+// Adds the pace cost to p's terminal cost (built by dp::buildHorizonProblem) for a car whose front is ahead_m
+// past horizon position 0; returns whether it applied.
+bool addPaceCost(const LeaderPrediction& leader, const FollowRule& rule, const PaceCost& pace, double ahead_m,
+                 dp::HorizonProblem* p);
+
 // Applies the constraint to p (built by dp::buildHorizonProblem from `route`) for a car whose front is
 // ahead_m metres past horizon position 0 (0 <= ahead_m < dd). Returns the number of positions it constrained.
 int applyLeaderConstraint(const LeaderPrediction& leader, const FollowRule& rule, const route::Route& route,

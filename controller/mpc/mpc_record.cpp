@@ -26,14 +26,15 @@ namespace {
 void writeGridLine(std::ostream& o, const Header& h) {
   const mpc::DpMpcConfig& c = h.config;
   const auto f = [](double v) { return static_cast<double>(static_cast<float>(v)); };
-  char b[400];
+  char b[512];
   std::snprintf(b, sizeof b,
                 "grid %s horizon_steps %d dd %.9g tf %.9g v_max %.9g yellow_decel %.9g soc_start %.9g gamma %.9g "
                 "accel_max %.9g lookahead_steps %d lookahead_tf %.9g v_min_moving %.9g corridor_dp %d "
-                "corridor_margin %.9g soc_correction_efficiency %.9g late_cost %.9g\n",
+                "corridor_margin %.9g soc_correction_efficiency %.9g late_cost %.9g pace_cost %.9g\n",
                 c.grid.c_str(), c.horizon_steps, f(c.dd_m), f(c.tf_s), h.v_max_mps, f(c.filter_decel_mps2), h.soc_start,
                 f(c.gamma), f(c.accel_max_mps2), c.lookahead_steps, f(c.lookahead_tf_s), h.v_min_moving_mps,
-                c.corridor_dp ? 1 : 0, f(c.corridor_margin_s), h.soc_correction_efficiency, f(c.late_cost_per_s));
+                c.corridor_dp ? 1 : 0, f(c.corridor_margin_s), h.soc_correction_efficiency, f(c.late_cost_per_s),
+                f(c.pace_cost_per_s));
   o << b;
 }
 
@@ -41,7 +42,7 @@ void writeGridLine(std::ostream& o, const Header& h) {
 
 void writeHeader(std::ostream& o, const Header& h) {
   char b[160];
-  o << "ecodrive-mpc-record 7\n";
+  o << "ecodrive-mpc-record 8\n";
   writeGridLine(o, h);
   std::snprintf(b, sizeof b, "route %s %.9g %.9g\n", h.route.name.c_str(), h.route.length_m, h.route.dd_m);
   o << b << "speed " << h.route.speed.size() << "\n";
@@ -158,8 +159,8 @@ int readVersion(LineReader& r) {
   auto is = r.next();
   std::string word;
   int version = 0;
-  if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version < 3 || version > 7)
-    r.fail("not an ecodrive MPC record of versions 3 to 7: record it again with this build");
+  if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version < 3 || version > 8)
+    r.fail("not an ecodrive MPC record of versions 3 to 8: record it again with this build");
   return version;
 }
 
@@ -185,6 +186,8 @@ void readGridLine(LineReader& r, int version, Header* h) {
     r.fail("bad grid line (corridor DP fields)");
   }
   if (version >= 5 && (!(is >> k[0] >> c.late_cost_per_s) || k[0] != "late_cost")) r.fail("bad grid line (late_cost)");
+  c.pace_cost_per_s = 0.0;  // recorded before the pace cost existed: none
+  if (version >= 8 && (!(is >> k[0] >> c.pace_cost_per_s) || k[0] != "pace_cost")) r.fail("bad grid line (pace_cost)");
   c.corridor_dp = corridor != 0;
   if (!finite(h->v_max_mps) || !finite(h->soc_start) || !finite(h->v_min_moving_mps) ||
       !finite(h->soc_correction_efficiency)) {

@@ -6,10 +6,11 @@
 // reads it with or without SUMO.
 //
 // Text, one item per line; floats with %.9g (exact for float) and times with %.17g (exact for double):
-//   ecodrive-mpc-record 7
+//   ecodrive-mpc-record 8
 //   grid <paper|coarse|NV,...>  horizon_steps <N>  dd <m>  tf <s>  v_max <m/s>  yellow_decel <m/s2>  soc_start <x>
 //        gamma <g>  accel_max <m/s2>  lookahead_steps <N>  lookahead_tf <s>  v_min_moving <m/s>
 //        corridor_dp <0|1>  corridor_margin <s>  soc_correction_efficiency <x>  late_cost <per s (format 5)>
+//        pace_cost <per s (format 8; 0 before)>
 //   route <name> <length_m> <dd_m>
 //   speed <n>      then n lines: from_m v_max_mps v_min_mps
 //   grade <n>      then n lines: from_m grade_rad

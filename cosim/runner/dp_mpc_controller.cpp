@@ -154,7 +154,7 @@ class DpMpcController final : public EgoController {
     if (st >= route_.stations() - 1) return out;  // the last metres: SUMO's driver brings it home
     // Standing behind a leader that does not admit the next station yet: wait (the DP's horizon starts
     // moving, it cannot wait at its own start).
-    hold = hold || leaderHolds(in, (st + 1) * dd_m(), route_.v_max_mps[st], mpc_->grid().tf_s(),
+    hold = hold || leaderHolds(in, reachOf(st + 1), route_.v_max_mps[st], mpc_->grid().tf_s(),
                                mpc_->settings().accel_max_mps2);
     if (!hold) {
       std::optional<SpatForecast> spat;
@@ -188,6 +188,9 @@ class DpMpcController final : public EgoController {
  private:
   double dd_m() const { return route_.dd_m; }
   double lineOf(int k) const { return line_m_[k] >= 0.0 ? line_m_[k] : k * dd_m(); }
+  // Where the car has reached station k: its position, or its feature's line where that lies beyond it (a
+  // feature sits on its nearest station; between the station and the line the car is still before it).
+  double reachOf(int k) const { return std::max(k * dd_m(), lineOf(k)); }
 
   // The station the car is at: stations with a stop line count as passed only once the car is across the
   // real line. *hold: standing at the next station's line, which holds the car (a stop sign not yet served,
@@ -294,7 +297,7 @@ class DpMpcController final : public EgoController {
   // SUMO step.
   double profileSpeed(const ControlInput& in, int st) const {
     const double d = in.distance_m, v = in.ego.speed_mps;
-    double s_t = std::max((st + 1) * dd_m(), lineOf(st + 1));
+    double s_t = reachOf(st + 1);
     const double v_t = std::max(0.0, static_cast<double>(v_target_));
     if (v_t < 0.05 && route_.feature[st + 1] != Feature::kNone) s_t = lineOf(st + 1) - kStopMargin_m;
     const double rem = std::max(s_t - d, 0.3);

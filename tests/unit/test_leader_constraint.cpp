@@ -8,6 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "dp/dp_solver.hpp"
 #include "dp/policy_use.hpp"
@@ -30,11 +31,18 @@ constexpr int kFreeStation = 30;
 // The paper grid (1 s on the time axis: the coarse grid's 4 s cannot hold a 1.5 s headway).
 GridSpec paperGrid() { return dp::makeGrid(dp::GridOptions{}, dp::vehicle()); }
 
-struct Fixture {
-  explicit Fixture(GridSpec grid = paperGrid()) : g(grid) {}
-  GridSpec g;
-  BenchScenario sc = dp::makeBenchScenario(g, dp::vehicle());
+dp::DpSettings settingsWithGamma(float gamma) {
   dp::DpSettings st;
+  st.gamma = gamma;
+  return st;
+}
+
+struct Fixture {
+  explicit Fixture(GridSpec grid = paperGrid(), float gamma = static_cast<float>(dp::kDefaultGamma))
+      : g(grid), st(settingsWithGamma(gamma)) {}
+  GridSpec g;
+  dp::DpSettings st;
+  BenchScenario sc = dp::makeBenchScenario(g, dp::vehicle());
   dp::RouteValue rv = dp::benchRouteValue(sc, g, st);
 
   HorizonProblem problem(int station, double t_s, float v_mps) const {
@@ -172,6 +180,43 @@ TEST(LeaderConstraint, AFasterCarCuttingInChangesNothingItNeedNot) {
     EXPECT_GE(arrival, t_l + rule.headway_s(h_0, t_l) - 0.5 * f.g.dt_grid_s - 1e-3)
         << "closer than the recovering headway at position " << pt.k;
   }
+}
+
+// The time the plan's front reaches the horizon's end (its last point, which is the end when the plan is complete).
+double endArrival_s(const dp::HorizonTrajectory& tr) { return tr.points.back().t_rel_s - tr.points.back().wait_s; }
+
+TEST(PaceCost, TheCarKeepsItsGapToALeaderAtTheLimit) {
+  const Fixture f(paperGrid(), 0.95f);  // time cheap: the open road's pace is well below the limit
+  const FollowRule rule;
+  const float v_car = 11.0f;
+  // 40 m ahead at the road's limit: 2.7 s of headway that the open road's value lets grow.
+  const LeaderPrediction leader(LeaderState{40.0, 13.9, 0.0, 13.9}, f.g.tf_s());
+  HorizonProblem own = f.problem(kFreeStation, 0.0, v_car);
+  applyLeaderConstraint(leader, rule, f.sc.route, 0.0, &own);
+  HorizonProblem paced = own;
+  ASSERT_TRUE(addPaceCost(leader, rule, PaceCost{}, 0.0, &paced));
+  const dp::HorizonTrajectory a = plan(f, own), b = plan(f, paced);
+  ASSERT_TRUE(a.feasible) << a.violation;
+  ASSERT_TRUE(b.feasible) << b.violation;
+  const double x_end = own.n_steps * f.g.dd_m;
+  const double t_keep = leader.timeAt(x_end + rule.standstill_gap_m) + rule.measuredHeadway_s(40.0, 13.9) +
+                        PaceCost{}.tolerance_s;
+  EXPECT_GT(endArrival_s(a), t_keep + 0.5) << "the open road's pace falls behind the leader";
+  EXPECT_LE(endArrival_s(b), t_keep + 0.5 * f.g.dt_grid_s) << "the paced plan keeps the gap";
+}
+
+TEST(PaceCost, NothingForAStandingLeaderOrWhenOff) {
+  const Fixture f;
+  const FollowRule rule;
+  HorizonProblem p = f.problem(kFreeStation, 0.0, 10.0f);
+  const std::vector<float> terminal = p.terminal_cost;
+  const LeaderPrediction standing(LeaderState{50.0, 0.0, 0.0, 13.9, 30.0}, f.g.tf_s());
+  EXPECT_FALSE(addPaceCost(standing, rule, PaceCost{}, 0.0, &p)) << "a queue's pace is its release";
+  const LeaderPrediction moving(LeaderState{40.0, 13.9, 0.0, 13.9}, f.g.tf_s());
+  PaceCost off;
+  off.cost_per_s = 0.0;
+  EXPECT_FALSE(addPaceCost(moving, rule, off, 0.0, &p));
+  EXPECT_EQ(p.terminal_cost, terminal);
 }
 
 TEST(LeaderConstraint, SignalWindowsAreCutAtTheEarliestDeparture) {
