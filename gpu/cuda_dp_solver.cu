@@ -255,40 +255,11 @@ struct ControlRecord {
   std::uint8_t stops;
 };
 
-// Kernel 2: J_k and mu_k of one (v, xi) pair of one problem. blockDim.x = n_t * groups.
-__global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
-                            int k, int groups, const unsigned char* __restrict__ packed,
-                            const Transition* __restrict__ tables, unsigned char* __restrict__ out) {
-  extern __shared__ unsigned char smem[];
-  const int problem = blockIdx.y;
-  const ProblemView pv = viewOf(packed, pl, problem);
-  if (k >= pv.header->n_steps) return;
-  const int nc = g.nControls();
-  const int ns = g.nStates();
-  const int pair = blockIdx.x;
-  const int iv = pair / g.n_soc, isoc = pair % g.n_soc;
-  const dp::ReachBox box = pv.reach[k];
-  if (!box.hasPair(iv, isoc)) {  // the whole block alike
-    for (int it = threadIdx.x; it < g.n_t; it += blockDim.x) {
-      const int s = g.stateIndex(iv, isoc, it);
-      jOf(out, ol, problem, k, ns)[s] = dp::kInfeasibleCost;
-      muOf(out, ol, problem, k, ns)[s] = dp::kNoControl;
-    }
-    return;
-  }
-  const float soc = g.soc(isoc);
-  const dp::StepLimits lim = stepLimitsOf(pv, k);
-  const float* windows = signalWindowsOf(pv, k);
-  const bool signal = windows != nullptr;
-
-  ControlRecord* rec = reinterpret_cast<ControlRecord*>(smem);
-  float* best_all = reinterpret_cast<float*>(rec + nc);
-  int* best_c_all = reinterpret_cast<int*>(best_all + groups * g.n_t);
-  std::int16_t* candidates = reinterpret_cast<std::int16_t*>(best_c_all + groups * g.n_t);  // nc + 1 entries
-
-  // Phase A: per-control records of this speed row at this SoC.
-  const Transition* row = tables + stepTableOffset(g, problem, k) + static_cast<size_t>(iv) * nc;
-  for (int c = threadIdx.x; c < nc; c += blockDim.x) {
+// Phase A of kernel 2: the record of each control of this speed row at this SoC (the block's threads stride
+// over the controls).
+__device__ void controlRecords(const model::VehicleParams& vp, const GridSpec& g, const dp::StepLimits& lim,
+                               const Transition* row, float soc, bool signal, ControlRecord* rec) {
+  for (int c = threadIdx.x; c < g.nControls(); c += blockDim.x) {
     const Transition tr = row[c];
     ControlRecord r;
     r.feasible = 0;
@@ -300,56 +271,96 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
     r.i_aux_a = 0.0f;
     r.rows = dp::CellRows{0, 0, 0, 0, 0.0f, 0.0f};
     AxisPos ps;
-    if (tr.feasible && dp::socTransition(*vp, g, soc, tr.bat_power_w, tr.dt_s, lim.snap, &r.soc_next, &ps) &&
-        !(signal && tr.stops && !dp::auxCurrent(*vp, r.soc_next, &r.i_aux_a))) {
+    if (tr.feasible && dp::socTransition(vp, g, soc, tr.bat_power_w, tr.dt_s, lim.snap, &r.soc_next, &ps) &&
+        !(signal && tr.stops && !dp::auxCurrent(vp, r.soc_next, &r.i_aux_a))) {
       r.rows = dp::cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
       r.feasible = 1;
     }
     rec[c] = r;
   }
-  __syncthreads();
+}
 
-  // The feasible controls in ascending order (one warp: ballot and prefix count per 32 controls), so that
-  // phase B spends no instructions on the ~80 % of controls that are pruned. candidates[nc] = their count.
-  if (threadIdx.x < kWarp) {
-    const int lane = threadIdx.x;
-    int count = 0;
-    for (int c0 = 0; c0 < nc; c0 += kWarp) {
-      const int c = c0 + lane;
-      const bool feasible = c < nc && rec[c].feasible;
-      const unsigned mask = __ballot_sync(0xffffffffu, feasible);
-      if (feasible) candidates[count + __popc(mask & ((1u << lane) - 1u))] = static_cast<std::int16_t>(c);
-      count += __popc(mask);
-    }
-    if (lane == 0) candidates[nc] = static_cast<std::int16_t>(count);
+// The feasible controls in ascending order, by the block's first warp (ballot and prefix count per 32
+// controls), so that phase B spends no instructions on the ~80 % of controls that are pruned.
+// candidates[nc] = their count.
+__device__ void listFeasibleControls(const ControlRecord* rec, int nc, std::int16_t* candidates) {
+  if (threadIdx.x >= kWarp) return;
+  const int lane = threadIdx.x;
+  int count = 0;
+  for (int c0 = 0; c0 < nc; c0 += kWarp) {
+    const int c = c0 + lane;
+    const bool feasible = c < nc && rec[c].feasible;
+    const unsigned mask = __ballot_sync(0xffffffffu, feasible);
+    if (feasible) candidates[count + __popc(mask & ((1u << lane) - 1u))] = static_cast<std::int16_t>(c);
+    count += __popc(mask);
   }
+  if (lane == 0) candidates[nc] = static_cast<std::int16_t>(count);
+}
+
+// Phase B for thread (group, it): the lowest cost over the listed controls group, group + groups, ... in
+// ascending control order (first minimum kept). windows != nullptr: a signal at this step.
+__device__ void bestOfCandidates(const float* j_next, const model::VehicleParams& vp, const GridSpec& g,
+                                 const dp::StepLimits& lim, const float* windows, const ControlRecord* rec,
+                                 const std::int16_t* candidates, int n_tried, int group, int groups, int it,
+                                 float* best, int* best_c) {
+  for (int i = group; i < n_tried; i += groups) {
+    const int c = candidates[i];
+    const ControlRecord& r = rec[c];
+    Transition tr;
+    tr.stage_cost = r.stage_cost;
+    tr.it_shift = r.it_shift;
+    tr.ft_shift = r.ft_shift;
+    const float f = (windows != nullptr && r.stops)
+                        ? dp::signalStopCandidate(j_next, vp, g, lim, windows, tr, r.soc_next, r.i_aux_a, it)
+                        : dp::moveCandidate(j_next, g, tr, r.rows, it, windows);
+    if (f < *best) {
+      *best = f;
+      *best_c = c;
+    }
+  }
+}
+
+// Kernel 2: J_k and mu_k of one (v, xi) pair of one problem. blockDim.x = n_t * groups.
+__global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
+                            int k, int groups, const unsigned char* __restrict__ packed,
+                            const Transition* __restrict__ tables, unsigned char* __restrict__ out) {
+  extern __shared__ unsigned char smem[];
+  const int problem = blockIdx.y;
+  const ProblemView pv = viewOf(packed, pl, problem);
+  if (k >= pv.header->n_steps) return;
+  const int nc = g.nControls();
+  const int ns = g.nStates();
+  const int iv = blockIdx.x / g.n_soc, isoc = blockIdx.x % g.n_soc;
+  const dp::ReachBox box = pv.reach[k];
+  if (!box.hasPair(iv, isoc)) {  // the whole block alike
+    for (int it = threadIdx.x; it < g.n_t; it += blockDim.x) {
+      const int s = g.stateIndex(iv, isoc, it);
+      jOf(out, ol, problem, k, ns)[s] = dp::kInfeasibleCost;
+      muOf(out, ol, problem, k, ns)[s] = dp::kNoControl;
+    }
+    return;
+  }
+  const dp::StepLimits lim = stepLimitsOf(pv, k);
+  const float* windows = signalWindowsOf(pv, k);
+  ControlRecord* rec = reinterpret_cast<ControlRecord*>(smem);
+  float* best_all = reinterpret_cast<float*>(rec + nc);
+  int* best_c_all = reinterpret_cast<int*>(best_all + groups * g.n_t);
+  std::int16_t* candidates = reinterpret_cast<std::int16_t*>(best_c_all + groups * g.n_t);  // nc + 1 entries
+
+  const Transition* row = tables + stepTableOffset(g, problem, k) + static_cast<size_t>(iv) * nc;
+  controlRecords(*vp, g, lim, row, g.soc(isoc), windows != nullptr, rec);
+  __syncthreads();
+  listFeasibleControls(rec, nc, candidates);
   __syncthreads();
 
-  // Phase B: thread (group, it) tries the feasible controls group, group + groups, ... of the list, in
-  // ascending control order.
   const int it = threadIdx.x % g.n_t;
   const int group = threadIdx.x / g.n_t;
-  const int n_candidates = candidates[nc];
-  const float* j_next = jOf(out, ol, problem, k + 1, ns);
   float best = dp::kInfeasibleCost;
   int best_c = dp::kNoControl;
   if (group < groups) {
-    const int n_tried = box.hasTime(it) ? n_candidates : 0;  // the pair is in the box (checked above)
-    for (int i = group; i < n_tried; i += groups) {
-      const int c = candidates[i];
-      const ControlRecord& r = rec[c];
-      Transition tr;
-      tr.stage_cost = r.stage_cost;
-      tr.it_shift = r.it_shift;
-      tr.ft_shift = r.ft_shift;
-      const float f = (signal && r.stops)
-                          ? dp::signalStopCandidate(j_next, *vp, g, lim, windows, tr, r.soc_next, r.i_aux_a, it)
-                          : dp::moveCandidate(j_next, g, tr, r.rows, it, windows);
-      if (f < best) {
-        best = f;
-        best_c = c;
-      }
-    }
+    const int n_tried = box.hasTime(it) ? candidates[nc] : 0;  // the pair is in the box (checked above)
+    bestOfCandidates(jOf(out, ol, problem, k + 1, ns), *vp, g, lim, windows, rec, candidates, n_tried, group,
+                     groups, it, &best, &best_c);
     best_all[group * g.n_t + it] = best;
     best_c_all[group * g.n_t + it] = best_c;
   }
