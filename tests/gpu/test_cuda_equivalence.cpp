@@ -54,11 +54,12 @@ struct Agreement {
     }
   }
 
-  void expectAgreement(const char* what, size_t n_costs) const {
+  void expectAgreement(const std::string& what, size_t n_costs) const {
     const double share = feasible_cells ? static_cast<double>(same_control) / feasible_cells : 1.0;
     std::printf("%s: %ld feasible cells, same control %.6f, feasibility mismatches %ld, max rel cost diff %.3g, "
                 "bitwise-equal cost-to-go %ld of %zu\n",
-                what, feasible_cells, share, feasibility_mismatch, max_rel_cost_diff, bitwise_equal_cost, n_costs);
+                what.c_str(), feasible_cells, share, feasibility_mismatch, max_rel_cost_diff, bitwise_equal_cost,
+                n_costs);
     EXPECT_GT(feasible_cells, 0) << what << ": no feasible cell, the comparison would be empty";
     EXPECT_GE(share, 0.999) << what;
     EXPECT_LE(max_rel_cost_diff, 1e-5) << what;
@@ -171,20 +172,25 @@ TEST_F(CudaEquivalence, RandomProblemsMatchCpuSerial) {
   const dp::RouteValue terminal = dp::loadOrSolveRouteDp(sc.route, g, vp_, settings, sc.soc_start);
   auto serial = dp::makeSolver(dp::Backend::kCpuSerial, g, vp_);
   auto cuda = dp::makeSolver(dp::Backend::kCuda, g, vp_);
-  std::mt19937 rng(20261213);
-  Agreement agree;
-  size_t n_costs = 0;
-  dp::Policy ref, got;
-  for (int i = 0; i < 120; ++i) {
-    const dp::HorizonProblem p = randomProblem(g, terminal, &rng);
-    serial->solveInto(p, &ref);
-    cuda->solveInto(p, &got);
-    agree.add(ref, got);
-    n_costs += ref.cost_to_go.size();
-    expectSameSummary(ref, got, "problem " + std::to_string(i) + " (cuda vs cpu-serial)", false);
-    expectDeviceForwardEqualsHost(p, vp_, got, "problem " + std::to_string(i), false);
+  // The default a_max and the narrower reach of 1.5 m/s^2 (fewer nodes in each step's box).
+  for (const float a_max : {static_cast<float>(dp::kDefaultAccelMax_mps2), 1.5f}) {
+    const std::string at = " at a_max " + std::to_string(a_max).substr(0, 3);
+    std::mt19937 rng(20261213);
+    Agreement agree;
+    size_t n_costs = 0;
+    dp::Policy ref, got;
+    for (int i = 0; i < 120; ++i) {
+      dp::HorizonProblem p = randomProblem(g, terminal, &rng);
+      p.accel_max_mps2 = a_max;
+      serial->solveInto(p, &ref);
+      cuda->solveInto(p, &got);
+      agree.add(ref, got);
+      n_costs += ref.cost_to_go.size();
+      expectSameSummary(ref, got, "problem " + std::to_string(i) + at + " (cuda vs cpu-serial)", false);
+      expectDeviceForwardEqualsHost(p, vp_, got, "problem " + std::to_string(i) + at, false);
+    }
+    agree.expectAgreement("120 random problems" + at + " vs cpu-serial", n_costs);
   }
-  agree.expectAgreement("120 random problems vs cpu-serial", n_costs);
 }
 
 TEST_F(CudaEquivalence, BenchSequenceOnPaperGridMatchesCpuSerial) {
