@@ -43,8 +43,9 @@ void DpMpcConfig::addOptions(po::options_description& desc) {
       "the corridor DP's price of each second of arrival after the trip-time budget, in stage-cost units "
       "(gamma fuel_g + (1 - gamma) s): at gamma 0.8, 10 is 12.5 g/s")(
       "pace-cost", number(&pace_cost_per_s),
-      "behind a moving leader: the price of each second by which the time gap to it would grow over the "
-      "horizon (beyond 1 s), in stage-cost units; 0: off (mpc/leader_constraint.hpp, PaceCost)")(
+      "behind a moving leader, with a signal within the horizon or 200 m beyond it: the price of each second "
+      "by which the time gap to the leader would grow over the horizon (beyond 1 s), in stage-cost units; 0: off "
+      "(mpc/leader_constraint.hpp, PaceCost)")(
       "accel-max", number(&accel_max_mps2), "DP acceleration limit a_max [m/s^2], (0, 2.5]")(
       "gamma",
       po::value<std::string>()

@@ -53,6 +53,19 @@ float DpMpc::forecastHorizon_s() const {
   return lookahead_ ? std::max(lookahead_->forecast_s(), grid_.tf_s()) : grid_.tf_s();
 }
 
+namespace {
+
+// Whether a station first .. last (clamped to the route) holds a signal.
+bool signalWithin(const route::Route& route, int first, double last) {
+  const int end = static_cast<int>(std::min<double>(last, route.stations() - 1));
+  for (int k = first; k <= end; ++k) {
+    if (route.feature[k] == route::Feature::kSignal) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 void DpMpc::buildProblem(const MpcInput& in, bool follow_leader, MpcOutput* out) {
   const dp::CarState x{in.v_mps, in.soc, 0.0f};
   dp::buildHorizonProblem(route_, in.station, in.t_s, in.spat, terminal_, grid_, settings_, x, &problem_);
@@ -68,7 +81,9 @@ void DpMpc::buildProblem(const MpcInput& in, bool follow_leader, MpcOutput* out)
   ls.release_s = in.leader.release_s - in.t_s;
   const LeaderPrediction pred(ls, grid_.tf_s());
   out->leader_positions = applyLeaderConstraint(pred, FollowRule{}, route_, in.leader.ahead_m, &problem_);
-  addPaceCost(pred, FollowRule{}, pace_, in.leader.ahead_m, &problem_);
+  if (signalWithin(route_, in.station + 1, in.station + problem_.n_steps + pace_.signal_range_m / grid_.dd_m)) {
+    addPaceCost(pred, FollowRule{}, pace_, in.leader.ahead_m, &problem_);
+  }
 }
 
 MpcOutput DpMpc::step(const MpcInput& in) {

@@ -49,10 +49,13 @@ struct FollowRule {
 //   cost_per_s * max(0, t - t_keep),   t_keep = t_L(x_end + s_0) + max(h_0, T_h) + tolerance_s
 // with h_0 the measured headway (FollowRule::measuredHeadway_s): the car keeps the gap it has, it is not asked
 // to close up on a leader far ahead. A standing leader (h_0 infinite) or one that does not reach the horizon's
-// end within its prediction adds nothing.
+// end within its prediction adds nothing. The platoon's greens are at stake only where a signal is near: the cost
+// applies while one lies within the horizon or signal_range_m beyond its end (priced everywhere, mixed's 65 mph
+// stretches cost 6.8 points of saving at medium density for no green kept; docs/CONTROLLER.md).
 struct PaceCost {
-  double cost_per_s = 1.0;   // stage-cost units (gamma fuel_g + (1 - gamma) s) per second; 0: off
-  double tolerance_s = 1.0;  // the growth of the gap that costs nothing
+  double cost_per_s = 1.0;       // stage-cost units (gamma fuel_g + (1 - gamma) s) per second; 0: off
+  double tolerance_s = 1.0;      // the growth of the gap that costs nothing
+  double signal_range_m = 200.0;  // beyond the horizon's end
 };
 
 // Adds the pace cost to p's terminal cost (built by dp::buildHorizonProblem) for a car whose front is ahead_m
