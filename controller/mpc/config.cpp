@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "dp/dp_solver.hpp"
 #include "dp/route_dp.hpp"
@@ -23,6 +24,12 @@ po::typed_value<double>* number(double* field) {
 }  // namespace
 
 void DpMpcConfig::addOptions(po::options_description& desc) {
+  const PaceCost pace;
+  const std::string pace_help =
+      "behind a moving leader, with a signal within the horizon or " + params::showNumber(pace.signal_range_m) +
+      " m beyond it: the price of each second by which the time gap to the leader would grow over the horizon "
+      "(beyond " + params::showNumber(pace.tolerance_s) + " s), in stage-cost units; 0: off "
+      "(mpc/leader_constraint.hpp, PaceCost)";
   desc.add_options()("backend", po::value(&backend)->default_value(backend),
                      "DP backend: auto | cuda | cpu-parallel | cpu-serial")(
       "grid", po::value(&grid)->default_value(grid), "DP grid: paper | coarse | NV,NSOC,NT,NTE,NTB")(
@@ -43,9 +50,7 @@ void DpMpcConfig::addOptions(po::options_description& desc) {
       "the corridor DP's price of each second of arrival after the trip-time budget, in stage-cost units "
       "(gamma fuel_g + (1 - gamma) s): at gamma 0.8, 10 is 12.5 g/s")(
       "pace-cost", number(&pace_cost_per_s),
-      "behind a moving leader, with a signal within the horizon or 200 m beyond it: the price of each second "
-      "by which the time gap to the leader would grow over the horizon (beyond 1 s), in stage-cost units; 0: off "
-      "(mpc/leader_constraint.hpp, PaceCost)")(
+      pace_help.c_str())(
       "accel-max", number(&accel_max_mps2), "DP acceleration limit a_max [m/s^2], (0, 2.5]")(
       "gamma",
       po::value<std::string>()
