@@ -7,6 +7,9 @@
 // header sets meets in one translation unit. The data types (libsumo::TraCILogic, libsumo::TraCIException,
 // ...) are in namespace libsumo for both and identical, so that sharing is harmless.
 //
+// What SUMO reports every step comes by subscription (cosim/sumo_results.hpp) and what is read on demand is
+// read once a step: the ego's next signals, its best lanes and its leader are kept until the next step.
+//
 // Requires: <libsumo/libsumo.h> or <libsumo/libtraci.h> included, "cosim/traffic_sim.hpp" and
 // "cosim/runner/sumo_args.hpp".
 #include <algorithm>
@@ -14,10 +17,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "cosim/sumo_results.hpp"
 
 namespace eco::cosim::detail {
 
@@ -51,14 +57,22 @@ class SumoSimBase : public TrafficSim {
     // Where the ego's next signal was before the step: if it is gone from getNextTLS after the step, the
     // ego crossed its stop line during the step, and SUMO's state of that link in that step decides.
     std::vector<libsumo::TraCINextTLSData> before;
-    if (ego_in_network_)
-      before = guard("vehicle.getNextTLS", ego_.id, [&] { return Api::Vehicle::getNextTLS(ego_.id); });
+    if (ego_in_network_) before = nextTls();
     guard("simulation.step", "", [&] {
       Api::Simulation::step();
       return 0;
     });
-    time_s_ = guard("simulation.getTime", "", [&] { return Api::Simulation::getTime(); });
-    collectEvents(before);
+    next_tls_.reset();
+    best_lanes_.reset();
+    leader_.reset();
+    const libsumo::TraCIResults sim = guard("simulation.getSubscriptionResults", "", [&] {
+      const auto r = Api::Simulation::getSubscriptionResults();
+      time_s_ = doubleOf(r, libsumo::VAR_TIME);
+      return r;
+    });
+    readSignals();
+    collectEvents(sim, before);
+    readEgo();
     trackPhases();
   }
 
@@ -94,6 +108,7 @@ class SumoSimBase : public TrafficSim {
     ego_inserted_ = true;
     ego_arrived_ = false;
     ego_in_network_ = false;
+    ego_now_.clear();
     min_gap_m_ = -1.0;
     length_m_ = -1.0;
   }
@@ -126,6 +141,22 @@ class SumoSimBase : public TrafficSim {
     requireEgo("egoState");
     const std::string& id = ego_.id;
     EgoState s;
+    if (!ego_now_.empty()) {
+      guard("vehicle subscription", id, [&] {
+        s.speed_mps = doubleOf(ego_now_, libsumo::VAR_SPEED);
+        s.accel_mps2 = doubleOf(ego_now_, libsumo::VAR_ACCELERATION);
+        s.grade = std::tan(doubleOf(ego_now_, libsumo::VAR_SLOPE) * kDegToRad);
+        s.lane_id = stringOf(ego_now_, libsumo::VAR_LANE_ID);
+        s.lane_pos_m = doubleOf(ego_now_, libsumo::VAR_LANEPOSITION);
+        s.route_index = intOf(ego_now_, libsumo::VAR_ROUTE_INDEX);
+        s.odometer_m = doubleOf(ego_now_, libsumo::VAR_DISTANCE);
+        s.allowed_speed_mps = doubleOf(ego_now_, libsumo::VAR_ALLOWED_SPEED);
+        s.speed_without_traci_mps = doubleOf(ego_now_, libsumo::VAR_SPEED_WITHOUT_TRACI);
+        return 0;
+      });
+      s.distance_m = s.odometer_m;
+      return s;
+    }
     guard("vehicle state", id, [&] {
       s.speed_mps = Api::Vehicle::getSpeed(id);
       s.accel_mps2 = Api::Vehicle::getAcceleration(id);
@@ -145,6 +176,12 @@ class SumoSimBase : public TrafficSim {
 
   LeaderInfo leader(double range_m) override {
     requireEgo("leader");
+    if (leader_ && leader_->first == range_m) return leader_->second;
+    leader_.emplace(range_m, readLeader(range_m));
+    return leader_->second;
+  }
+
+  LeaderInfo readLeader(double range_m) {
     LeaderInfo info;
     const auto lead = guard("vehicle.getLeader", ego_.id, [&] { return Api::Vehicle::getLeader(ego_.id, range_m); });
     if (lead.first.empty()) return info;  // SUMO returns ("", -1) when nobody is within range
@@ -163,13 +200,18 @@ class SumoSimBase : public TrafficSim {
     requireEgo("neighborLane");
     const std::string& id = ego_.id;
     NeighborLane n;
-    const std::string edge = guard("vehicle.getRoadID", id, [&] { return Api::Vehicle::getRoadID(id); });
+    const std::string edge = ego_now_.empty()
+                                 ? guard("vehicle.getRoadID", id, [&] { return Api::Vehicle::getRoadID(id); })
+                                 : guard("vehicle subscription", id, [&] { return stringOf(ego_now_, libsumo::VAR_ROAD_ID); });
     if (edge.empty() || edge[0] == ':') return n;  // on a junction
-    const int target = guard("vehicle.getLaneIndex", id, [&] { return Api::Vehicle::getLaneIndex(id); }) + direction;
-    const std::string own = guard("vehicle.getLaneID", id, [&] { return Api::Vehicle::getLaneID(id); });
-    const std::string beside = edge + "_" + std::to_string(target);
+    const int lane_index =
+        ego_now_.empty() ? guard("vehicle.getLaneIndex", id, [&] { return Api::Vehicle::getLaneIndex(id); })
+                         : guard("vehicle subscription", id, [&] { return intOf(ego_now_, libsumo::VAR_LANE_INDEX); });
+    const std::string own = edge + "_" + std::to_string(lane_index);
+    const std::string beside = edge + "_" + std::to_string(lane_index + direction);
+    if (!best_lanes_) best_lanes_ = guard("vehicle.getBestLanes", id, [&] { return Api::Vehicle::getBestLanes(id); });
     double own_length = -1.0, beside_length = -1.0;
-    for (const auto& b : guard("vehicle.getBestLanes", id, [&] { return Api::Vehicle::getBestLanes(id); })) {
+    for (const auto& b : *best_lanes_) {
       if (b.laneID == own) own_length = b.length;
       if (b.laneID == beside && b.allowsContinuation) beside_length = b.length;
     }
@@ -197,9 +239,8 @@ class SumoSimBase : public TrafficSim {
 
   std::vector<SignalAhead> signalsAhead(double range_m) override {
     requireEgo("signalsAhead");
-    const auto next = guard("vehicle.getNextTLS", ego_.id, [&] { return Api::Vehicle::getNextTLS(ego_.id); });
     std::vector<SignalAhead> out;
-    for (const auto& n : next) {
+    for (const auto& n : nextTls()) {
       if (n.dist > range_m) break;  // getNextTLS is ordered by distance
       SignalAhead a;
       a.tls_id = n.id;
@@ -309,18 +350,33 @@ class SumoSimBase : public TrafficSim {
   }
 
  protected:
-  // After start: read the step length and the time, and begin watching every signal's phase.
+  // After start: read the step length and the time, begin watching every signal's phase, and subscribe to
+  // what each step reports (the values now are read directly; the subscriptions bring them from the first
+  // step on).
   void afterStart() {
     running_ = true;
     time_s_ = guard("simulation.getTime", "", [&] { return Api::Simulation::getTime(); });
     step_length_s_ = guard("simulation.getDeltaT", "", [&] { return Api::Simulation::getDeltaT(); });
     phase_watch_.clear();
+    signals_now_.clear();
     for (const auto& id : guard("trafficlight.getIDList", "", [&] { return Api::TrafficLight::getIDList(); })) {
+      SignalNow& now = signals_now_[id];
+      guard("trafficlight state", id, [&] {
+        now.phase = Api::TrafficLight::getPhase(id);
+        now.program = Api::TrafficLight::getProgram(id);
+        now.next_switch_s = Api::TrafficLight::getNextSwitch(id);
+        Api::TrafficLight::subscribe(id, signalVariables());
+        return 0;
+      });
       PhaseWatch w;
-      w.phase = guard("trafficlight.getPhase", id, [&] { return Api::TrafficLight::getPhase(id); });
-      w.program = guard("trafficlight.getProgram", id, [&] { return Api::TrafficLight::getProgram(id); });
+      w.phase = now.phase;
+      w.program = now.program;
       phase_watch_[id] = w;
     }
+    guard("simulation.subscribe", "", [&] {
+      Api::Simulation::subscribe(simulationVariables());
+      return 0;
+    });
   }
 
   // Run f, turning SUMO's exceptions into ours with the call, the object and the sim time in the message.
@@ -373,6 +429,11 @@ class SumoSimBase : public TrafficSim {
     double start_s = 0.0;
     bool known = false;  // false until the first phase change we see
   };
+  struct SignalNow {
+    int phase = 0;
+    std::string program;
+    double next_switch_s = 0.0;  // SUMO's sim time of the next switch
+  };
   struct LogicCache {
     std::string program_id;
     SignalProgramType type = SignalProgramType::kFixedTime;
@@ -412,22 +473,61 @@ class SumoSimBase : public TrafficSim {
     if (!gap.empty() && end && *end == '\0' && g >= 0.0) cache->max_gap_s = g;
   }
 
-  void collectEvents(const std::vector<libsumo::TraCINextTLSData>& before) {
-    for (const auto& c : guard("simulation.getCollisions", "", [&] { return Api::Simulation::getCollisions(); })) {
-      events_.collisions.push_back(CollisionEvent{c.collider, c.victim, c.type, c.lane, time_s_});
+  // The step's signal states from the subscriptions; a signal without results keeps its last values.
+  void readSignals() {
+    const auto all = guard("trafficlight.getAllSubscriptionResults", "",
+                           [&] { return Api::TrafficLight::getAllSubscriptionResults(); });
+    for (const auto& entry : all) {
+      SignalNow& now = signals_now_[entry.first];
+      guard("trafficlight subscription", entry.first, [&] {
+        now.phase = intOf(entry.second, libsumo::TL_CURRENT_PHASE);
+        now.program = stringOf(entry.second, libsumo::TL_CURRENT_PROGRAM);
+        now.next_switch_s = doubleOf(entry.second, libsumo::TL_NEXT_SWITCH);
+        return 0;
+      });
     }
-    events_.teleported_ids =
-        guard("simulation.getStartingTeleportIDList", "", [&] { return Api::Simulation::getStartingTeleportIDList(); });
+  }
+
+  // The ego's state of this step from its subscription, made when it departed: empty in the step it
+  // departed (egoState then reads each value) and once it has left.
+  void readEgo() {
+    ego_now_.clear();
+    if (!ego_in_network_) return;
+    if (events_.ego_departed) {
+      guard("vehicle.subscribe", ego_.id, [&] {
+        Api::Vehicle::subscribe(ego_.id, egoVariables());
+        return 0;
+      });
+      return;
+    }
+    ego_now_ = guard("vehicle.getSubscriptionResults", ego_.id,
+                     [&] { return Api::Vehicle::getSubscriptionResults(ego_.id); });
+  }
+
+  // The ego's next signals, read once a step.
+  const std::vector<libsumo::TraCINextTLSData>& nextTls() {
+    if (!next_tls_) next_tls_ = guard("vehicle.getNextTLS", ego_.id, [&] { return Api::Vehicle::getNextTLS(ego_.id); });
+    return *next_tls_;
+  }
+
+  void collectEvents(const libsumo::TraCIResults& sim, const std::vector<libsumo::TraCINextTLSData>& before) {
+    const auto in_step = [&](int var) {
+      return guard("simulation subscription", "", [&] { return stringsOf(sim, var); });
+    };
+    if (guard("simulation subscription", "", [&] { return intOf(sim, libsumo::VAR_COLLIDING_VEHICLES_NUMBER); }) > 0) {
+      for (const auto& c : guard("simulation.getCollisions", "", [&] { return Api::Simulation::getCollisions(); })) {
+        events_.collisions.push_back(CollisionEvent{c.collider, c.victim, c.type, c.lane, time_s_});
+      }
+    }
+    events_.teleported_ids = in_step(libsumo::VAR_TELEPORT_STARTING_VEHICLES_IDS);
     if (!ego_inserted_) return;
-    for (const auto& id :
-         guard("simulation.getDepartedIDList", "", [&] { return Api::Simulation::getDepartedIDList(); })) {
+    for (const auto& id : in_step(libsumo::VAR_DEPARTED_VEHICLES_IDS)) {
       if (id == ego_.id) {
         ego_in_network_ = true;
         events_.ego_departed = true;
       }
     }
-    for (const auto& id :
-         guard("simulation.getArrivedIDList", "", [&] { return Api::Simulation::getArrivedIDList(); })) {
+    for (const auto& id : in_step(libsumo::VAR_ARRIVED_VEHICLES_IDS)) {
       if (id == ego_.id) {
         ego_in_network_ = false;
         ego_arrived_ = true;
@@ -438,9 +538,8 @@ class SumoSimBase : public TrafficSim {
     // Crossed the nearest stop line during this step? Then it is no longer first in getNextTLS (or the
     // ego arrived right behind it). SUMO's state of the link now is the state during this step's move
     // (signals switch at the start of a step, before vehicles move).
-    std::vector<libsumo::TraCINextTLSData> after;
-    if (ego_in_network_)
-      after = guard("vehicle.getNextTLS", ego_.id, [&] { return Api::Vehicle::getNextTLS(ego_.id); });
+    const std::vector<libsumo::TraCINextTLSData> after =
+        ego_in_network_ ? nextTls() : std::vector<libsumo::TraCINextTLSData>{};
     for (const auto& b : before) {
       // Same signal, not farther than before: still ahead. The link index is not compared, as a lane change
       // moves the ego onto another link of the same stop line; the distance tolerance covers the small
@@ -465,7 +564,7 @@ class SumoSimBase : public TrafficSim {
     for (auto& entry : phase_watch_) {
       const std::string& id = entry.first;  // not a structured binding: C++17 lambdas cannot capture one (clang)
       auto& w = entry.second;
-      const int phase = guard("trafficlight.getPhase", id, [&] { return Api::TrafficLight::getPhase(id); });
+      const int phase = signals_now_.at(id).phase;
       if (phase != w.phase) {
         // The phase began at the start of this step (SUMO switches before it moves vehicles).
         w.phase = phase;
@@ -479,7 +578,8 @@ class SumoSimBase : public TrafficSim {
   SignalProgram program(const std::string& tls_id) {
     SignalProgram p;
     p.tls_id = tls_id;
-    p.program_id = guard("trafficlight.getProgram", tls_id, [&] { return Api::TrafficLight::getProgram(tls_id); });
+    const SignalNow now = signalNow(tls_id);
+    p.program_id = now.program;
     auto& cache = logics_[tls_id];
     if (cache.program_id != p.program_id || cache.phases.empty()) {
       const auto logics = guard("trafficlight.getAllProgramLogics", tls_id,
@@ -510,15 +610,29 @@ class SumoSimBase : public TrafficSim {
     p.phases = cache.phases;
     p.detector_lead_s = cache.detector_lead_s;
     p.max_gap_s = cache.max_gap_s;
-    p.current_phase = guard("trafficlight.getPhase", tls_id, [&] { return Api::TrafficLight::getPhase(tls_id); });
-    p.time_to_next_switch_s =
-        guard("trafficlight.getNextSwitch", tls_id, [&] { return Api::TrafficLight::getNextSwitch(tls_id); }) - time_s_;
+    p.current_phase = now.phase;
+    p.time_to_next_switch_s = now.next_switch_s - time_s_;
     const auto w = phase_watch_.find(tls_id);
     if (w != phase_watch_.end() && w->second.known && w->second.phase == p.current_phase) {
       p.elapsed_in_phase_s = time_s_ - w->second.start_s;
       p.elapsed_known = true;
     }
     return p;
+  }
+
+  // A signal's phase, program and next switch now: subscribed for the signals known at the start, read
+  // directly for any other.
+  SignalNow signalNow(const std::string& tls_id) {
+    const auto it = signals_now_.find(tls_id);
+    if (it != signals_now_.end()) return it->second;
+    SignalNow now;
+    guard("trafficlight state", tls_id, [&] {
+      now.phase = Api::TrafficLight::getPhase(tls_id);
+      now.program = Api::TrafficLight::getProgram(tls_id);
+      now.next_switch_s = Api::TrafficLight::getNextSwitch(tls_id);
+      return 0;
+    });
+    return now;
   }
 
   // Which signal link controls each (incoming lane, outgoing lane) pair, built once from every signal's
@@ -543,6 +657,12 @@ class SumoSimBase : public TrafficSim {
   double length_m_ = -1.0;
   StepEvents events_;
   std::map<std::string, PhaseWatch> phase_watch_;
+  std::map<std::string, SignalNow> signals_now_;
+  libsumo::TraCIResults ego_now_;  // the ego's subscribed state after the last step; empty: read each value
+  // Read at most once between two steps: the ego's next signals, its best lanes, its leader (by range).
+  std::optional<std::vector<libsumo::TraCINextTLSData>> next_tls_;
+  std::optional<std::vector<libsumo::TraCIBestLanesData>> best_lanes_;
+  std::optional<std::pair<double, LeaderInfo>> leader_;
   std::map<std::string, LogicCache> logics_;
   std::set<std::string> edges_;
   bool tls_index_built_ = false;

@@ -246,6 +246,34 @@ TEST(CosimSumo, TraciAndLibsumoAgreeInOneProcess) {
   tra->close();
 }
 
+// The state the bridge reports from its subscriptions is SUMO's of the same step, asked directly: from the
+// ego's first step in the network (read value by value) to its last.
+TEST(CosimSumo, SubscribedStateIsSumosStateOfTheStep) {
+  auto sim = makeLibsumoSim();
+  startWithEgo(*sim);
+  int checked = 0;
+  for (int k = 0; k < 5000 && sim->egoInNetwork(); ++k) {
+    const EgoState s = sim->egoState();
+    ASSERT_DOUBLE_EQ(sim->time_s(), libsumo::Simulation::getTime());
+    ASSERT_DOUBLE_EQ(s.speed_mps, libsumo::Vehicle::getSpeed("ego")) << "t " << sim->time_s();
+    ASSERT_DOUBLE_EQ(s.odometer_m, libsumo::Vehicle::getDistance("ego"));
+    ASSERT_DOUBLE_EQ(s.lane_pos_m, libsumo::Vehicle::getLanePosition("ego"));
+    ASSERT_EQ(s.lane_id, libsumo::Vehicle::getLaneID("ego"));
+    ASSERT_EQ(s.route_index, libsumo::Vehicle::getRouteIndex("ego"));
+    ASSERT_DOUBLE_EQ(s.speed_without_traci_mps, libsumo::Vehicle::getSpeedWithoutTraCI("ego"));
+    const SignalProgram p = sim->signalProgram("J");
+    ASSERT_EQ(p.current_phase, libsumo::TrafficLight::getPhase("J"));
+    ASSERT_EQ(p.program_id, libsumo::TrafficLight::getProgram("J"));
+    ASSERT_DOUBLE_EQ(p.time_to_next_switch_s, libsumo::TrafficLight::getNextSwitch("J") - sim->time_s());
+    sim->setEgoSpeed(k % 200 < 100 ? 12.0 : 6.0);  // a changing speed, so a stale value would show
+    sim->step();
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_TRUE(sim->egoArrived());
+  sim->close();
+}
+
 TEST(CosimSumo, TraciPortNobodyListensOnIsFatal) {
   auto tra = makeTraciSim();
   SimStartSpec s;
