@@ -63,7 +63,15 @@ using dp::GridSpec;
 using dp::Transition;
 
 constexpr int kTransitionThreads = 256;
-constexpr int kTargetRelaxThreads = 256;
+// Threads of a relax block, as time nodes x control groups. One problem fills a fraction of the device, so
+// its (v, xi) blocks get more groups, each trying fewer controls; a batch fills it with blocks, and fewer
+// threads per block keep more blocks resident (H100, paper grid: 768 threads gave 1.16 ms median a solve
+// against 1.29 at 256, and 1635 solves/s at K = 64 against 2110; docs/BENCHMARKS.md).
+constexpr int kRelaxThreadsOneProblem = 768;
+constexpr int kRelaxThreadsBatch = 256;
+constexpr int kOneProblemMaxBatch = 1;
+constexpr int kMaxRelaxGroups = 64;
+constexpr int kRelaxMaxThreads = 768;  // its launch bound: at most 80 registers a thread (it uses 80, no spill)
 constexpr int kForwardThreads = 1024;  // one block per problem, a thread per control (690 on the paper grid)
 constexpr int kWarp = 32;
 constexpr int kMaxBatch = 65535;  // the problem is a grid dimension y or z of the launches
@@ -320,10 +328,25 @@ __device__ void bestOfCandidates(const float* j_next, const model::VehicleParams
   }
 }
 
-// Kernel 2: J_k and mu_k of one (v, xi) pair of one problem. blockDim.x = n_t * groups.
-__global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
-                            int k, int groups, const unsigned char* __restrict__ packed,
-                            const Transition* __restrict__ tables, unsigned char* __restrict__ out) {
+// J = kInfeasibleCost and mu = kNoControl at the time nodes of (iv, isoc) outside [it_lo, it_hi] (all of them
+// when the range is empty), by the block's threads.
+__device__ void clearOutside(float* j, std::int16_t* mu, const GridSpec& g, int iv, int isoc, int it_lo, int it_hi) {
+  for (int it = threadIdx.x; it < g.n_t; it += blockDim.x) {
+    if (it >= it_lo && it <= it_hi) continue;
+    const int s = g.stateIndex(iv, isoc, it);
+    j[s] = dp::kInfeasibleCost;
+    mu[s] = dp::kNoControl;
+  }
+}
+
+// Kernel 2: J_k and mu_k of one (v, xi) pair of one problem. blockDim.x = n_t * groups: the threads take the
+// box's time nodes only, as n_box nodes x box_groups control groups, so a narrow box (the first steps of a
+// horizon, a node or two wide) gets more groups, each trying fewer controls (up to kMaxRelaxGroups, which
+// bounds the merge).
+__global__ void __launch_bounds__(kRelaxMaxThreads)
+    relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol, int k,
+                int groups, const unsigned char* __restrict__ packed, const Transition* __restrict__ tables,
+                unsigned char* __restrict__ out) {
   extern __shared__ unsigned char smem[];
   const int problem = blockIdx.y;
   const ProblemView pv = viewOf(packed, pl, problem);
@@ -331,15 +354,15 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   const int nc = g.nControls();
   const int ns = g.nStates();
   const int iv = blockIdx.x / g.n_soc, isoc = blockIdx.x % g.n_soc;
+  float* j = jOf(out, ol, problem, k, ns);
+  std::int16_t* mu = muOf(out, ol, problem, k, ns);
   const dp::ReachBox box = pv.reach[k];
-  if (!box.hasPair(iv, isoc)) {  // the whole block alike
-    for (int it = threadIdx.x; it < g.n_t; it += blockDim.x) {
-      const int s = g.stateIndex(iv, isoc, it);
-      jOf(out, ol, problem, k, ns)[s] = dp::kInfeasibleCost;
-      muOf(out, ol, problem, k, ns)[s] = dp::kNoControl;
-    }
+  const int it_lo = max(box.it_lo, 0), n_box = max(0, min(box.it_hi, g.n_t - 1) - it_lo + 1);
+  if (!box.hasPair(iv, isoc) || n_box == 0) {  // the whole block alike
+    clearOutside(j, mu, g, iv, isoc, 0, -1);
     return;
   }
+  clearOutside(j, mu, g, iv, isoc, it_lo, it_lo + n_box - 1);
   const dp::StepLimits lim = stepLimitsOf(pv, k);
   const float* windows = signalWindowsOf(pv, k);
   ControlRecord* rec = reinterpret_cast<ControlRecord*>(smem);
@@ -353,32 +376,32 @@ __global__ void relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpe
   listFeasibleControls(rec, nc, candidates);
   __syncthreads();
 
-  const int it = threadIdx.x % g.n_t;
-  const int group = threadIdx.x / g.n_t;
+  const int box_groups = min(kMaxRelaxGroups, static_cast<int>(blockDim.x) / n_box);  // n_box <= n_t <= blockDim.x
+  const int slot = threadIdx.x % n_box, group = threadIdx.x / n_box;
+  const int it = it_lo + slot;
   float best = dp::kInfeasibleCost;
   int best_c = dp::kNoControl;
-  if (group < groups) {
-    const int n_tried = box.hasTime(it) ? candidates[nc] : 0;  // the pair is in the box (checked above)
-    bestOfCandidates(jOf(out, ol, problem, k + 1, ns), *vp, g, lim, windows, rec, candidates, n_tried, group,
-                     groups, it, &best, &best_c);
-    best_all[group * g.n_t + it] = best;
-    best_c_all[group * g.n_t + it] = best_c;
+  if (group < box_groups) {
+    bestOfCandidates(jOf(out, ol, problem, k + 1, ns), *vp, g, lim, windows, rec, candidates, candidates[nc], group,
+                     box_groups, it, &best, &best_c);
+    best_all[group * n_box + slot] = best;
+    best_c_all[group * n_box + slot] = best_c;
   }
   __syncthreads();
 
   // Merge the groups: the lowest cost, ties to the lowest control index (cpu-serial's strict < order).
   if (group == 0) {
-    for (int q = 1; q < groups; ++q) {
-      const float f = best_all[q * g.n_t + it];
-      const int c = best_c_all[q * g.n_t + it];
+    for (int q = 1; q < box_groups; ++q) {
+      const float f = best_all[q * n_box + slot];
+      const int c = best_c_all[q * n_box + slot];
       if (lowerCandidate(f, c, best, best_c)) {
         best = f;
         best_c = c;
       }
     }
     const int s = g.stateIndex(iv, isoc, it);
-    jOf(out, ol, problem, k, ns)[s] = best;
-    muOf(out, ol, problem, k, ns)[s] = static_cast<std::int16_t>(best_c);
+    j[s] = best;
+    mu[s] = static_cast<std::int16_t>(best_c);
   }
 }
 
@@ -536,15 +559,13 @@ class CudaDpSolver final : public dp::DpSolver {
       : grid_(grid), vp_(vp), packed_layout_(packedLayout(grid)), out_layout_(outLayout(grid, 0)) {
     std::string why;
     if (!cudaDeviceAvailable(&why)) throw std::runtime_error("backend cuda: " + why);
-    if (grid.n_t > 1024 || grid.nControls() > 32767) {
-      throw std::invalid_argument("backend cuda: grid " + dp::describe(grid) +
-                                  " has more than 1024 time nodes or 32767 controls");
+    if (grid.n_t > kRelaxMaxThreads || grid.nControls() > 32767) {
+      throw std::invalid_argument("backend cuda: grid " + dp::describe(grid) + " has more than " +
+                                  std::to_string(kRelaxMaxThreads) + " time nodes or 32767 controls");
     }
-    groups_ = std::max(1, kTargetRelaxThreads / grid.n_t);
-    groups_ = std::min(groups_, std::max(1, 1024 / grid.n_t));
-    smem_bytes_ = static_cast<size_t>(grid.nControls()) * sizeof(ControlRecord) +
-                  static_cast<size_t>(groups_) * grid.n_t * (sizeof(float) + sizeof(int)) +
-                  (static_cast<size_t>(grid.nControls()) + 1) * sizeof(std::int16_t);
+    groups_one_ = groupsFor(grid, kRelaxThreadsOneProblem);
+    groups_batch_ = groupsFor(grid, kRelaxThreadsBatch);
+    smem_bytes_ = relaxSmemBytes(std::max(groups_one_, groups_batch_));
     int device = 0;
     ECO_CUDA_CHECK(cudaGetDevice(&device));
     int smem_optin = 0;
@@ -641,11 +662,13 @@ class CudaDpSolver final : public dp::DpSolver {
                                                                   table_dev_.get());
     ECO_CUDA_CHECK_LAUNCH();
     const dim3 relax_grid(g.nVSoc(), batch);
-    const int relax_threads = g.n_t * groups_;
+    const int groups = batch <= kOneProblemMaxBatch ? groups_one_ : groups_batch_;
+    const int relax_threads = g.n_t * groups;
+    const size_t relax_smem = relaxSmemBytes(groups);
     for (int k = g.n_steps - 1; k >= 0; --k) {
-      relaxKernel<<<relax_grid, relax_threads, smem_bytes_, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_,
-                                                                       k, groups_, packed_dev_.get(),
-                                                                       table_dev_.get(), out_dev_.get());
+      relaxKernel<<<relax_grid, relax_threads, relax_smem, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_, k,
+                                                                      groups, packed_dev_.get(), table_dev_.get(),
+                                                                      out_dev_.get());
       ECO_CUDA_CHECK_LAUNCH();
     }
     forwardKernel<<<batch, kForwardThreads, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_,
@@ -754,8 +777,20 @@ class CudaDpSolver final : public dp::DpSolver {
   model::VehicleParams vp_;
   PackedLayout packed_layout_;
   OutLayout out_layout_;
-  int groups_ = 1;
-  size_t smem_bytes_ = 0;
+  // Control groups of a relax block (time nodes x groups threads) for one problem and for a batch.
+  static int groupsFor(const GridSpec& g, int target_threads) {
+    return std::min(std::max(1, target_threads / g.n_t), std::max(1, kRelaxMaxThreads / g.n_t));
+  }
+  // A relax block's shared memory: the control records, the groups' partial minima, the candidate list.
+  size_t relaxSmemBytes(int groups) const {
+    return static_cast<size_t>(grid_.nControls()) * sizeof(ControlRecord) +
+           static_cast<size_t>(groups) * grid_.n_t * (sizeof(float) + sizeof(int)) +
+           (static_cast<size_t>(grid_.nControls()) + 1) * sizeof(std::int16_t);
+  }
+
+  int groups_one_ = 1;
+  int groups_batch_ = 1;
+  size_t smem_bytes_ = 0;  // the larger of the two
   cudaStream_t stream_ = nullptr;
   int capacity_ = 0;
   DeviceBuffer<model::VehicleParams> vp_dev_;
