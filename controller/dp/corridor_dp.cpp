@@ -254,35 +254,36 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
     for (int iv = 0; iv < nv; ++iv) j_end[static_cast<size_t>(iv) * nt + it] = opt_.late_cost_per_s * static_cast<float>(late_s);
   }
   windows_.assign(n_st, {});
-
+  for (int s = last - 1; s >= station; --s) {
+    if (route_.feature[s + 1] != route::Feature::kSignal) continue;
+    const int id = route_.signal_id[s + 1];
+    const auto it = std::find_if(signals.begin(), signals.end(), [&](const CorridorSignal& c) { return c.signal_id == id; });
+    if (it == signals.end()) {
+      first_station_ = -1;
+      throw std::invalid_argument("corridor DP: signal " + std::to_string(id) + " at station " + std::to_string(s + 1) +
+                                  " of route '" + route_.name + "' has no windows");
+    }
+    windows_[s - station] = relativeWindows(*it, t_s, opt_.green_end_margin_s);
+  }
+  // One team of threads for the whole recursion: each station's rows are shared out by relaxStation's `omp
+  // for`, whose barrier ends the station, instead of a team started per station (750 a solve on urban).
+#pragma omp parallel
   for (int s = last - 1; s >= station; --s) {
     const int k = s - station;
-    WindowList win;
-    const bool signal = route_.feature[s + 1] == route::Feature::kSignal;
-    if (signal) {
-      const int id = route_.signal_id[s + 1];
-      const auto it = std::find_if(signals.begin(), signals.end(), [&](const CorridorSignal& c) { return c.signal_id == id; });
-      if (it == signals.end()) {
-        first_station_ = -1;
-        throw std::invalid_argument("corridor DP: signal " + std::to_string(id) + " at station " + std::to_string(s + 1) +
-                                    " of route '" + route_.name + "' has no windows");
-      }
-      win = relativeWindows(*it, t_s, opt_.green_end_margin_s);
-    }
-    windows_[k] = win;
-    relaxStation(s, win, value_.data() + per_station * (k + 1), value_.data() + per_station * k);
+    relaxStation(s, windows_[k], value_.data() + per_station * (k + 1), value_.data() + per_station * k);
   }
   solve_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
 }
 
 // J at station s from J at s + 1 (jn), every speed and time node: the time rows of the moving steps, and at a
-// signal only the arrivals in green, and the stops at its line with the wait for the next green.
+// signal only the arrivals in green, and the stops at its line with the wait for the next green. Called by
+// every thread of a team (the rows are shared out, the barrier at the end waits for all), or by one.
 void CorridorDp::relaxStation(int s, const WindowList& win, const float* jn, float* jh) const {
   const int nt = grid_.n_t, nv = grid_.n_v;
   const float dt = grid_.dt_grid_s;
   const bool signal = route_.feature[s + 1] == route::Feature::kSignal;
   const StationSteps& steps = timed_steps_[s];
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp for schedule(dynamic, 1)
   for (int iv = 0; iv < nv; ++iv) {
     float* row = jh + static_cast<size_t>(iv) * nt;
     std::fill_n(row, nt, kInfeasibleCost);

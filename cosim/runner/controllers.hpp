@@ -44,6 +44,8 @@ struct ControlOutput {
   std::optional<SplitCommand> split;  // absent: the baseline energy management
   bool solved = false;                // a horizon was solved this step
   double solve_ms = 0.0;
+  bool corridor_solved = false;  // the corridor DP was solved this step (dp-mpc), in corridor_ms
+  double corridor_ms = 0.0;
   bool infeasible = false;     // that horizon had no feasible solution (fallback this step)
   // Why, with the next signal of the horizon: "signal_cannot_stop" (the car cannot stop before its line at
   // the DP's comfort deceleration and no green window is reachable), "signal_no_green" (no green window in

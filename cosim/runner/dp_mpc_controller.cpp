@@ -247,7 +247,7 @@ class DpMpcController final : public EgoController {
     if (oracle_) {
       if (!mpc_->trip()) oracle_ms = solveOracle(in, st);
     } else if (mpc_->corridor()) {
-      updateCorridor(in, st);
+      out->corridor_solved = updateCorridor(in, st, &out->corridor_ms);
     }
     mpc::MpcInput mi;
     mi.station = st;
@@ -366,12 +366,13 @@ class DpMpcController final : public EgoController {
   // actuated signal lies ahead (its conservative windows move; fixed-time windows are exact for the trip),
   // and as soon as a signal that SUMO did not report at the last solve is reported (SUMO's getNextTLS sees
   // about 3 km ahead: mixed's TL03-TL05 are not in it at the start).
-  void updateCorridor(const ControlInput& in, int st) {
+  // Returns whether it solved, and its time in *ms_out.
+  bool updateCorridor(const ControlInput& in, int st, double* ms_out) {
     const bool newly_reported = std::any_of(corridor_unreported_.begin(), corridor_unreported_.end(),
                                             [&](int id) { return signalAt(in, id) != nullptr; });
     if (corridor_t_s_ > -1e8 && !newly_reported &&
         (!corridor_actuated_ || in.t_s - corridor_t_s_ < kCorridorResolve_s)) {
-      return;
+      return false;
     }
     const std::vector<dp::CorridorSignal> sigs = corridorSignals(in, st);
     if (deadline_s_ < 0.0) deadline_s_ = tripDeadline(in, st, sigs);
@@ -379,6 +380,8 @@ class DpMpcController final : public EgoController {
     corridor_t_s_ = in.t_s;
     if (record_.is_open()) mpcrec::writeCorridor(record_, mpcrec::CorridorSolve{st, in.t_s, sigs, deadline_s_});
     if (std::getenv("ECO_DEBUG_CORRIDOR")) printCorridorPlan(in, st, ms);
+    *ms_out = ms;
+    return true;
   }
 
   // The trip's arrival deadline, set at the first corridor solve: the budget when one is given, else the

@@ -215,8 +215,21 @@ struct DriveTotals {
   double t_depart_s = 0.0;
 };
 
+// Runs f, adding its wall time to *acc_s.
+template <class F>
+void timed(double* acc_s, F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  *acc_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 void countSolve(const ControlOutput& co, RunSummary* sum, DriveTotals* t) {
+  if (co.corridor_solved) {
+    ++sum->corridor_solves;
+    sum->wall_corridor_dp_s += co.corridor_ms / 1000.0;
+  }
   if (co.solved) {
+    sum->wall_solves_s += co.solve_ms / 1000.0;
     ++sum->solves;
     t->solve_sum_ms += co.solve_ms;
     t->solve_sq_ms2 += co.solve_ms * co.solve_ms;
@@ -348,22 +361,31 @@ DriveTotals drive(RunParts& r, double t_depart_s, SpatHistory history) {
     in.dt_s = dt;
     in.distance_m = dist;
     in.ego = s;
-    in.leader = sim.leader(c.leader_range_m);
-    in.signals = routeForecast(sim.signalsAhead(signal_range), r.geom, dist, in.t_s, s.speed_mps, spat);
-    r.signal_log.observe(in.t_s, dt, in.signals, r.geom);  // what SUMO reported: the plots' "in range"
-    if (corridor_dp) addSignalsBeyondSumo(sim, r.geom, dist, s.speed_mps, spat, &in.signals);
+    std::vector<SignalAhead> ahead;
+    timed(&sum.wall_sumo_s, [&] {
+      in.leader = sim.leader(c.leader_range_m);
+      ahead = sim.signalsAhead(signal_range);
+    });
+    timed(&sum.wall_forecast_s, [&] {
+      in.signals = routeForecast(ahead, r.geom, dist, in.t_s, s.speed_mps, spat);
+      r.signal_log.observe(in.t_s, dt, in.signals, r.geom);  // what SUMO reported: the plots' "in range"
+      if (corridor_dp) addSignalsBeyondSumo(sim, r.geom, dist, s.speed_mps, spat, &in.signals);
+    });
     in.soc = r.plant.soc();
-    const ControlOutput co = r.ctl.step(in);
+    ControlOutput co;
+    timed(&sum.wall_controller_s, [&] { co = r.ctl.step(in); });
     countSolve(co, &sum, &t);
-    if (commands) {
-      sim.setEgoSpeed(co.speed_cmd_mps);
-      if (chooseLane(sim, r.geom, dist, s, in.leader, &lanes) != 0) ++sum.lane_requests;
-    }
     const double v_prev = s.speed_mps;
-    sim.step();
+    timed(&sum.wall_sumo_s, [&] {
+      if (commands) {
+        sim.setEgoSpeed(co.speed_cmd_mps);
+        if (chooseLane(sim, r.geom, dist, s, in.leader, &lanes) != 0) ++sum.lane_requests;
+      }
+      sim.step();
+      if (sim.egoInNetwork()) s = sim.egoState();
+    });
     countEvents(sim.lastEvents(), r.ego_id, &sum);
     if (!sim.egoInNetwork()) break;
-    s = sim.egoState();
     dist = r.geom.distanceOf(s.route_index, s.lane_id, s.lane_pos_m);
     const double accel = (s.speed_mps - v_prev) / dt;
     const float grade_rad = static_cast<float>(std::atan(s.grade));
@@ -482,6 +504,16 @@ std::string summaryJson(const RunSummary& s) {
   for (const plant::ModelGapRow& r : plant::modelGapRows(s.model_gap)) gap[r.key] = r.value;
   j["sim_end_s"] = s.sim_end_s;
   j["wall_s"] = s.wall_s;
+  j["wall_split"] = {
+      {"setup_s", s.wall_s - s.wall_drive_s},
+      {"drive_s", s.wall_drive_s},
+      {"sumo_s", s.wall_sumo_s},
+      {"forecast_s", s.wall_forecast_s},
+      {"controller_s", s.wall_controller_s},
+      {"horizon_solves_s", s.wall_solves_s},
+      {"corridor_dp_s", s.wall_corridor_dp_s},
+      {"corridor_dp_solves", s.corridor_solves},
+      {"drive_other_s", s.wall_drive_s - s.wall_sumo_s - s.wall_forecast_s - s.wall_controller_s}};
   j["real_time_factor"] = s.real_time_factor;
   // A non-finite number is written null; bytes that are not UTF-8 (a message quoting a file) become U+FFFD.
   return j.dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
@@ -578,7 +610,8 @@ void runBody(const ScenarioConfig& c, const fs::path& out, RunState& st) {
   sum.soc_start = sum.soc_min = sum.soc_max = soc0;
   const SpatFeed* feed = st.spat_feed ? &*st.spat_feed : nullptr;
   RunParts parts{c, sim, st.geom, *ctl, plant, st.signal_log, st.trace, sum, ego.id, feed, st.spat_record.get()};
-  const DriveTotals totals = drive(parts, t_depart, std::move(spat_history));
+  DriveTotals totals;
+  timed(&sum.wall_drive_s, [&] { totals = drive(parts, t_depart, std::move(spat_history)); });
   // Measured runs have up to ~4 % infeasible horizons; past half, SUMO's driver drove, not the DP.
   if (commandsSpeed(c.controller) && 2 * sum.infeasible_horizons > sum.solves) {
     throw ScenarioError(std::to_string(sum.infeasible_horizons) + " of " + std::to_string(sum.solves) +

@@ -115,6 +115,13 @@ struct RunSummary {
   double time_demand_not_met_s = 0.0;
   double sim_end_s = 0.0;
   double wall_s = 0.0;
+  // Where the wall time went: the drive (the ego's departure to its arrival) in SUMO's calls (the step, the
+  // ego's state, leader and signals, the commands), the SPaT forecast, the controller's steps (its horizon
+  // solves and corridor DP solves within) and the rest (the plant, the trace); before it, SUMO's start, the
+  // warm-up and the set-up (wall_s - wall_drive_s).
+  double wall_drive_s = 0.0, wall_sumo_s = 0.0, wall_forecast_s = 0.0, wall_controller_s = 0.0;
+  double wall_solves_s = 0.0, wall_corridor_dp_s = 0.0;
+  int corridor_solves = 0;
   double real_time_factor = 0.0;  // simulated ego drive time / wall time of the whole run
   plant::EnergyBalance balance;   // the plant's energy accounts over the ego's drive
   plant::ModelGap model_gap;      // the plant's fuel against the DP's model along the drive (plant/model_gap.hpp)
