@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The report of tools/gpu_cosim.sh: reads WORK/<run>/<backend>/{wall_s, CONTROLLER/summary.json} and writes
-a table of every run, the backends' summaries side by side per run (same fuel to 0.1 g, SoC-corrected fuel,
+a table of every run and where its wall time went, the backends' summaries side by side per run (same fuel to 0.1 g, SoC-corrected fuel,
 travel time, stops and violations, or what differs, with the first differing trace row of dp-mpc), and all
 summaries as one JSON.
 
@@ -50,6 +50,29 @@ def table_rows(work, runs, backends):
     return rows
 
 
+# The run summary's wall_split, in this order: where each run's wall time went.
+SPLIT_KEYS = (("setup_s", "setup"), ("sumo_s", "sumo"), ("forecast_s", "forecast"), ("horizon_solves_s", "solves"),
+              ("corridor_dp_s", "corridor"), ("drive_other_s", "other"))
+
+
+def split_rows(work, runs, backends):
+    rows = ["", "wall time split [s] (setup: SUMO's start, warm-up, set-up; then the drive: SUMO's calls, the SPaT",
+            "forecast, the horizon solves, the corridor DP, the rest of the controller, plant and trace)",
+            "run             backend       controller   wall_s  " + "  ".join(f"{label:>9s}" for _, label in SPLIT_KEYS)]
+    for run in runs:
+        for b in backends:
+            for c in CONTROLLERS:
+                s = load(work / run.replace(":", "-") / b / c / "summary.json")
+                w = dict(s.get("wall_split") or {})
+                # the controller's own work beyond its solves belongs to the rest
+                if w:
+                    w["drive_other_s"] = w.get("drive_other_s", 0.0) + w.get("controller_s", 0.0) - \
+                        w.get("horizon_solves_s", 0.0) - w.get("corridor_dp_s", 0.0)
+                rows.append(f"{run:15s} {b:13s} {c:11s}  {fmt(s.get('wall_s'), '{:7.2f}'):>7s}  "
+                            + "  ".join(f"{fmt(w.get(k), '{:9.2f}'):>9s}" for k, _ in SPLIT_KEYS))
+    return rows
+
+
 def first_trace_difference(a, b):
     try:
         with open(a) as fa, open(b) as fb:
@@ -85,7 +108,7 @@ def diff_rows(work, runs, backends):
 def main():
     work, runs, backends = pathlib.Path(sys.argv[1]), sys.argv[2].split(), sys.argv[3].split()
     table_out, diff_out, json_out = (pathlib.Path(p) for p in sys.argv[4:7])
-    table_out.write_text("\n".join(table_rows(work, runs, backends)) + "\n")
+    table_out.write_text("\n".join(table_rows(work, runs, backends) + split_rows(work, runs, backends)) + "\n")
     rows, all_same = diff_rows(work, runs, backends)
     rows.append(f"backends agree on every run: {'yes' if all_same else 'NO'}")
     diff_out.write_text("\n".join(rows) + "\n")
