@@ -43,7 +43,8 @@ std::string slurp(const fs::path& p) {
 // summary.json without the wall-clock keys (solver and run times differ from run to run by nature).
 std::string withoutTiming(const std::string& json) {
   static const std::regex timing(
-      "  \"(solver_ms_mean|solver_ms_var|solver_ms_max|wall_s|real_time_factor)\": [^\n]*\n");
+      "  \"(solver_ms_mean|solver_ms_var|solver_ms_max|wall_s|real_time_factor)\": [^\n]*\n"
+      "|  \"wall_split\": \\{[^}]*\\},\n");
   return std::regex_replace(json, timing, "");
 }
 
@@ -97,6 +98,13 @@ TEST(CosimRunner, DpMpcRunsAreReproducible) {
   ASSERT_TRUE(a.complete);
   ASSERT_TRUE(b.complete);
   EXPECT_GT(a.solves, 10);
+  // The wall time's split: parts within their wholes, the solves within the controller's steps.
+  EXPECT_GT(a.wall_sumo_s, 0.0);
+  EXPECT_GT(a.wall_corridor_dp_s, 0.0);
+  EXPECT_GE(a.corridor_solves, 1);
+  EXPECT_LE(a.wall_solves_s + a.wall_corridor_dp_s, a.wall_controller_s);
+  EXPECT_LE(a.wall_sumo_s + a.wall_forecast_s + a.wall_controller_s, a.wall_drive_s);
+  EXPECT_LT(a.wall_drive_s, a.wall_s);
   const std::string ja = withoutTiming(slurp(kTmp / "rep_a" / "dp-mpc" / "summary.json"));
   const std::string jb = withoutTiming(slurp(kTmp / "rep_b" / "dp-mpc" / "summary.json"));
   EXPECT_EQ(ja, jb);

@@ -23,7 +23,8 @@ import subprocess
 import sys
 import time
 
-# Columns that measure the machine, not the run: they differ between any two runs of the same sweep.
+# Columns that measure the machine, not the run: they differ between any two runs of the same sweep (and
+# the summary's wall_split.* columns).
 TIMING_COLUMNS = {"wall_s", "real_time_factor", "solver_ms_mean", "solver_ms_var", "solver_ms_max"}
 
 
@@ -48,7 +49,7 @@ def results(out):
     with open(os.path.join(out, "results.csv"), newline="") as f:
         rows = list(csv.reader(f))
     header = rows[0]
-    keep = [i for i, c in enumerate(header) if c not in TIMING_COLUMNS]
+    keep = [i for i, c in enumerate(header) if c not in TIMING_COLUMNS and not c.startswith("wall_split.")]
     return [[r[i] for i in keep] for r in rows], header
 
 
