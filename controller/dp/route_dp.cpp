@@ -1,7 +1,6 @@
 #include "dp/route_dp.hpp"
 
 #include <omp.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -12,6 +11,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "dp/cache_file.hpp"
 #include "dp/transition.hpp"
 
 namespace eco::dp {
@@ -20,23 +20,6 @@ namespace {
 
 // Cache file: magic, key, dims[3], soc_target, the value table, then the FNV-1a hash of the table (format 3).
 constexpr char kMagic[8] = {'E', 'C', 'O', 'R', 'D', 'P', '4', '\0'};
-
-struct Fnv {
-  std::uint64_t h = 1469598103934665603ull;
-  void add(const void* data, size_t n) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < n; ++i) {
-      h ^= p[i];
-      h *= 1099511628211ull;
-    }
-  }
-  template <class T>
-  void addVec(const std::vector<T>& v) {
-    const std::uint64_t n = v.size();
-    add(&n, sizeof(n));
-    add(v.data(), v.size() * sizeof(T));
-  }
-};
 
 std::uint64_t payloadHash(const std::vector<float>& value) {
   Fnv f;
@@ -49,12 +32,6 @@ std::uint8_t routeFeature(const route::Route& r, int s) {
   return r.feature[s] == route::Feature::kStopSign ? kEndStopSign : kEndNone;
 }
 
-void makeDirs(const std::string& dir) {
-  for (size_t pos = 1; pos <= dir.size(); ++pos) {
-    if (pos == dir.size() || dir[pos] == '/') ::mkdir(dir.substr(0, pos).c_str(), 0755);
-  }
-}
-
 }  // namespace
 
 float socPrice(const model::VehicleParams& vp, const DpSettings& settings, float soc, float correction_efficiency) {
@@ -65,11 +42,7 @@ float socPrice(const model::VehicleParams& vp, const DpSettings& settings, float
 std::uint64_t routeDpKey(const route::Route& route, const GridSpec& grid, const model::VehicleParams& vp,
                          const DpSettings& settings, float soc_target, float soc_price) {
   Fnv f;
-  f.add(&route.dd_m, sizeof(route.dd_m));
-  f.addVec(route.v_max_mps);
-  f.addVec(route.v_min_mps);
-  f.addVec(route.grade_rad);
-  f.addVec(route.feature);
+  f.addRoute(route);
   GridSpec g = grid;
   g.n_steps = 0;  // the horizon length does not enter the route DP
   f.add(&g, sizeof(g));

@@ -10,6 +10,8 @@
 // so that time is worth what keeps the car near the schedule a driver at the limits keeps, on every route
 // whatever its limits. It is a price, not a deadline: a car held up by traffic or a red is not asked to win
 // the time back (docs/CONTROLLER.md, "The time price").
+#include <string>
+
 #include "dp/corridor_dp.hpp"
 #include "dp/grid.hpp"
 #include "dp/horizon_problem.hpp"
@@ -35,5 +37,13 @@ struct TimePrice {
 // trip from rest.
 TimePrice calibrateTimePrice(const route::Route& route, const GridSpec& horizon_grid, const model::VehicleParams& vp,
                              const DpSettings& settings, const CorridorOptions& opt, double slack);
+
+// The same, kept in cache_dir (empty: defaultCacheDir(), dp/route_dp.hpp) as time_price_<key>.txt, the key a hash of
+// every input: read back where the file is there and whole, else calibrated and written (aside, then renamed; a
+// failed write is reported on stderr, not fatal). The calibration builds the corridor DP's open road 14 times (about
+// a second of a run's set-up on the GPU machine).
+TimePrice loadOrCalibrateTimePrice(const route::Route& route, const GridSpec& horizon_grid,
+                                   const model::VehicleParams& vp, const DpSettings& settings,
+                                   const CorridorOptions& opt, double slack, const std::string& cache_dir);
 
 }  // namespace eco::dp

@@ -61,7 +61,8 @@ void DpMpcConfig::addOptions(po::options_description& desc) {
       "(docs/CONTROLLER.md, \"The time price\")")(
       "time-slack", number(&time_slack),
       "with --gamma auto: the open road's trip time over its minimum, a share 0 .. 1 (0.1: 10 %)")(
-      "cache-dir", po::value(&cache_dir), "route-DP cache directory (default $XDG_CACHE_HOME/ecodrive)")(
+      "cache-dir", po::value(&cache_dir),
+      "route-DP and time-price cache directory (default $XDG_CACHE_HOME/ecodrive)")(
       "record-mpc", po::value(&record_path), "dp-mpc: write every horizon solve to FILE (for ecodrive mpc-replay)");
 }
 
@@ -156,8 +157,9 @@ dp::TimePrice resolveGamma(DpMpcConfig* config, const route::Route& route, const
   if (!config->gamma_auto) return {config->gamma, 0.0, 0.0};
   dp::DpSettings settings = config->settings();
   settings.v_min_moving_mps = context.v_min_moving_mps;
-  const dp::TimePrice tp = dp::calibrateTimePrice(route, horizonGrid(*config, route, context), context.vehicle,
-                                                  settings, corridorOptions(*config, context), config->time_slack);
+  const dp::TimePrice tp =
+      dp::loadOrCalibrateTimePrice(route, horizonGrid(*config, route, context), context.vehicle, settings,
+                                   corridorOptions(*config, context), config->time_slack, config->cache_dir);
   config->gamma = tp.gamma;
   config->gamma_auto = false;
   return tp;

@@ -2,7 +2,11 @@
 // minimum time plus the slack, found to the bisection's resolution, on a road whose fastest trip is known by hand.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "dp/time_price.hpp"
@@ -54,6 +58,40 @@ TEST(TimePrice, TheWeightIsTheLargestThatKeepsTheSlack) {
     EXPECT_GT(openTrip_s(r, static_cast<float>(tp.gamma + 1.0 / 2048.0)), (1.0 + slack) * tp.t_min_s) << slack;
     last_gamma = tp.gamma;
   }
+}
+
+// The cache gives back the calibrated price to the bit; a file of another key or cut short is calibrated again and
+// replaced; another slack is another file.
+TEST(TimePrice, TheCacheKeepsTheCalibratedPrice) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("eco_time_price_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const route::Route r = flatRoad();
+  const TimePrice direct = calibrateTimePrice(r, coarseGrid(), vehicle(), DpSettings{}, CorridorOptions{}, 0.02);
+  const auto cached = [&](double slack) {
+    return loadOrCalibrateTimePrice(r, coarseGrid(), vehicle(), DpSettings{}, CorridorOptions{}, slack, dir.string());
+  };
+  const TimePrice first = cached(0.02);
+  ASSERT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);
+  const fs::path file = fs::directory_iterator(dir)->path();
+  const TimePrice again = cached(0.02);
+  for (const TimePrice& tp : {first, again}) {
+    EXPECT_EQ(tp.gamma, direct.gamma);
+    EXPECT_EQ(tp.t_min_s, direct.t_min_s);
+    EXPECT_EQ(tp.t_open_s, direct.t_open_s);
+  }
+  std::ofstream(file) << "ecodrive time price 1\n0000000000000000 0x1p-1 1 1\n";  // another key
+  EXPECT_EQ(cached(0.02).gamma, direct.gamma);
+  std::ofstream(file) << "ecodrive time price 1\n";  // cut short
+  EXPECT_EQ(cached(0.02).gamma, direct.gamma);
+  std::string line;
+  std::ifstream in(file);
+  std::getline(in, line);
+  std::getline(in, line);
+  EXPECT_NE(line.find(' '), std::string::npos) << "rewritten whole: " << line;
+  EXPECT_NE(cached(0.04).gamma, direct.gamma);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 2);
+  fs::remove_all(dir);
 }
 
 TEST(TimePrice, ASlackOutOfRangeIsNamed) {
