@@ -335,6 +335,30 @@ class DriveSpat {
   SpatSource* source_;
 };
 
+// The controller's input at this step: the ego, its leader, and the signals ahead with their forecast (the route's
+// signals beyond SUMO's reach too where the corridor DP reads them).
+ControlInput measure(RunParts& r, const EgoState& s, double dist_m, double signal_range_m, bool corridor_dp,
+                     SpatSource& spat) {
+  TrafficSim& sim = r.sim;
+  ControlInput in;
+  in.t_s = sim.time_s();
+  in.dt_s = sim.stepLength_s();
+  in.distance_m = dist_m;
+  in.ego = s;
+  std::vector<SignalAhead> ahead;
+  timed(&r.sum.wall_sumo_s, [&] {
+    in.leader = sim.leader(r.c.leader_range_m);
+    ahead = sim.signalsAhead(signal_range_m);
+  });
+  timed(&r.sum.wall_forecast_s, [&] {
+    in.signals = routeForecast(ahead, r.geom, dist_m, in.t_s, s.speed_mps, spat);
+    r.signal_log.observe(in.t_s, in.dt_s, in.signals, r.geom);  // what SUMO reported: the plots' "in range"
+    if (corridor_dp) addSignalsBeyondSumo(sim, r.geom, dist_m, s.speed_mps, spat, &in.signals);
+  });
+  in.soc = r.plant.soc();
+  return in;
+}
+
 // From the ego's departure to its arrival: measure, control, command, step, score, count, trace.
 DriveTotals drive(RunParts& r, double t_depart_s, SpatHistory history) {
   const ScenarioConfig& c = r.c;
@@ -356,22 +380,7 @@ DriveTotals drive(RunParts& r, double t_depart_s, SpatHistory history) {
   LaneChoice lanes(c.lane_choice);
   while (true) {
     throwIfInterrupted();
-    ControlInput in;
-    in.t_s = sim.time_s();
-    in.dt_s = dt;
-    in.distance_m = dist;
-    in.ego = s;
-    std::vector<SignalAhead> ahead;
-    timed(&sum.wall_sumo_s, [&] {
-      in.leader = sim.leader(c.leader_range_m);
-      ahead = sim.signalsAhead(signal_range);
-    });
-    timed(&sum.wall_forecast_s, [&] {
-      in.signals = routeForecast(ahead, r.geom, dist, in.t_s, s.speed_mps, spat);
-      r.signal_log.observe(in.t_s, dt, in.signals, r.geom);  // what SUMO reported: the plots' "in range"
-      if (corridor_dp) addSignalsBeyondSumo(sim, r.geom, dist, s.speed_mps, spat, &in.signals);
-    });
-    in.soc = r.plant.soc();
+    const ControlInput in = measure(r, s, dist, signal_range, corridor_dp, spat);
     ControlOutput co;
     timed(&sum.wall_controller_s, [&] { co = r.ctl.step(in); });
     countSolve(co, &sum, &t);
