@@ -200,9 +200,9 @@ class SumoSimBase : public TrafficSim {
     requireEgo("neighborLane");
     const std::string& id = ego_.id;
     NeighborLane n;
-    const std::string edge = ego_now_.empty()
-                                 ? guard("vehicle.getRoadID", id, [&] { return Api::Vehicle::getRoadID(id); })
-                                 : guard("vehicle subscription", id, [&] { return stringOf(ego_now_, libsumo::VAR_ROAD_ID); });
+    const std::string edge =
+        ego_now_.empty() ? guard("vehicle.getRoadID", id, [&] { return Api::Vehicle::getRoadID(id); })
+                         : guard("vehicle subscription", id, [&] { return stringOf(ego_now_, libsumo::VAR_ROAD_ID); });
     if (edge.empty() || edge[0] == ':') return n;  // on a junction
     const int lane_index =
         ego_now_.empty() ? guard("vehicle.getLaneIndex", id, [&] { return Api::Vehicle::getLaneIndex(id); })

@@ -257,7 +257,8 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
   for (int s = last - 1; s >= station; --s) {
     if (route_.feature[s + 1] != route::Feature::kSignal) continue;
     const int id = route_.signal_id[s + 1];
-    const auto it = std::find_if(signals.begin(), signals.end(), [&](const CorridorSignal& c) { return c.signal_id == id; });
+    const auto it =
+        std::find_if(signals.begin(), signals.end(), [&](const CorridorSignal& c) { return c.signal_id == id; });
     if (it == signals.end()) {
       first_station_ = -1;
       throw std::invalid_argument("corridor DP: signal " + std::to_string(id) + " at station " + std::to_string(s + 1) +
