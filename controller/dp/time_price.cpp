@@ -68,10 +68,10 @@ void writeCachedPrice(const std::string& dir, const std::string& path, std::uint
   const std::string tmp = path + ".partial" + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "w");
   // %a: the doubles exactly, so a run from the cache prices time as the calibrating run did
-  const bool ok = f && std::fprintf(f, "%s\n%016" PRIx64 " %a %a %a\n", kCacheHeader, key, tp.gamma, tp.t_min_s,
-                                    tp.t_open_s) > 0;
-  if (f && std::fclose(f) != 0) f = nullptr;
-  if (!ok || !f || std::rename(tmp.c_str(), path.c_str()) != 0) {
+  const bool written = f && std::fprintf(f, "%s\n%016" PRIx64 " %a %a %a\n", kCacheHeader, key, tp.gamma,
+                                         tp.t_min_s, tp.t_open_s) > 0;
+  const bool closed = f && std::fclose(f) == 0;
+  if (!written || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
     std::fprintf(stderr, "time price: could not write the cache file %s (continuing)\n", path.c_str());
   }
