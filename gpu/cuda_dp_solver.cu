@@ -1,28 +1,28 @@
 // cuda: the DP backward recursion on an NVIDIA GPU (paper section IV, "Parallel DP Architecture").
 //
 // For every problem of the batch:
-//   terminalKernel: J_N = the problem's terminal cost at its own n_steps.
+//   initKernel: J_N = the problem's terminal cost at its own n_steps, J = kInfeasibleCost at every other node.
 //   transitionKernel, once for all steps, one thread per (k, v, T_eng, T_bsg): dp::evalTransition, the
 //     paper's first kernel (dv, dt, battery power, stage cost, the step's constraints), into one table per
 //     step in global memory. Nothing of it depends on J, so it is not launched step by step.
-//   relaxKernel, per step k, one block per (v, xi): the block first turns its speed's row of step k's table
-//     into per-control records in shared memory (SoC transition at its xi, the four J_{k+1} rows and the
-//     weights) and lists the feasible controls in ascending order, then its threads, laid out as n_t time
-//     nodes x G control groups, try the listed controls of their group in ascending index for their time
-//     node: the interpolation weights and the time shift of a control are shared by the whole time axis,
-//     and neighbouring threads read neighbouring J_{k+1} entries (coalesced). The G partial minima per
-//     time node are merged in shared memory (lower cost, then lower control index), so there are no
-//     atomics and the argmin is that of cpu-serial: the lowest index among the minimal costs.
+//   relaxKernel, per step k: the problem's blocks share out the (v, xi) pairs of the step's reach box. For
+//     each pair the block turns its speed's row of step k's table into records of the candidate controls in
+//     shared memory (SoC transition at its xi, the four J_{k+1} rows and the weights; the ~50 % of controls
+//     that are pruned leave none), then its threads, as box time nodes x control groups, try their group's
+//     records at their time node: the interpolation weights and the time shift of a control are shared by
+//     the whole time axis, and neighbouring threads read neighbouring J_{k+1} entries (coalesced). The
+//     partial minima meet in one 64-bit key per time node (the cost's bits, then the control index) by a
+//     shared atomicMin, so the argmin is that of cpu-serial, the lowest index among the minimal costs,
+//     whatever the order.
 //   forwardKernel, one block per problem: the policy simulated forward from the measured state, as
 //     finishPolicy does on the host: per step its threads evaluate the controls at the continuous state
-//     (dp::forwardCandidate), a block argmin picks the lowest F (ties: the lowest index), and one thread
+//     (dp::forwardCandidate), the same keys pick the lowest F (ties: the lowest index), and one thread
 //     drives the car to the next position (dp::advanceCar). It writes the ForwardSummary (status, first
 //     command, violation) that the host turns into the Policy's fields, and copies the J layer the host
 //     asked for (tables off).
 // Without tables (DpSolver::setKeepTables(false), no host layer) every kernel solves only the nodes the
-// measured state can reach (dp/reach.hpp, the boxes computed on the host and packed with the problem): a
-// (v, xi) block outside its step's box writes J = kInfeasibleCost and returns, and inside it only the
-// threads of the box's time nodes try controls, as cpu-parallel and cpu-serial do.
+// measured state can reach (dp/reach.hpp, the boxes computed on the host and packed with the problem), as
+// cpu-parallel and cpu-serial do; mu is written only where the host downloads the tables.
 // Every value comes from the same ECO_HD functions of dp/transition.hpp and dp/forward_step.hpp that the
 // CPU backends call, in the same order, compiled without FMA contraction (-fmad=false; the host uses
 // -ffp-contract=off).
@@ -63,16 +63,19 @@ using dp::GridSpec;
 using dp::Transition;
 
 constexpr int kTransitionThreads = 256;
-// Threads of a relax block, as time nodes x control groups. One problem fills a fraction of the device, so
-// its (v, xi) blocks get more groups, each trying fewer controls; a batch fills it with blocks, and fewer
-// threads per block keep more blocks resident (H100, paper grid: 768 threads gave 1.16 ms median a solve
-// against 1.29 at 256, and 1635 solves/s at K = 64 against 2110; docs/BENCHMARKS.md).
-constexpr int kRelaxThreadsOneProblem = 768;
+constexpr int kInitThreads = 256;
+constexpr int kInitBlocksPerProblem = 64;
+// Threads of a relax block: its (v, xi) pair's box time nodes x control groups. One problem leaves most of the
+// device idle in the first steps of a horizon (a box of a few pairs), so its blocks get more threads, each
+// trying fewer controls; a batch fills the device with blocks.
+constexpr int kRelaxThreadsOneProblem = 512;
 constexpr int kRelaxThreadsBatch = 256;
-constexpr int kOneProblemMaxBatch = 1;
-constexpr int kMaxRelaxGroups = 64;
-constexpr int kRelaxMaxThreads = 768;  // its launch bound: at most 80 registers a thread (it uses 80, no spill)
-constexpr int kForwardThreads = 1024;  // one block per problem, a thread per control (690 on the paper grid)
+// The launch bound: two blocks of 512 threads an SM, at most 64 registers a thread (98 unbounded, which
+// keeps one block an SM; 64 spill one word).
+constexpr int kRelaxMaxThreads = 512;
+constexpr int kRelaxMinBlocks = 2;
+constexpr int kMaxRelaxGroups = 64;    // bounds the atomics on one time node's key
+constexpr int kForwardThreads = 768;  // one block per problem, a thread per control (690 on the paper grid)
 constexpr int kWarp = 32;
 constexpr int kMaxBatch = 65535;  // the problem is a grid dimension y or z of the launches
 
@@ -85,6 +88,7 @@ struct ProblemHeader {
   float snap_fraction;
   dp::CarState initial;  // where the forward simulation starts
   int host_layer;        // the position whose J the forward kernel copies for the host (-1: none)
+  int keep_mu;           // the relax kernel writes mu (the host downloads the tables)
 };
 
 // Byte offsets of the arrays inside one packed problem block (sized for the solver's grid.n_steps).
@@ -222,15 +226,19 @@ __device__ bool lowerCandidate(float f, int c, float best_f, int best_c) {
   return f < best_f || (f == best_f && c < best_c);
 }
 
-// J_N of each problem at its own n_steps (solver_common's initTerminal).
-__global__ void terminalKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
-                               const unsigned char* __restrict__ packed, unsigned char* __restrict__ out) {
+// J_N of each problem at its own n_steps (solver_common's initTerminal), and J = kInfeasibleCost at every
+// node of positions 0 .. n_steps-1, which the relax kernel then overwrites inside the reach boxes.
+__global__ void initKernel(GridSpec g, PackedLayout pl, OutLayout ol, const unsigned char* __restrict__ packed,
+                           unsigned char* __restrict__ out) {
   const int problem = blockIdx.y;
-  const int s = blockIdx.x * blockDim.x + threadIdx.x;
-  if (s >= g.nStates()) return;
+  const int ns = g.nStates();
   const ProblemView pv = viewOf(packed, pl, problem);
   const int n = pv.header->n_steps;
-  jOf(out, ol, problem, n, g.nStates())[s] = pv.terminal[s];
+  float* j = jOf(out, ol, problem, 0, ns);
+  const int n_nodes = (n + 1) * ns;
+  for (int s = blockIdx.x * blockDim.x + threadIdx.x; s < n_nodes; s += gridDim.x * blockDim.x) {
+    j[s] = s >= n * ns ? pv.terminal[s - n * ns] : dp::kInfeasibleCost;
+  }
 }
 
 // Kernel 1 of every step in one launch (blockIdx.y = step k): the transition table over (v, T_eng, T_bsg)
@@ -251,7 +259,30 @@ __global__ void transitionKernel(const model::VehicleParams* __restrict__ vp, Gr
       dp::evalTransition(*vp, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
 }
 
-// What a (v, xi) block keeps of each control in shared memory.
+// A candidate (F, control) as one 64-bit key whose unsigned order is the recursion's: lower F, then lower
+// control index, the lowest index among the minimal costs that cpu-serial's ascending strict-< loop keeps.
+// The high word is F's bits made monotonic (negative floats flipped whole, positive ones with the sign bit
+// set; -0 counts as +0, as the float comparison has it), so that one atomicMin merges partial minima in any
+// order with the same result. kNoCandidate: none recorded.
+constexpr unsigned long long kNoCandidate = ~0ull;
+
+__device__ unsigned long long candidateKey(float f, int c) {
+  unsigned u = __float_as_uint(f == 0.0f ? 0.0f : f);
+  u = (u & 0x80000000u) != 0u ? ~u : (u | 0x80000000u);
+  return (static_cast<unsigned long long>(u) << 32) | static_cast<unsigned>(c);
+}
+
+__device__ float keyCost(unsigned long long key) {
+  if (key == kNoCandidate) return dp::kInfeasibleCost;
+  const unsigned u = static_cast<unsigned>(key >> 32);
+  return __uint_as_float((u & 0x80000000u) != 0u ? (u & 0x7fffffffu) : ~u);
+}
+
+__device__ int keyControl(unsigned long long key) {
+  return key == kNoCandidate ? dp::kNoControl : static_cast<int>(static_cast<unsigned>(key));
+}
+
+// What a relax block keeps of each candidate control of its (v, xi) pair in shared memory.
 struct ControlRecord {
   CellRows rows;      // J_{k+1} rows and (v, xi) weights of the next state
   float stage_cost;
@@ -259,61 +290,52 @@ struct ControlRecord {
   float soc_next;
   float i_aux_a;  // auxiliary-load current after a stop at a signal (auxCurrent at soc_next)
   std::int16_t it_shift;
-  std::uint8_t feasible;
+  std::int16_t control;
   std::uint8_t stops;
 };
 
-// Phase A of kernel 2: the record of each control of this speed row at this SoC (the block's threads stride
-// over the controls).
+// Phase A of kernel 2: the records of the candidate controls of this speed row at this SoC, packed at the
+// front of rec (*count of them) in no fixed order: the merge by candidateKey does not depend on it. Each
+// warp reserves its lanes' slots with one shared atomic.
 __device__ void controlRecords(const model::VehicleParams& vp, const GridSpec& g, const dp::StepLimits& lim,
-                               const Transition* row, float soc, bool signal, ControlRecord* rec) {
-  for (int c = threadIdx.x; c < g.nControls(); c += blockDim.x) {
-    const Transition tr = row[c];
-    ControlRecord r;
-    r.feasible = 0;
-    r.stops = static_cast<std::uint8_t>(tr.stops);
-    r.stage_cost = tr.stage_cost;
-    r.ft_shift = tr.ft_shift;
-    r.it_shift = static_cast<std::int16_t>(tr.it_shift);
-    r.soc_next = 0.0f;
-    r.i_aux_a = 0.0f;
-    r.rows = dp::CellRows{0, 0, 0, 0, 0.0f, 0.0f};
-    AxisPos ps;
-    if (tr.feasible && dp::socTransition(vp, g, soc, tr.bat_power_w, tr.dt_s, lim.snap, &r.soc_next, &ps) &&
-        !(signal && tr.stops && !dp::auxCurrent(vp, r.soc_next, &r.i_aux_a))) {
-      r.rows = dp::cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
-      r.feasible = 1;
-    }
-    rec[c] = r;
-  }
-}
-
-// The feasible controls in ascending order, by the block's first warp (ballot and prefix count per 32
-// controls), so that phase B spends no instructions on the ~80 % of controls that are pruned.
-// candidates[nc] = their count.
-__device__ void listFeasibleControls(const ControlRecord* rec, int nc, std::int16_t* candidates) {
-  if (threadIdx.x >= kWarp) return;
-  const int lane = threadIdx.x;
-  int count = 0;
-  for (int c0 = 0; c0 < nc; c0 += kWarp) {
+                               const Transition* row, float soc, bool signal, ControlRecord* rec, int* count) {
+  const int lane = threadIdx.x % kWarp;
+  for (int c0 = threadIdx.x - lane; c0 < g.nControls(); c0 += blockDim.x) {
     const int c = c0 + lane;
-    const bool feasible = c < nc && rec[c].feasible;
+    ControlRecord r;
+    bool feasible = false;
+    if (c < g.nControls()) {
+      const Transition tr = row[c];
+      AxisPos ps;
+      r.i_aux_a = 0.0f;
+      feasible = tr.feasible && dp::socTransition(vp, g, soc, tr.bat_power_w, tr.dt_s, lim.snap, &r.soc_next, &ps) &&
+                 !(signal && tr.stops && !dp::auxCurrent(vp, r.soc_next, &r.i_aux_a));
+      if (feasible) {
+        r.rows = dp::cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f);
+        r.stage_cost = tr.stage_cost;
+        r.ft_shift = tr.ft_shift;
+        r.it_shift = static_cast<std::int16_t>(tr.it_shift);
+        r.control = static_cast<std::int16_t>(c);
+        r.stops = static_cast<std::uint8_t>(tr.stops);
+      }
+    }
     const unsigned mask = __ballot_sync(0xffffffffu, feasible);
-    if (feasible) candidates[count + __popc(mask & ((1u << lane) - 1u))] = static_cast<std::int16_t>(c);
-    count += __popc(mask);
+    int base = 0;
+    if (lane == 0 && mask != 0u) base = atomicAdd(count, __popc(mask));
+    base = __shfl_sync(0xffffffffu, base, 0);
+    if (feasible) rec[base + __popc(mask & ((1u << lane) - 1u))] = r;
   }
-  if (lane == 0) candidates[nc] = static_cast<std::int16_t>(count);
 }
 
-// Phase B for thread (group, it): the lowest cost over the listed controls group, group + groups, ... in
-// ascending control order (first minimum kept). windows != nullptr: a signal at this step.
-__device__ void bestOfCandidates(const float* j_next, const model::VehicleParams& vp, const GridSpec& g,
-                                 const dp::StepLimits& lim, const float* windows, const ControlRecord* rec,
-                                 const std::int16_t* candidates, int n_tried, int group, int groups, int it,
-                                 float* best, int* best_c) {
-  for (int i = group; i < n_tried; i += groups) {
-    const int c = candidates[i];
-    const ControlRecord& r = rec[c];
+// Phase B for one (group, time node it): the lowest candidateKey over the records group, group + groups, ...
+// windows != nullptr: a signal at this step.
+__device__ unsigned long long bestOfRecords(const float* j_next, const model::VehicleParams& vp, const GridSpec& g,
+                                            const dp::StepLimits& lim, const float* windows, const ControlRecord* rec,
+                                            int n_rec, int group, int groups, int it) {
+  float best = dp::kInfeasibleCost;
+  int best_c = dp::kNoControl;
+  for (int i = group; i < n_rec; i += groups) {
+    const ControlRecord& r = rec[i];
     Transition tr;
     tr.stage_cost = r.stage_cost;
     tr.it_shift = r.it_shift;
@@ -321,115 +343,106 @@ __device__ void bestOfCandidates(const float* j_next, const model::VehicleParams
     const float f = (windows != nullptr && r.stops)
                         ? dp::signalStopCandidate(j_next, vp, g, lim, windows, tr, r.soc_next, r.i_aux_a, it)
                         : dp::moveCandidate(j_next, g, tr, r.rows, it, windows);
-    if (f < *best) {
-      *best = f;
-      *best_c = c;
+    if (lowerCandidate(f, r.control, best, best_c)) {
+      best = f;
+      best_c = r.control;
     }
   }
+  return best_c == dp::kNoControl ? kNoCandidate : candidateKey(best, best_c);
 }
 
-// J = kInfeasibleCost and mu = kNoControl at the time nodes of (iv, isoc) outside [it_lo, it_hi] (all of them
-// when the range is empty), by the block's threads.
-__device__ void clearOutside(float* j, std::int16_t* mu, const GridSpec& g, int iv, int isoc, int it_lo, int it_hi) {
-  for (int it = threadIdx.x; it < g.n_t; it += blockDim.x) {
-    if (it >= it_lo && it <= it_hi) continue;
-    const int s = g.stateIndex(iv, isoc, it);
-    j[s] = dp::kInfeasibleCost;
-    mu[s] = dp::kNoControl;
+// The shared memory of a relax block: one merged key per time node, the records, the step's green windows
+// and the record count.
+struct RelaxShared {
+  unsigned long long* best;
+  ControlRecord* rec;
+  float* windows;
+  int* count;
+};
+
+__device__ RelaxShared relaxShared(unsigned char* smem, const GridSpec& g) {
+  RelaxShared s;
+  s.best = reinterpret_cast<unsigned long long*>(smem);
+  s.rec = reinterpret_cast<ControlRecord*>(s.best + g.n_t);
+  s.windows = reinterpret_cast<float*>(s.rec + g.nControls());
+  s.count = reinterpret_cast<int*>(s.windows + dp::kGreenWindowFloats);
+  return s;
+}
+
+// J_k (and mu_k where the problem keeps it) of one (v, xi) pair over the box's time nodes it_lo .. it_lo +
+// n_box - 1, by the whole block: records, then n_box nodes x groups control groups try them, merged per node
+// by a shared atomicMin of their keys. It starts with a barrier: the block's previous pair (or the windows'
+// copy) is done with sh before it is reused.
+__device__ void relaxPair(const model::VehicleParams& vp, const GridSpec& g, const dp::StepLimits& lim,
+                          const float* windows, const Transition* row, const float* j_next, float* j,
+                          std::int16_t* mu, int iv, int isoc, int it_lo, int n_box, int groups,
+                          const RelaxShared& sh) {
+  __syncthreads();
+  for (int slot = threadIdx.x; slot < n_box; slot += blockDim.x) sh.best[slot] = kNoCandidate;
+  if (threadIdx.x == 0) *sh.count = 0;
+  __syncthreads();
+  controlRecords(vp, g, lim, row, g.soc(isoc), windows != nullptr, sh.rec, sh.count);
+  __syncthreads();
+  const int n_rec = *sh.count;
+  for (int item = threadIdx.x; item < n_box * groups; item += blockDim.x) {
+    const int slot = item % n_box, group = item / n_box;
+    const unsigned long long key =
+        bestOfRecords(j_next, vp, g, lim, windows, sh.rec, n_rec, group, groups, it_lo + slot);
+    if (key != kNoCandidate) atomicMin(&sh.best[slot], key);
+  }
+  __syncthreads();
+  for (int slot = threadIdx.x; slot < n_box; slot += blockDim.x) {
+    const int s = g.stateIndex(iv, isoc, it_lo + slot);
+    j[s] = keyCost(sh.best[slot]);
+    if (mu != nullptr) mu[s] = static_cast<std::int16_t>(keyControl(sh.best[slot]));
   }
 }
 
-// Kernel 2: J_k and mu_k of one (v, xi) pair of one problem. blockDim.x = n_t * groups: the threads take the
-// box's time nodes only, as n_box nodes x box_groups control groups, so a narrow box (the first steps of a
-// horizon, a node or two wide) gets more groups, each trying fewer controls (up to kMaxRelaxGroups, which
-// bounds the merge).
-__global__ void __launch_bounds__(kRelaxMaxThreads)
+// Kernel 2, step k: the blocks of a problem (blockIdx.y) share out the (v, xi) pairs of its reach box
+// (blockIdx.x, blockIdx.x + gridDim.x, ...), so a step's launch costs what its box holds, not the grid.
+// The nodes outside the box keep what initKernel wrote (kInfeasibleCost; mu is kept only with the whole grid
+// as box). A narrow box (the first steps of a horizon, a time node or two) gets more control groups, each
+// trying fewer controls.
+__global__ void __launch_bounds__(kRelaxMaxThreads, kRelaxMinBlocks)
     relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol, int k,
-                int groups, const unsigned char* __restrict__ packed, const Transition* __restrict__ tables,
+                const unsigned char* __restrict__ packed, const Transition* __restrict__ tables,
                 unsigned char* __restrict__ out) {
-  extern __shared__ unsigned char smem[];
+  extern __shared__ __align__(16) unsigned char smem[];
   const int problem = blockIdx.y;
   const ProblemView pv = viewOf(packed, pl, problem);
   if (k >= pv.header->n_steps) return;
-  const int nc = g.nControls();
-  const int ns = g.nStates();
-  const int iv = blockIdx.x / g.n_soc, isoc = blockIdx.x % g.n_soc;
-  float* j = jOf(out, ol, problem, k, ns);
-  std::int16_t* mu = muOf(out, ol, problem, k, ns);
   const dp::ReachBox box = pv.reach[k];
   const int it_lo = max(box.it_lo, 0), n_box = max(0, min(box.it_hi, g.n_t - 1) - it_lo + 1);
-  if (!box.hasPair(iv, isoc) || n_box == 0) {  // the whole block alike
-    clearOutside(j, mu, g, iv, isoc, 0, -1);
-    return;
+  const int iv_lo = max(box.iv_lo, 0), n_vbox = max(0, min(box.iv_hi, g.n_v - 1) - iv_lo + 1);
+  const int is_lo = max(box.is_lo, 0), n_sbox = max(0, min(box.is_hi, g.n_soc - 1) - is_lo + 1);
+  const int n_pairs = n_box == 0 ? 0 : n_vbox * n_sbox;
+  if (static_cast<int>(blockIdx.x) >= n_pairs) return;
+  const RelaxShared sh = relaxShared(smem, g);
+  const float* windows = signalWindowsOf(pv, k);  // read from shared memory: every candidate tests them
+  if (windows != nullptr) {
+    for (int i = threadIdx.x; i < dp::kGreenWindowFloats; i += blockDim.x) sh.windows[i] = windows[i];
+    windows = sh.windows;  // relaxPair's first barrier orders the copy before any read
   }
-  clearOutside(j, mu, g, iv, isoc, it_lo, it_lo + n_box - 1);
   const dp::StepLimits lim = stepLimitsOf(pv, k);
-  const float* windows = signalWindowsOf(pv, k);
-  ControlRecord* rec = reinterpret_cast<ControlRecord*>(smem);
-  float* best_all = reinterpret_cast<float*>(rec + nc);
-  int* best_c_all = reinterpret_cast<int*>(best_all + groups * g.n_t);
-  std::int16_t* candidates = reinterpret_cast<std::int16_t*>(best_c_all + groups * g.n_t);  // nc + 1 entries
-
-  const Transition* row = tables + stepTableOffset(g, problem, k) + static_cast<size_t>(iv) * nc;
-  controlRecords(*vp, g, lim, row, g.soc(isoc), windows != nullptr, rec);
-  __syncthreads();
-  listFeasibleControls(rec, nc, candidates);
-  __syncthreads();
-
-  const int box_groups = min(kMaxRelaxGroups, static_cast<int>(blockDim.x) / n_box);  // n_box <= n_t <= blockDim.x
-  const int slot = threadIdx.x % n_box, group = threadIdx.x / n_box;
-  const int it = it_lo + slot;
-  float best = dp::kInfeasibleCost;
-  int best_c = dp::kNoControl;
-  if (group < box_groups) {
-    bestOfCandidates(jOf(out, ol, problem, k + 1, ns), *vp, g, lim, windows, rec, candidates, candidates[nc], group,
-                     box_groups, it, &best, &best_c);
-    best_all[group * n_box + slot] = best;
-    best_c_all[group * n_box + slot] = best_c;
-  }
-  __syncthreads();
-
-  // Merge the groups: the lowest cost, ties to the lowest control index (cpu-serial's strict < order).
-  if (group == 0) {
-    for (int q = 1; q < box_groups; ++q) {
-      const float f = best_all[q * n_box + slot];
-      const int c = best_c_all[q * n_box + slot];
-      if (lowerCandidate(f, c, best, best_c)) {
-        best = f;
-        best_c = c;
-      }
-    }
-    const int s = g.stateIndex(iv, isoc, it);
-    j[s] = best;
-    mu[s] = static_cast<std::int16_t>(best_c);
+  const int ns = g.nStates();
+  const float* j_next = jOf(out, ol, problem, k + 1, ns);
+  float* j = jOf(out, ol, problem, k, ns);
+  std::int16_t* mu = pv.header->keep_mu ? muOf(out, ol, problem, k, ns) : nullptr;
+  const int groups = max(1, min(kMaxRelaxGroups, static_cast<int>(blockDim.x) / n_box));
+  for (int pair = blockIdx.x; pair < n_pairs; pair += gridDim.x) {
+    const int iv = iv_lo + pair / n_sbox, isoc = is_lo + pair % n_sbox;
+    const Transition* row = tables + stepTableOffset(g, problem, k) + static_cast<size_t>(iv) * g.nControls();
+    relaxPair(*vp, g, lim, windows, row, j_next, j, mu, iv, isoc, it_lo, n_box, groups, sh);
   }
 }
 
-// Block argmin of the threads' (f, c); the result is valid in thread 0. Every thread of the block calls it
-// (full-warp shuffles); warp_f / warp_c hold one entry per warp.
-__device__ void blockArgmin(float* f, int* c, float* warp_f, int* warp_c) {
-  for (int off = kWarp / 2; off > 0; off /= 2) {
-    const float of = __shfl_down_sync(0xffffffffu, *f, off);
-    const int oc = __shfl_down_sync(0xffffffffu, *c, off);
-    if (lowerCandidate(of, oc, *f, *c)) {
-      *f = of;
-      *c = oc;
-    }
-  }
-  const int warp = threadIdx.x / kWarp, lane = threadIdx.x % kWarp;
-  if (lane == 0) {
-    warp_f[warp] = *f;
-    warp_c[warp] = *c;
-  }
+// The lowest candidateKey of the block's threads, in every thread (every thread calls it); *slot (shared)
+// holds kNoCandidate on entry and the result after it.
+__device__ unsigned long long blockMinKey(unsigned long long key, unsigned long long* slot) {
+  for (int off = kWarp / 2; off > 0; off /= 2) key = min(key, __shfl_down_sync(0xffffffffu, key, off));
+  if (threadIdx.x % kWarp == 0 && key != kNoCandidate) atomicMin(slot, key);
   __syncthreads();
-  if (threadIdx.x == 0) {
-    for (int w = 1; w < static_cast<int>(blockDim.x) / kWarp; ++w) {
-      if (lowerCandidate(warp_f[w], warp_c[w], *f, *c)) {
-        *f = warp_f[w];
-        *c = warp_c[w];
-      }
-    }
-  }
+  return *slot;
 }
 
 __device__ unsigned long long globalTimerNs() {
@@ -441,12 +454,13 @@ __device__ unsigned long long globalTimerNs() {
 // The forward simulation of finishPolicy (solver_common.cpp: forwardSummary) for one problem per block,
 // from its measured state over its own n_steps, on the J tables the recursion left in `out`; first the
 // copy of the J layer the host asked for (tables off), which needs nothing of the simulation.
-// blockDim.x = kForwardThreads.
+// blockDim.x: a whole number of warps, at most kForwardThreads.
 __global__ void __launch_bounds__(kForwardThreads)
     forwardKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
                   const unsigned char* __restrict__ packed, unsigned char* __restrict__ out) {
-  __shared__ float warp_f[kForwardThreads / kWarp];
-  __shared__ int warp_c[kForwardThreads / kWarp];
+  // Step k merges into best_key[k % 2]; thread 0 resets the other, which every thread last read before the
+  // previous step's closing barrier.
+  __shared__ unsigned long long best_key[2];
   __shared__ dp::CarState car;
   __shared__ dp::ForwardSummary summary;
   __shared__ int done;
@@ -467,24 +481,29 @@ __global__ void __launch_bounds__(kForwardThreads)
     summary = dp::ForwardSummary{dp::SolveStatus::kInitialOutOfGrid, dp::ForwardViolation::kNone, -1, dp::kNoControl,
                                  dp::kInfeasibleCost};
     done = dp::initialInGrid(g, car) ? 0 : 1;
+    best_key[0] = best_key[1] = kNoCandidate;
   }
   __syncthreads();
   for (int k = 0; k < n && !done; ++k) {
     const dp::StepLimits lim = stepLimitsOf(pv, k);
     const float* windows = signalWindowsOf(pv, k);
     const float* j_next = jOf(out, ol, problem, k + 1, ns);
-    const dp::CarState x = car;  // read by all before blockArgmin's barrier; thread 0 writes it after
-    float best = dp::kInfeasibleCost;
-    int best_c = dp::kNoControl;
+    const dp::CarState x = car;  // read by all before blockMinKey's barrier; thread 0 writes it after
+    float f_min = dp::kInfeasibleCost;
+    int c_min = dp::kNoControl;
     for (int c = threadIdx.x; c < nc; c += blockDim.x) {
       const float f = dp::forwardCandidate(*vp, g, lim, windows, j_next, x, c);
-      if (f < best) {
-        best = f;
-        best_c = c;
+      if (f < f_min) {
+        f_min = f;
+        c_min = c;
       }
     }
-    blockArgmin(&best, &best_c, warp_f, warp_c);
+    const unsigned long long key =
+        blockMinKey(c_min == dp::kNoControl ? kNoCandidate : candidateKey(f_min, c_min), &best_key[k % 2]);
     if (threadIdx.x == 0) {
+      const float best = keyCost(key);
+      const int best_c = keyControl(key);
+      best_key[(k + 1) % 2] = kNoCandidate;
       if (k == 0) {
         summary.first_control = best_c;
         summary.first_cost = best;
@@ -559,13 +578,10 @@ class CudaDpSolver final : public dp::DpSolver {
       : grid_(grid), vp_(vp), packed_layout_(packedLayout(grid)), out_layout_(outLayout(grid, 0)) {
     std::string why;
     if (!cudaDeviceAvailable(&why)) throw std::runtime_error("backend cuda: " + why);
-    if (grid.n_t > kRelaxMaxThreads || grid.nControls() > 32767) {
-      throw std::invalid_argument("backend cuda: grid " + dp::describe(grid) + " has more than " +
-                                  std::to_string(kRelaxMaxThreads) + " time nodes or 32767 controls");
+    if (grid.nControls() > 32767) {
+      throw std::invalid_argument("backend cuda: grid " + dp::describe(grid) + " has more than 32767 controls");
     }
-    groups_one_ = groupsFor(grid, kRelaxThreadsOneProblem);
-    groups_batch_ = groupsFor(grid, kRelaxThreadsBatch);
-    smem_bytes_ = relaxSmemBytes(std::max(groups_one_, groups_batch_));
+    smem_bytes_ = relaxSmemBytes();
     int device = 0;
     ECO_CUDA_CHECK(cudaGetDevice(&device));
     int smem_optin = 0;
@@ -577,6 +593,7 @@ class CudaDpSolver final : public dp::DpSolver {
     }
     ECO_CUDA_CHECK(cudaFuncSetAttribute(relaxKernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
                                         static_cast<int>(smem_bytes_)));
+    resident_one_ = residentRelaxBlocks(device, kRelaxThreadsOneProblem);
     ECO_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
     ECO_CUDA_CHECK(cudaEventCreate(&start_));
     ECO_CUDA_CHECK(cudaEventCreate(&stop_));
@@ -633,8 +650,8 @@ class CudaDpSolver final : public dp::DpSolver {
 
   void pack(const dp::HorizonProblem& p, unsigned char* block) {
     std::memset(block, 0, packed_layout_.stride);
-    ProblemHeader h{p.n_steps,         p.gamma,   p.accel_min_mps2, p.accel_max_mps2,
-                    p.snap_fraction, p.initial, hostLayerFor(p)};
+    ProblemHeader h{p.n_steps,       p.gamma,   p.accel_min_mps2, p.accel_max_mps2,
+                    p.snap_fraction, p.initial, hostLayerFor(p), keepTables() ? 1 : 0};
     std::memcpy(block, &h, sizeof h);
     std::memcpy(block + packed_layout_.v_max, p.v_max_mps.data(), p.v_max_mps.size() * sizeof(float));
     std::memcpy(block + packed_layout_.v_min, p.v_min_mps.data(), p.v_min_mps.size() * sizeof(float));
@@ -653,25 +670,27 @@ class CudaDpSolver final : public dp::DpSolver {
   // run (a spike of about a millisecond).
   void enqueueSteps(int batch) {
     const GridSpec g = grid_;
-    const dim3 term_grid((g.nStates() + 255) / 256, batch);
-    terminalKernel<<<term_grid, 256, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_, packed_dev_.get(),
-                                                   out_dev_.get());
+    initKernel<<<dim3(kInitBlocksPerProblem, batch), kInitThreads, 0, stream_>>>(g, packed_layout_, out_layout_,
+                                                                                packed_dev_.get(), out_dev_.get());
     ECO_CUDA_CHECK_LAUNCH();
     const dim3 tr_grid((g.n_v * g.nControls() + kTransitionThreads - 1) / kTransitionThreads, g.n_steps, batch);
     transitionKernel<<<tr_grid, kTransitionThreads, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, packed_dev_.get(),
                                                                   table_dev_.get());
     ECO_CUDA_CHECK_LAUNCH();
-    const dim3 relax_grid(g.nVSoc(), batch);
-    const int groups = batch <= kOneProblemMaxBatch ? groups_one_ : groups_batch_;
-    const int relax_threads = g.n_t * groups;
-    const size_t relax_smem = relaxSmemBytes(groups);
+    // The blocks of a problem: one problem's, as many as stay resident, at most one per pair; a batch's, one
+    // per pair, so that the device is full whatever the boxes (at K = 64 a fixed share of the resident
+    // blocks left most of them idle: 1315 solves/s against 2649 with a block per pair, H200).
+    const bool one = batch == 1;
+    const int relax_threads = one ? kRelaxThreadsOneProblem : kRelaxThreadsBatch;
+    const dim3 relax_grid(one ? std::min(resident_one_, g.nVSoc()) : g.nVSoc(), batch);
     for (int k = g.n_steps - 1; k >= 0; --k) {
-      relaxKernel<<<relax_grid, relax_threads, relax_smem, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_, k,
-                                                                      groups, packed_dev_.get(), table_dev_.get(),
-                                                                      out_dev_.get());
+      relaxKernel<<<relax_grid, relax_threads, smem_bytes_, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_, k,
+                                                                       packed_dev_.get(), table_dev_.get(),
+                                                                       out_dev_.get());
       ECO_CUDA_CHECK_LAUNCH();
     }
-    forwardKernel<<<batch, kForwardThreads, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_,
+    const int forward_threads = std::min(kForwardThreads, (g.nControls() + kWarp - 1) / kWarp * kWarp);
+    forwardKernel<<<batch, forward_threads, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_,
                                                           packed_dev_.get(), out_dev_.get());
     ECO_CUDA_CHECK_LAUNCH();
   }
@@ -777,20 +796,22 @@ class CudaDpSolver final : public dp::DpSolver {
   model::VehicleParams vp_;
   PackedLayout packed_layout_;
   OutLayout out_layout_;
-  // Control groups of a relax block (time nodes x groups threads) for one problem and for a batch.
-  static int groupsFor(const GridSpec& g, int target_threads) {
-    return std::min(std::max(1, target_threads / g.n_t), std::max(1, kRelaxMaxThreads / g.n_t));
+  // A relax block's shared memory (RelaxShared): a key per time node, the records, the windows, the count.
+  size_t relaxSmemBytes() const {
+    return static_cast<size_t>(grid_.n_t) * sizeof(unsigned long long) +
+           static_cast<size_t>(grid_.nControls()) * sizeof(ControlRecord) + dp::kGreenWindowFloats * sizeof(float) +
+           sizeof(int);
   }
-  // A relax block's shared memory: the control records, the groups' partial minima, the candidate list.
-  size_t relaxSmemBytes(int groups) const {
-    return static_cast<size_t>(grid_.nControls()) * sizeof(ControlRecord) +
-           static_cast<size_t>(groups) * grid_.n_t * (sizeof(float) + sizeof(int)) +
-           (static_cast<size_t>(grid_.nControls()) + 1) * sizeof(std::int16_t);
+  // Relax blocks of `threads` threads the device keeps resident at once.
+  int residentRelaxBlocks(int device, int threads) const {
+    int per_sm = 0, sms = 0;
+    ECO_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&per_sm, relaxKernel, threads, smem_bytes_));
+    ECO_CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device));
+    return std::max(1, per_sm * sms);
   }
 
-  int groups_one_ = 1;
-  int groups_batch_ = 1;
-  size_t smem_bytes_ = 0;  // the larger of the two
+  int resident_one_ = 1;   // relax blocks resident at kRelaxThreadsOneProblem threads
+  size_t smem_bytes_ = 0;  // a relax block's
   cudaStream_t stream_ = nullptr;
   int capacity_ = 0;
   DeviceBuffer<model::VehicleParams> vp_dev_;
