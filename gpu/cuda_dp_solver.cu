@@ -488,30 +488,33 @@ __global__ void __launch_bounds__(kForwardThreads)
     const dp::StepLimits lim = stepLimitsOf(pv, k);
     const float* windows = signalWindowsOf(pv, k);
     const float* j_next = jOf(out, ol, problem, k + 1, ns);
-    const dp::CarState x = car;  // read by all before blockMinKey's barrier; thread 0 writes it after
+    const dp::CarState x = car;  // read by all before blockMinKey's barrier; the winner's thread writes it after
     float f_min = dp::kInfeasibleCost;
     int c_min = dp::kNoControl;
+    dp::ModelStep m_min;
     for (int c = threadIdx.x; c < nc; c += blockDim.x) {
-      const float f = dp::forwardCandidate(*vp, g, lim, windows, j_next, x, c);
+      dp::ModelStep m;
+      const float f = dp::forwardCandidate(*vp, g, lim, windows, j_next, x, c, &m);
       if (f < f_min) {
         f_min = f;
         c_min = c;
+        m_min = m;
       }
     }
     const unsigned long long key =
         blockMinKey(c_min == dp::kNoControl ? kNoCandidate : candidateKey(f_min, c_min), &best_key[k % 2]);
-    if (threadIdx.x == 0) {
-      const float best = keyCost(key);
-      const int best_c = keyControl(key);
-      best_key[(k + 1) % 2] = kNoCandidate;
+    const int best_c = keyControl(key);
+    if (threadIdx.x == 0) best_key[(k + 1) % 2] = kNoCandidate;
+    // The thread that evaluated the winner drives on from its model step (advanceCar's own first half), so
+    // the step's chain holds one model evaluation; thread 0 reports when there is no candidate.
+    if (best_c == dp::kNoControl ? threadIdx.x == 0 : c_min == best_c) {
       if (k == 0) {
         summary.first_control = best_c;
-        summary.first_cost = best;
+        summary.first_cost = keyCost(key);
       }
       dp::ForwardViolation v = dp::ForwardViolation::kNoFeasibleControl;
       if (best_c != dp::kNoControl) {
-        const dp::CarStep st = dp::advanceCar(*vp, g, lim, windows, x, 0.0f, g.tEng(best_c / g.n_tb),
-                                              g.tBsg(best_c % g.n_tb));  // fuel is not reported
+        const dp::CarStep st = dp::advanceFrom(*vp, g, lim, windows, x, 0.0f, m_min);  // fuel is not reported
         v = st.violation;
         car = st.next;
       }

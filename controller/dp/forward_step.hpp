@@ -8,7 +8,8 @@
 //                     index and keeps a strictly lower F (ties: the lowest index), as the recursion does.
 //   advanceCar        the model as plant under the chosen control: the state at position k+1, with the
 //                     checks the recursion made on the grid redone at the continuous state (arrival
-//                     within t_f, a crossing in green, the wait for the next green after a stop).
+//                     within t_f, a crossing in green, the wait for the next green after a stop);
+//                     advanceFrom the same from the model's step that forwardCandidate evaluated.
 //   ForwardSummary    what a solve reports of the whole simulation (finishPolicy, solver_common.hpp).
 #include <cstdint>
 #include <type_traits>
@@ -43,11 +44,21 @@ ECO_HD AxisPos offGridArrival(const GridSpec& g, float t_rel_s, float dt_s, floa
   return axisPos(t_rel_s + dt_s, 0.0f, g.dt_grid_s, g.n_t, snap);
 }
 
+// The model's step of a control at the continuous state and the battery current it draws: what advanceCar
+// computes first, so that the forward simulation can drive on from the candidate it chose (advanceFrom)
+// without evaluating the model twice.
+struct ModelStep {
+  model::StepResult r;
+  float i_bat_a;
+};
+
 // F of control `control` (ie * n_tb + ib) at state x for step k with limits lim, green windows `windows`
 // (null: no signal at position k+1) and J_{k+1} = j_next; kInfeasibleCost where it is not a candidate.
+// *step gets its ModelStep (valid where F < kInfeasibleCost).
 ECO_HD float forwardCandidate(const model::VehicleParams& vp, const GridSpec& g, const StepLimits& lim,
-                              const float* windows, const float* j_next, const CarState& x, int control) {
-  Transition tr = evalTransition(vp, g, lim, x.v_mps, g.tEng(control / g.n_tb), g.tBsg(control % g.n_tb));
+                              const float* windows, const float* j_next, const CarState& x, int control,
+                              ModelStep* step) {
+  Transition tr = evalTransition(vp, g, lim, x.v_mps, g.tEng(control / g.n_tb), g.tBsg(control % g.n_tb), &step->r);
   if (!tr.feasible) return kInfeasibleCost;
   const AxisPos pt = offGridArrival(g, x.t_rel_s, tr.dt_s, lim.snap);
   if (!pt.inside) return kInfeasibleCost;
@@ -55,13 +66,22 @@ ECO_HD float forwardCandidate(const model::VehicleParams& vp, const GridSpec& g,
   tr.ft_shift = pt.f;
   float soc_next = 0.0f;
   AxisPos ps;
-  if (!socTransition(vp, g, x.soc, tr.bat_power_w, tr.dt_s, lim.snap, &soc_next, &ps)) return kInfeasibleCost;
+  if (!socCurrent(vp, x.soc, tr.bat_power_w, &step->i_bat_a) ||
+      !socFromCurrent(vp, g, x.soc, step->i_bat_a, tr.dt_s, lim.snap, &soc_next, &ps)) {
+    return kInfeasibleCost;
+  }
   if (windows && tr.stops) {
     float i_aux = 0.0f;
     if (!auxCurrent(vp, soc_next, &i_aux)) return kInfeasibleCost;
     return signalStopCandidate(j_next, vp, g, lim, windows, tr, soc_next, i_aux, 0);
   }
   return moveCandidate(j_next, g, tr, cellRows(g, tr.iv_next, tr.fv_next, ps.i, ps.f), 0, windows);
+}
+
+ECO_HD float forwardCandidate(const model::VehicleParams& vp, const GridSpec& g, const StepLimits& lim,
+                              const float* windows, const float* j_next, const CarState& x, int control) {
+  ModelStep step;
+  return forwardCandidate(vp, g, lim, windows, j_next, x, control, &step);
 }
 
 // advanceCar's result.
@@ -73,22 +93,24 @@ struct CarStep {
   float accel_mps2;  // mean acceleration over the step
 };
 
-// Drives step k from x (cumulative fuel fuel_g) under (t_eng_nm, t_bsg_nm).
-ECO_HD CarStep advanceCar(const model::VehicleParams& vp, const GridSpec& g, const StepLimits& lim,
-                          const float* windows, const CarState& x, float fuel_g, float t_eng_nm, float t_bsg_nm) {
+// The car still at x (cumulative fuel fuel_g), no violation yet.
+ECO_HD CarStep carAt(const CarState& x, float fuel_g) {
   CarStep s;
   s.violation = ForwardViolation::kNone;
   s.next = x;
   s.fuel_g = fuel_g;
   s.wait_s = 0.0f;
   s.accel_mps2 = 0.0f;
-  const model::StepResult r =
-      model::spatialStep(vp, x.v_mps, t_eng_nm, t_bsg_nm, lim.grade_rad, g.dd_m, lim.end_feature != kEndNone);
-  float i_a = 0.0f;
-  if (!r.feasible || !model::batteryCurrent_a(vp, x.soc, r.bat_power_w, &i_a)) {
-    s.violation = ForwardViolation::kModelRejects;
-    return s;
-  }
+  return s;
+}
+
+// Drives step k from x (cumulative fuel fuel_g) on the model's step m of its command, which the model
+// accepted (r.feasible, the battery current within its limits).
+ECO_HD CarStep advanceFrom(const model::VehicleParams& vp, const GridSpec& g, const StepLimits& lim,
+                           const float* windows, const CarState& x, float fuel_g, const ModelStep& m) {
+  CarStep s = carAt(x, fuel_g);
+  const model::StepResult& r = m.r;
+  const float i_a = m.i_bat_a;
   // Arrival time as the DP judged it: the snapped shift of forwardCandidate, through arrivalTime.
   const AxisPos pt = offGridArrival(g, x.t_rel_s, r.dt_s, lim.snap);
   if (!pt.inside) {
@@ -122,6 +144,20 @@ ECO_HD CarStep advanceCar(const model::VehicleParams& vp, const GridSpec& g, con
     s.fuel_g += vp.eng_restart_fuel_g;
   }
   return s;
+}
+
+// Drives step k from x (cumulative fuel fuel_g) under (t_eng_nm, t_bsg_nm).
+ECO_HD CarStep advanceCar(const model::VehicleParams& vp, const GridSpec& g, const StepLimits& lim,
+                          const float* windows, const CarState& x, float fuel_g, float t_eng_nm, float t_bsg_nm) {
+  ModelStep m;
+  m.r = model::spatialStep(vp, x.v_mps, t_eng_nm, t_bsg_nm, lim.grade_rad, g.dd_m, lim.end_feature != kEndNone);
+  m.i_bat_a = 0.0f;
+  if (!m.r.feasible || !model::batteryCurrent_a(vp, x.soc, m.r.bat_power_w, &m.i_bat_a)) {
+    CarStep s = carAt(x, fuel_g);
+    s.violation = ForwardViolation::kModelRejects;
+    return s;
+  }
+  return advanceFrom(vp, g, lim, windows, x, fuel_g, m);
 }
 
 // What a solve reports of the forward simulation from p.initial; plain bytes, so that the CUDA backend

@@ -155,8 +155,9 @@ struct Transition {
   int stops;     // 1: v_{k+1} == 0 (at a signal: the time jump applies)
 };
 
+// *model_step (not null) gets the model's step that the transition was judged on.
 ECO_HD Transition evalTransition(const model::VehicleParams& vp, const GridSpec& g, const StepLimits& s, float v_mps,
-                                 float t_eng_nm, float t_bsg_nm) {
+                                 float t_eng_nm, float t_bsg_nm, model::StepResult* model_step) {
   Transition tr;
   tr.stage_cost = kPenalty;
   tr.dt_s = 0.0f;
@@ -170,6 +171,7 @@ ECO_HD Transition evalTransition(const model::VehicleParams& vp, const GridSpec&
   tr.stops = 0;
   const bool may_stop = s.end_feature != kEndNone;
   const model::StepResult r = model::spatialStep(vp, v_mps, t_eng_nm, t_bsg_nm, s.grade_rad, g.dd_m, may_stop);
+  *model_step = r;
   if (!r.feasible) return tr;
   if (r.accel_mps2 < s.accel_min_mps2 || r.accel_mps2 > s.accel_max_mps2) return tr;
   const bool stops = r.v_next_mps == 0.0f;
@@ -191,6 +193,12 @@ ECO_HD Transition evalTransition(const model::VehicleParams& vp, const GridSpec&
   tr.stops = stops ? 1 : 0;
   tr.feasible = 1;
   return tr;
+}
+
+ECO_HD Transition evalTransition(const model::VehicleParams& vp, const GridSpec& g, const StepLimits& s, float v_mps,
+                                 float t_eng_nm, float t_bsg_nm) {
+  model::StepResult r;
+  return evalTransition(vp, g, s, v_mps, t_eng_nm, t_bsg_nm, &r);
 }
 
 // SoC at the end of the step from SoC soc at its start (eq. 6b), in two halves so that a backend can
