@@ -1,8 +1,9 @@
-# eco_gpu: the CUDA backend of the DP solver, on eco_dp: the kernels compile the model's and the DP's ECO_HD
-# functions (the very code the CPU backends run), and the host side uses eco_dp's problem checks and
-# finishPolicy. eco_controller's backend factory links it (controller/CMakeLists.txt).
+# eco_gpu: the CUDA backend of the DP solver and of the corridor DP's recursion, on eco_dp: the kernels compile
+# the model's and the DP's ECO_HD functions (the very code the CPU backends run), and the host side uses eco_dp's
+# problem checks and finishPolicy. eco_controller's backend factory links it (controller/CMakeLists.txt).
 add_library(eco_gpu STATIC
   cuda_dp_solver.cu
+  cuda_corridor_dp.cu
   device_probe.cu)
 target_include_directories(eco_gpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(eco_gpu PUBLIC eco_dp PRIVATE CUDA::cudart_static OpenMP::OpenMP_CXX)

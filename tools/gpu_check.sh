@@ -64,7 +64,7 @@ set -e
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DECO_ENABLE_SUMO=OFF "${dep_args[@]}" > "$OUT/build.log" 2>&1 \
   || { tail -30 "$OUT/build.log"; exit 1; }
 grep 'ecodrive:' "$OUT/build.log"
-targets=(ecodrive test_cuda_equivalence test_cuda_selection)
+targets=(ecodrive test_cuda_equivalence test_cuda_selection test_cuda_corridor_dp)
 [[ ${ECO_GPU_ALL_TESTS:-0} == 1 ]] && targets=(all)
 cmake --build "$build" -j"$(nproc)" --target "${targets[@]}" >> "$OUT/build.log" 2>&1 \
   || { grep -E 'error' -A3 "$OUT/build.log" | head -60; exit 1; }
@@ -131,7 +131,8 @@ if [[ ${ECO_GPU_ALL_TESTS:-0} == 1 ]]; then  # the CPU suite too (CI runs it any
   tail -5 "$OUT/ctest.log"
 fi
 ctest --test-dir "$build" --output-on-failure -V -L gpu >> "$OUT/ctest.log" 2>&1 || status=1
-grep -E '^\S*[0-9]+: (full route|120 random|bench sequence)|tests passed|Failed|FAILED|Passed|Skipped' "$OUT/ctest.log" | head -30
+grep -E '^\S*[0-9]+: (full route|120 random|bench sequence|corridor DP|bench run)|tests passed|Failed|FAILED|Passed|Skipped' \
+  "$OUT/ctest.log" | head -40
 
 # Sanitizers (after the timings: they are the slow part): memcheck on the paper-grid bench (tables off, the
 # default) and on the tables-off test (the host-layer copy), racecheck (much slower: it tracks every

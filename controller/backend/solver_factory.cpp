@@ -1,11 +1,13 @@
 // The backend factory: the CPU backends of eco_dp and, in CUDA builds, the CUDA backend of eco_gpu behind
-// the one DpSolver interface (dp/dp_solver.hpp), chosen at run time. It sits in eco_controller, above both
+// the one DpSolver interface (dp/dp_solver.hpp), chosen at run time, and the corridor DP's recursion for each
+// (dp/corridor_relax.hpp). It sits in eco_controller, above both
 // libraries (eco_gpu links eco_dp, never this file's library), so the static libraries form no cycle.
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "dp/corridor_relax.hpp"
 #include "dp/cpu_backends.hpp"
 #include "dp/dp_solver.hpp"
 #if defined(ECO_HAS_CUDA)
@@ -30,6 +32,16 @@ std::unique_ptr<DpSolver> makeSolver(Backend b, const GridSpec& grid, const mode
 #endif
   }
   throw std::invalid_argument("makeSolver: unknown backend");
+}
+
+std::unique_ptr<CorridorRelax> makeCorridorRelax(Backend b) {
+  if (b != Backend::kCuda) return nullptr;  // the CPU backends: CorridorDp's own OpenMP recursion
+#if defined(ECO_HAS_CUDA)
+  return gpu::makeCudaCorridorRelax();
+#else
+  throw std::runtime_error(
+      "backend cuda: this build has no CUDA backend (configured without nvcc or with -DECO_ENABLE_CUDA=OFF)");
+#endif
 }
 
 namespace {

@@ -25,28 +25,24 @@ constexpr float kCorridorInfeasibleCost = 1000.0f;
 using WindowList = std::vector<route::GreenWindow>;  // relative to the time origin, sorted [start, end)
 
 // Whether a time is green, and when a car standing at the line from time a may leave (a in green, else the next
-// window's start; -1: none), along times that never decrease, each window passed once (the windows sorted and
-// disjoint, as relativeWindows makes them). A fresh cursor answers for any one time.
+// window's start; -1: none), along times that never decrease, each search starting at the window the last one
+// found (the windows sorted and disjoint, as relativeWindows makes them). A fresh cursor answers for any one time.
 class WindowCursor {
  public:
-  explicit WindowCursor(const WindowList& w) : w_(w) {}
+  explicit WindowCursor(const WindowList& w) : w_(w.data()), n_(static_cast<int>(w.size())) {}
   bool green(double t) {
-    const route::GreenWindow* g = firstEndingAfter(t);
-    return g != nullptr && g->start_s <= t;
+    i_ = windowEndingAfter(w_, n_, i_, t);
+    return windowGreen(w_, n_, i_, t);
   }
   double departure(double a) {
-    const route::GreenWindow* g = firstEndingAfter(a);
-    if (g == nullptr) return -1.0;
-    return g->start_s <= a ? a : g->start_s;
+    i_ = windowEndingAfter(w_, n_, i_, a);
+    return windowDeparture_s(w_, n_, i_, a);
   }
 
  private:
-  const route::GreenWindow* firstEndingAfter(double t) {
-    while (i_ < w_.size() && w_[i_].end_s <= t) ++i_;
-    return i_ < w_.size() ? &w_[i_] : nullptr;
-  }
-  const WindowList& w_;
-  size_t i_ = 0;
+  const route::GreenWindow* w_;
+  int n_;
+  int i_ = 0;
 };
 
 // A signal's windows relative to t0, ends moved earlier by the margin, open from known_until on; sorted, and
@@ -122,7 +118,8 @@ CorridorDp::CorridorDp(const route::Route& route, const GridSpec& h, const model
   grid_.dt_bsg_nm = (tb_max - h.t_bsg0_nm) / static_cast<float>(opt.n_tb - 1);
   grid_.n_t = 0;
   soc_price_ = socPrice(vp, settings, opt.soc_nominal, opt.soc_correction_efficiency);
-  model::batteryCurrent_a(vp, opt.soc_nominal, vp.aux_power_w, &i_aux_a_);
+  timed_.wait = CorridorWait{settings.gamma, soc_price_, opt.soc_nominal, 0.0f};
+  model::batteryCurrent_a(vp, opt.soc_nominal, vp.aux_power_w, &timed_.wait.i_aux_a);
 
   buildOpenValue();
 }
@@ -135,27 +132,34 @@ void CorridorDp::buildOpenValue() {
   std::fill_n(open_.begin() + static_cast<std::ptrdiff_t>(n_st - 1) * nv, nv, 0.0f);
   open_time_ = open_;
   const GridSpec g1 = openGrid(grid_);
-  std::vector<Step> all;
-  timed_steps_.resize(n_st - 1);
+  std::vector<Step> all, open_signal;
+  std::vector<int> open_begin(nv + 1);
+  timed_.n_v = nv;
+  timed_.begin.assign(static_cast<size_t>(n_st - 1) * (nv + 1), 0);
+  timed_.signal.assign(n_st - 1, 0);
+  timed_.steps.clear();
   for (int s = n_st - 2; s >= 0; --s) {
+    int* timed_begin = timed_.begin.data() + static_cast<size_t>(s) * (nv + 1);
     buildSteps(s, false, &all);
-    timed_steps_[s] = feasibleSteps(all);
+    feasibleSteps(all, timed_begin, &timed_.steps);
     // Open and timed steps differ only where a signal ends the step (a stop line or not).
     const bool signal = route_.feature[s + 1] == route::Feature::kSignal;
-    StationSteps open_signal;
+    timed_.signal[s] = signal ? 1 : 0;
     if (signal) {
       buildSteps(s, true, &all);
-      open_signal = feasibleSteps(all);
+      open_signal.clear();
+      feasibleSteps(all, open_begin.data(), &open_signal);
     }
-    const StationSteps& steps = signal ? open_signal : timed_steps_[s];
+    const int* begin = signal ? open_begin.data() : timed_begin;
+    const Step* steps = signal ? open_signal.data() : timed_.steps.data();
     const float* jn = open_.data() + static_cast<size_t>(s + 1) * nv;
     float* jh = open_.data() + static_cast<size_t>(s) * nv;
     const float* tn = open_time_.data() + static_cast<size_t>(s + 1) * nv;
     float* th = open_time_.data() + static_cast<size_t>(s) * nv;
     for (int iv = 0; iv < nv; ++iv) {
       float best = kInfeasibleCost, best_t = kInfeasibleCost;
-      for (int i = steps.begin[iv]; i < steps.begin[iv + 1]; ++i) {
-        const Step& st = steps.steps[i];
+      for (int i = begin[iv]; i < begin[iv + 1]; ++i) {
+        const Step& st = steps[i];
         const CellRows rows = cellRows(g1, st.iv_next, st.fv_next, 0, 0.0f);
         const float f = st.cost + bilerp(jn, rows, 0);
         if (f < best) {
@@ -169,25 +173,19 @@ void CorridorDp::buildOpenValue() {
   }
 }
 
-CorridorDp::StationSteps CorridorDp::feasibleSteps(const std::vector<Step>& all) const {
+void CorridorDp::feasibleSteps(const std::vector<Step>& all, int* begin, std::vector<Step>* steps) const {
   const int nv = grid_.n_v, nc = grid_.nControls();
-  StationSteps out;
-  out.begin.resize(nv + 1);
   for (int iv = 0; iv < nv; ++iv) {
-    out.begin[iv] = static_cast<int>(out.steps.size());
+    begin[iv] = static_cast<int>(steps->size());
     for (int c = 0; c < nc; ++c) {
       const Step& st = all[static_cast<size_t>(iv) * nc + c];
-      if (st.feasible) out.steps.push_back(st);
+      if (st.feasible) steps->push_back(st);
     }
   }
-  out.begin[nv] = static_cast<int>(out.steps.size());
-  return out;
+  begin[nv] = static_cast<int>(steps->size());
 }
 
-bool CorridorDp::insideTimeAxis(const Step& st) const {
-  return st.it_shift >= 0 &&
-         (st.it_shift < grid_.n_t - 1 || (st.it_shift == grid_.n_t - 1 && st.ft_shift == 0.0f));
-}
+bool CorridorDp::insideTimeAxis(const Step& st) const { return corridorStepInside(st, grid_.n_t); }
 
 CorridorDp::Step CorridorDp::stepFrom(int s, bool open, float v_mps, int c) const {
   Step out{};
@@ -223,6 +221,63 @@ void CorridorDp::buildSteps(int s, bool open, std::vector<Step>* out) const {
   }
 }
 
+void CorridorDp::setRelax(std::unique_ptr<CorridorRelax> relax) {
+  first_station_ = -1;  // a table lives where its recursion ran: unsolved until the next solve
+  relax_table_ = nullptr;
+  if (relax) relax->setSteps(timed_, vp_);
+  relax_ = std::move(relax);
+}
+
+const float* CorridorDp::table() const {
+  if (!solved()) return nullptr;
+  return relax_ ? relax_table_ : value_.data();
+}
+
+size_t CorridorDp::tableFloats() const {
+  if (!solved()) return 0;
+  return static_cast<size_t>(route_.stations() - first_station_) * grid_.n_v * grid_.n_t;
+}
+
+// The time axis: the earliest arrival at the route's end (every step at the faster of its two limits plus the one
+// speed node above a limit that buildSteps keeps) plus the span. Nodes earlier than a station's earliest arrival
+// are solved too: leaving them out would make the boundary of the solved set creep up the time axis by up to a
+// node per station (lerpFeasible), into the times a car can reach.
+void CorridorDp::setTimeAxis(int station) {
+  const int last = route_.stations() - 1;
+  double earliest_end_s = 0.0;
+  for (int s = station + 1; s <= last; ++s) {
+    const float v = std::min(grid_.vMax(), std::max(route_.v_max_mps[s - 1], route_.v_max_mps[s]) + grid_.dv_mps);
+    earliest_end_s += route_.dd_m / v;
+  }
+  grid_.n_t = static_cast<int>(std::ceil((earliest_end_s + opt_.span_s) / grid_.dt_grid_s)) + 1;
+}
+
+void CorridorDp::gatherWindows(int station, double t_s, const std::vector<CorridorSignal>& signals) {
+  const int last = route_.stations() - 1;
+  windows_.assign(last - station + 1, {});
+  for (int s = last - 1; s >= station; --s) {
+    if (route_.feature[s + 1] != route::Feature::kSignal) continue;
+    const int id = route_.signal_id[s + 1];
+    const auto it =
+        std::find_if(signals.begin(), signals.end(), [&](const CorridorSignal& c) { return c.signal_id == id; });
+    if (it == signals.end()) {
+      throw std::invalid_argument("corridor DP: signal " + std::to_string(id) + " at station " + std::to_string(s + 1) +
+                                  " of route '" + route_.name + "' has no windows");
+    }
+    windows_[s - station] = relativeWindows(*it, t_s, opt_.green_end_margin_s);
+  }
+}
+
+void CorridorDp::fillEndValue(double t_s, double arrival_deadline_s, float* j_end) const {
+  const int nt = grid_.n_t, nv = grid_.n_v;
+  const float dt = grid_.dt_grid_s;
+  for (int it = 0; it < nt; ++it) {
+    const double late_s = std::max(0.0, t_s + dt * it - arrival_deadline_s);
+    const float late_cost = opt_.late_cost_per_s * static_cast<float>(late_s);
+    for (int iv = 0; iv < nv; ++iv) j_end[static_cast<size_t>(iv) * nt + it] = late_cost;
+  }
+}
+
 void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal>& signals,
                        double arrival_deadline_s) {
   const int last = route_.stations() - 1;
@@ -231,98 +286,70 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
                                 std::to_string(last - 1) + " of route '" + route_.name + "'");
   }
   const auto t_start = std::chrono::steady_clock::now();
-  const int n_st = last - station + 1;
-  // The time axis: the earliest arrival at the route's end (every step at the faster of its two limits plus
-  // the one speed node above a limit that buildSteps keeps) plus the span. Nodes earlier than a station's
-  // earliest arrival are solved too: leaving them out would make the boundary of the solved set creep up
-  // the time axis by up to a node per station (lerpFeasible), into the times a car can reach.
-  double earliest_end_s = 0.0;
-  for (int s = station + 1; s <= last; ++s) {
-    const float v = std::min(grid_.vMax(), std::max(route_.v_max_mps[s - 1], route_.v_max_mps[s]) + grid_.dv_mps);
-    earliest_end_s += route_.dd_m / v;
-  }
-  const float dt = grid_.dt_grid_s;
-  grid_.n_t = static_cast<int>(std::ceil((earliest_end_s + opt_.span_s) / dt)) + 1;
-  const int nt = grid_.n_t, nv = grid_.n_v;
-  first_station_ = station;
+  first_station_ = -1;  // solved once the recursion has run
+  setTimeAxis(station);
   t_origin_s_ = t_s;
-  const size_t per_station = static_cast<size_t>(nv) * nt;
-  value_.resize(per_station * n_st);  // every layer is written: the end here, the others by relaxStation
-  float* j_end = value_.data() + per_station * (n_st - 1);
-  for (int it = 0; it < nt; ++it) {
-    const double late_s = std::max(0.0, t_s + dt * it - arrival_deadline_s);
-    for (int iv = 0; iv < nv; ++iv) j_end[static_cast<size_t>(iv) * nt + it] = opt_.late_cost_per_s * static_cast<float>(late_s);
-  }
-  windows_.assign(n_st, {});
-  for (int s = last - 1; s >= station; --s) {
-    if (route_.feature[s + 1] != route::Feature::kSignal) continue;
-    const int id = route_.signal_id[s + 1];
-    const auto it =
-        std::find_if(signals.begin(), signals.end(), [&](const CorridorSignal& c) { return c.signal_id == id; });
-    if (it == signals.end()) {
-      first_station_ = -1;
-      throw std::invalid_argument("corridor DP: signal " + std::to_string(id) + " at station " + std::to_string(s + 1) +
-                                  " of route '" + route_.name + "' has no windows");
-    }
-    windows_[s - station] = relativeWindows(*it, t_s, opt_.green_end_margin_s);
-  }
-  // One team of threads for the whole recursion: each station's rows are shared out by relaxStation's `omp
-  // for`, whose barrier ends the station, instead of a team started per station (750 a solve on urban).
+  gatherWindows(station, t_s, signals);
+  const int n_st = last - station + 1;
+  const size_t per_station = static_cast<size_t>(grid_.n_v) * grid_.n_t;
+  if (relax_) {
+    j_end_.resize(per_station);
+    fillEndValue(t_s, arrival_deadline_s, j_end_.data());
+    relax_table_ = relax_->solve(CorridorSolveInput{station, last, grid_, j_end_.data(), &windows_});
+  } else {
+    value_.resize(per_station * n_st);  // every layer is written: the end here, the others by relaxStation
+    fillEndValue(t_s, arrival_deadline_s, value_.data() + per_station * (n_st - 1));
+    // One team of threads for the whole recursion: each station's rows are shared out by relaxStation's `omp
+    // for`, whose barrier ends the station, instead of a team started per station (750 a solve on urban).
 #pragma omp parallel
-  for (int s = last - 1; s >= station; --s) {
-    const int k = s - station;
-    relaxStation(s, windows_[k], value_.data() + per_station * (k + 1), value_.data() + per_station * k);
+    for (int s = last - 1; s >= station; --s) {
+      const int k = s - station;
+      relaxStation(s, windows_[k], value_.data() + per_station * (k + 1), value_.data() + per_station * k);
+    }
   }
+  first_station_ = station;
   solve_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
 }
 
 // J at station s from J at s + 1 (jn), every speed and time node: the time rows of the moving steps, and at a
-// signal only the arrivals in green, and the stops at its line with the wait for the next green. Called by
-// every thread of a team (the rows are shared out, the barrier at the end waits for all), or by one.
+// signal only the arrivals in green, and the stops at its line with the wait for the next green (the node
+// arithmetic of dp/corridor_cell.hpp, the device's too). Called by every thread of a team (the rows are shared
+// out, the barrier at the end waits for all), or by one.
 void CorridorDp::relaxStation(int s, const WindowList& win, const float* jn, float* jh) const {
   const int nt = grid_.n_t, nv = grid_.n_v;
   const float dt = grid_.dt_grid_s;
-  const bool signal = route_.feature[s + 1] == route::Feature::kSignal;
-  const StationSteps& steps = timed_steps_[s];
+  const bool signal = timed_.signal[s] != 0;
+  const int* begin = timed_.begin.data() + static_cast<size_t>(s) * (nv + 1);
 #pragma omp for schedule(dynamic, 1)
   for (int iv = 0; iv < nv; ++iv) {
     float* row = jh + static_cast<size_t>(iv) * nt;
     std::fill_n(row, nt, kInfeasibleCost);
-    for (int i = steps.begin[iv]; i < steps.begin[iv + 1]; ++i) {
-      const Step& st = steps.steps[i];
+    for (int i = begin[iv]; i < begin[iv + 1]; ++i) {
+      const Step& st = timed_.steps[i];
       if (!insideTimeAxis(st)) continue;
       WindowCursor cursor(win);  // the arrival time grows with it
       if (signal && st.stops) {  // stop at the line, leave at the next green
         for (int it = 0; it < nt; ++it) {
-          const float a = dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift;
-          const float dep = static_cast<float>(cursor.departure(a));
-          if (dep < 0.0f) continue;
-          const AxisPos p = axisPos(dep, 0.0f, dt, nt, kSnapFraction);
-          if (!p.inside) continue;
-          const float f = st.cost + waitAt(dep - a) + interpNext(jn, cellRows(grid_, 0, 0.0f, 0, 0.0f), p.i, p.f);
-          row[it] = std::min(row[it], f);
+          const float a = corridorArrival_s(dt, it, st);
+          row[it] = lowerCost(row[it], corridorStopCandidate(jn, vp_, grid_, timed_.wait, st, a, cursor.departure(a)));
         }
         continue;
       }
       const CellRows rows = cellRows(grid_, st.iv_next, st.fv_next, 0, 0.0f);
-      const int end = nt - st.it_shift - (st.ft_shift > 0.0f ? 1 : 0);  // arrival inside the time axis
+      const int end = corridorMoveEnd(st, nt);  // arrival inside the time axis
       if (!signal) {
         relaxTimeRow(jn, rows, st.it_shift, st.ft_shift, st.cost, end, row);
         continue;
       }
       for (int it = 0; it < end; ++it) {
-        if (!cursor.green(dt * static_cast<float>(it + st.it_shift) + dt * st.ft_shift)) continue;
-        row[it] = std::min(row[it], st.cost + interpNext(jn, rows, it + st.it_shift, st.ft_shift));
+        if (!cursor.green(corridorArrival_s(dt, it, st))) continue;
+        row[it] = lowerCost(row[it], corridorMoveCandidate(jn, rows, st, it));
       }
     }
   }
 }
 
-float CorridorDp::waitAt(float wait_s) const {
-  // The auxiliary load while standing at the line, priced like any battery energy.
-  const float aux = soc_price_ * (opt_.soc_nominal - model::socAfter(vp_, opt_.soc_nominal, i_aux_a_, wait_s));
-  return waitCost(vp_, settings_.gamma, wait_s) + aux;
-}
+float CorridorDp::waitAt(float wait_s) const { return corridorWaitCost(vp_, timed_.wait, wait_s); }
 
 CorridorDp::Move CorridorDp::moveFrom(int s, float v_mps, double t_go_s, int c) const {
   Move m;
@@ -389,7 +416,7 @@ CorridorDp::Cell CorridorDp::cellAt(int station, float v_mps, double t_s) const 
   Cell cell{nullptr, clampedPos(v_mps, grid_.dv_mps, grid_.n_v),
             axisPos(static_cast<float>(t_s - t_origin_s_), 0.0f, grid_.dt_grid_s, grid_.n_t, kSnapFraction)};
   if (solved() && station >= first_station_ && station < route_.stations() && cell.t.inside) {
-    cell.j = value_.data() + static_cast<size_t>(station - first_station_) * grid_.n_v * grid_.n_t;
+    cell.j = table() + static_cast<size_t>(station - first_station_) * grid_.n_v * grid_.n_t;
   }
   return cell;
 }

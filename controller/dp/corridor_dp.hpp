@@ -23,8 +23,15 @@
 // earliest possible arrival at the route's end plus span_s (J at the end: the lateness beyond a deadline,
 // else 0). Layout: value[(s - first_station) * n_v * n_t +
 // iv * n_t + it].
+//
+// Where the recursion runs: on the CPU's cores (one OpenMP team over the stations, Highway time rows), or where
+// setRelax says (dp/corridor_relax.hpp: the CUDA backend's device, one kernel per station); both evaluate the
+// node arithmetic of dp/corridor_cell.hpp and give the same table to the bit.
 #include <vector>
 
+#include <memory>
+
+#include "dp/corridor_relax.hpp"
 #include "dp/grid.hpp"
 #include "dp/horizon_problem.hpp"
 #include "model/vehicle_params.hpp"
@@ -70,6 +77,9 @@ class CorridorDp {
   // the fuel it takes is worth it at that price.
   void solve(int station, double t_s, const std::vector<CorridorSignal>& signals,
              double arrival_deadline_s = kNoDeadline_s);
+  // Solves the recursion with relax from now on (dp/corridor_relax.hpp: the GPU's; it gets the timed steps at
+  // once), nullptr: on the CPU's cores. Throws what relax->setSteps throws.
+  void setRelax(std::unique_ptr<CorridorRelax> relax);
   bool solved() const { return first_station_ >= 0; }
   double tEnd_s() const { return t_origin_s_ + grid_.dt_grid_s * (grid_.n_t - 1); }
   double lastSolveMs() const { return solve_ms_; }
@@ -98,26 +108,14 @@ class CorridorDp {
   std::vector<PlanPoint> plan(int station, float v_mps, double t_s) const;
 
   const GridSpec& grid() const { return grid_; }
+  // J at every node of the last solve, stations firstStation() .. last in the layout above (tableFloats() values),
+  // for tests and diagnostics; nullptr while unsolved.
+  const float* table() const;
+  size_t tableFloats() const;
+  int firstStation() const { return first_station_; }
 
  private:
-  // One transition of the coarse grid with its cost.
-  struct Step {
-    float cost;  // gamma * fuel + (1 - gamma) * dt + the SoC price of the battery energy used
-    float dt_s;
-    float v_next_mps;
-    int iv_next;
-    float fv_next;
-    int it_shift;
-    float ft_shift;
-    bool feasible;
-    bool stops;
-  };
-  // The feasible transitions of one station's step, speed node by speed node (controls ascending): they do
-  // not depend on the time or the signals' windows, so they are built once, not at every solve.
-  struct StationSteps {
-    std::vector<int> begin;  // per speed node iv, the first of its steps; begin[n_v] = steps.size()
-    std::vector<Step> steps;
-  };
+  using Step = CorridorStep;
   // The plan's move from station s at (v, leaving at t_go_s) under control c, on the continuous state.
   struct Move {
     bool feasible = false;
@@ -140,8 +138,14 @@ class CorridorDp {
   // axis without end (insideTimeAxis bounds it).
   Step stepFrom(int s, bool open, float v_mps, int c) const;
   void buildSteps(int s, bool open, std::vector<Step>* out) const;
-  StationSteps feasibleSteps(const std::vector<Step>& all) const;
-  void buildOpenValue();  // timed_steps_ and open_ (the constructor's work)
+  // Appends the feasible ones of all (speed node by node, controls ascending) to *steps; begin[iv]: the first of
+  // node iv's, begin[n_v]: the end.
+  void feasibleSteps(const std::vector<Step>& all, int* begin, std::vector<Step>* steps) const;
+  void buildOpenValue();  // timed_ and open_ (the constructor's work)
+  // The time axis from station on (grid_.n_t) and the signals' windows relative to t_s (windows_).
+  void setTimeAxis(int station);
+  void gatherWindows(int station, double t_s, const std::vector<CorridorSignal>& signals);
+  void fillEndValue(double t_s, double arrival_deadline_s, float* j_end) const;  // J at the route's end
   void relaxStation(int s, const std::vector<route::GreenWindow>& win, const float* jn, float* jh) const;
   bool insideTimeAxis(const Step& st) const;  // its arrival on this solve's time axis (axisPos' `inside`)
   float waitAt(float wait_s) const;  // cost of standing wait_s at a line (time, restart, auxiliary load)
@@ -152,15 +156,17 @@ class CorridorDp {
   DpSettings settings_;
   CorridorOptions opt_;
   float soc_price_ = 0.0f;
-  float i_aux_a_ = 0.0f;  // battery current of the auxiliary load at the nominal SoC (a wait at a line)
   int first_station_ = -1;
   double t_origin_s_ = 0.0;
   double solve_ms_ = 0.0;
-  std::vector<float> value_;     // J (layout above)
+  std::vector<float> value_;     // J (layout above) when solved on the CPU's cores
   std::vector<float> open_;      // V_open: value_ layout without t, for every station of the route
   std::vector<float> open_time_;  // the time of V_open's policy to the route's end, same layout
-  std::vector<StationSteps> timed_steps_;  // per station 0 .. last - 1: the timed steps to the next
+  CorridorSteps timed_;  // per station 0 .. last - 1: the timed steps to the next, and the wait's price
   std::vector<std::vector<route::GreenWindow>> windows_;  // per station from first_station_: relative, as solved
+  std::unique_ptr<CorridorRelax> relax_;  // where the recursion runs; null: the CPU's cores
+  const float* relax_table_ = nullptr;    // relax_'s table of the last solve (owned by relax_)
+  std::vector<float> j_end_;              // J at the route's end, handed to relax_
 };
 
 }  // namespace eco::dp

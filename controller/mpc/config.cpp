@@ -133,8 +133,6 @@ dp::GridOptions DpMpcConfig::gridOptions(const route::Route& route) const {
   return go;
 }
 
-namespace {
-
 dp::GridSpec horizonGrid(const DpMpcConfig& config, const route::Route& route, const DpMpcContext& context) {
   dp::GridOptions go = config.gridOptions(route);
   if (context.v_max_mps > 0.0f) go.v_max_mps = context.v_max_mps;
@@ -149,8 +147,6 @@ dp::CorridorOptions corridorOptions(const DpMpcConfig& config, const DpMpcContex
   co.late_cost_per_s = static_cast<float>(config.late_cost_per_s);
   return co;
 }
-
-}  // namespace
 
 dp::TimePrice resolveGamma(DpMpcConfig* config, const route::Route& route, const DpMpcContext& context) {
   config->validate();

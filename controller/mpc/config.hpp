@@ -81,6 +81,10 @@ struct DpMpcContext {
   float v_min_moving_mps = dp::DpSettings{}.v_min_moving_mps;  // DpSettings::v_min_moving_mps
 };
 
+// The horizon grid makeDpMpc builds for config on route, and the corridor DP's options it gives the corridor DP.
+dp::GridSpec horizonGrid(const DpMpcConfig& config, const route::Route& route, const DpMpcContext& context);
+dp::CorridorOptions corridorOptions(const DpMpcConfig& config, const DpMpcContext& context);
+
 // With config->gamma_auto: calibrates gamma on route (dp::calibrateTimePrice with the MPC's grid, model and corridor
 // options) and clears gamma_auto; returns the calibration (gamma alone when it was given).
 dp::TimePrice resolveGamma(DpMpcConfig* config, const route::Route& route, const DpMpcContext& context);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "dp/arrival_target.hpp"
+#include "dp/corridor_relax.hpp"
 #include "dp/transition.hpp"
 #include "model/spatial_step.hpp"
 
@@ -27,6 +28,7 @@ DpMpc::DpMpc(const route::Route& route, const dp::GridSpec& grid, const model::V
   if (corridor) {
     corridor_options_ = *corridor;
     corridor_ = std::make_unique<dp::CorridorDp>(route_, grid_, vp_, settings_, *corridor);
+    corridor_->setRelax(dp::makeCorridorRelax(backend));  // on the GPU with the cuda backend
   }
 }
 

@@ -7,7 +7,9 @@
 #include <cstring>
 #include <random>
 
+#include "dp/corridor_cell.hpp"
 #include "dp/corridor_dp.hpp"
+#include "dp/corridor_relax.hpp"
 #include "dp/problem_builder.hpp"
 #include "dp/route_dp.hpp"
 #include "dp/time_stencil.hpp"
@@ -219,6 +221,72 @@ TEST(CorridorDp, TheVectorTimeRowIsTheScalarRecursionToTheBit) {
     ASSERT_EQ(0, std::memcmp(want.data(), got.data(), want.size() * sizeof(float)))
         << "trial " << trial << " iv " << iv << " fv " << fv << " shift " << shift << " ft " << ft << " end " << end;
   }
+}
+
+// The first window ending after a time (dp/corridor_cell.hpp's bisection, which the CPU's walk along a time row and
+// the device's node both use) against the linear walk from the same window: sorted disjoint windows, times on,
+// just around and between their ends and starts, every window to start from.
+TEST(CorridorDp, TheWindowSearchIsTheLinearWalk) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> gap(0.1, 30.0), length(0.1, 40.0);
+  int compared = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    std::vector<route::GreenWindow> w;
+    double t = gap(rng) - 5.0;
+    const int n = 1 + static_cast<int>(rng() % 20);
+    for (int i = 0; i < n; ++i) {
+      const double start = t + gap(rng);
+      w.push_back({start, start + length(rng)});
+      t = w.back().end_s;
+    }
+    std::vector<double> times{-10.0, t + 10.0};
+    for (const route::GreenWindow& g : w) {
+      for (double x : {g.start_s, g.end_s}) {
+        times.insert(times.end(), {x, std::nextafter(x, -1e9), std::nextafter(x, 1e9)});
+      }
+      times.push_back(0.5 * (g.start_s + g.end_s));
+    }
+    for (double x : times) {
+      for (int from = 0; from <= n; ++from) {
+        int walk = from;
+        while (walk < n && w[walk].end_s <= x) ++walk;
+        ASSERT_EQ(windowEndingAfter(w.data(), n, from, x), walk) << "trial " << trial << " t " << x << " from " << from;
+        EXPECT_EQ(windowGreen(w.data(), n, walk, x), walk < n && w[walk].start_s <= x);
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 10000);
+}
+
+// The table the solve leaves is J at the nodes (value() at a node reads it alone); the CPU backends keep the
+// recursion on the CPU's cores.
+TEST(CorridorDp, TheTableIsTheValueAtTheNodes) {
+  const GridSpec g = coarseGrid();
+  const BenchScenario sc = makeBenchScenario(g, vehicle());
+  const DpSettings st;
+  CorridorDp c = benchCorridor(sc, g, 300.0f);
+  EXPECT_EQ(c.table(), nullptr);
+  const int station = 20;
+  c.solve(station, 30.0, windowsOf(sc, st, 2000.0));
+  const GridSpec& cg = c.grid();
+  ASSERT_EQ(c.tableFloats(), static_cast<size_t>(sc.route.stations() - station) * cg.n_v * cg.n_t);
+  int compared = 0;
+  for (int s = station; s < sc.route.stations(); s += 13) {
+    for (int iv = 0; iv < cg.n_v; iv += 3) {
+      for (int it = 0; it < cg.n_t; it += 11) {
+        const float j = c.table()[(static_cast<size_t>(s - station) * cg.n_v + iv) * cg.n_t + it];
+        EXPECT_EQ(c.value(s, cg.v(iv), 30.0 + cg.t(it)), j) << "station " << s << " iv " << iv << " it " << it;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_EQ(makeCorridorRelax(Backend::kCpuSerial), nullptr);
+  EXPECT_EQ(makeCorridorRelax(Backend::kCpuParallel), nullptr);
+#if !defined(ECO_HAS_CUDA)
+  EXPECT_THROW(makeCorridorRelax(Backend::kCuda), std::runtime_error);
+#endif
 }
 
 TEST(CorridorDp, RejectsAMissingSignalAndBadOptions) {

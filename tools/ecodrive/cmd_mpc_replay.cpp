@@ -72,7 +72,7 @@ ReplayTally replaySolves(mpc::DpMpc& mpc, const std::vector<mpcrec::Solve>& solv
                          const std::string& record) {
   ReplayTally t;
   for (const auto& s : solves) {
-    for (const auto& c : s.corridor_before) {  // on the CPU, as in the co-simulation
+    for (const auto& c : s.corridor_before) {  // where the co-simulation solves it: the GPU with cuda, else the CPU
       if (!h.config.corridor_dp) {
         throw std::runtime_error(record + ": corridor lines in a record without the corridor DP");
       }
@@ -124,8 +124,8 @@ void printReport(const std::string& record, const mpcrec::Header& h, const char*
               h.config.grid.c_str(), backend);
   std::printf("  MPC set-up (route DP as terminal cost: cache or solve): %.1f s\n", setup_s);
   if (h.config.corridor_dp) {
-    std::printf("  corridor DP: %d solves, %.1f s (CPU, not in the solve times)\n", t.corridor_solves,
-                t.corridor_ms / 1000.0);
+    std::printf("  corridor DP: %d solves, %.1f s (%s, not in the solve times)\n", t.corridor_solves,
+                t.corridor_ms / 1000.0, std::string(backend) == "cuda" ? "GPU" : "CPU");
   }
   std::printf("  solve ms: mean %.2f  variance %.2f  max %.2f   (without the first: mean %.2f var %.2f max %.2f)\n",
               all.mean, all.var, all.max, warm.mean, warm.var, warm.max);
