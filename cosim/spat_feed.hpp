@@ -81,8 +81,10 @@ class SpatFeedWriter {
 class SpatRecorder final : public SpatSource {
  public:
   SpatRecorder(SpatSource& source, SpatFeedWriter& writer) : source_(source), writer_(writer) {}
-  std::vector<SignalWindows> forecast(const std::vector<SignalAhead>& ahead, double t_now_s,
-                                      double speed_mps) override;
+  // Writes the phases of the span asked for, of the first forecast at each time (SpatFeedWriter::add): a feed
+  // for a replay that reads a longer span must be recorded over it.
+  std::vector<SignalWindows> forecast(const std::vector<SignalAhead>& ahead, double t_now_s, double speed_mps,
+                                      const SpatOptions& options) override;
 
  private:
   SpatSource& source_;
@@ -93,16 +95,15 @@ class SpatRecorder final : public SpatSource {
 class RecordedSpat final : public SpatSource {
  public:
   // max_age_s: a message older than this is stale (ScenarioConfig::spat_feed_max_age_s).
-  RecordedSpat(const SpatFeed& feed, const SpatOptions& options, std::string feed_name, double max_age_s)
-      : feed_(feed), options_(options), feed_name_(std::move(feed_name)), max_age_s_(max_age_s) {}
-  std::vector<SignalWindows> forecast(const std::vector<SignalAhead>& ahead, double t_now_s,
-                                      double speed_mps) override;
+  RecordedSpat(const SpatFeed& feed, std::string feed_name, double max_age_s)
+      : feed_(feed), feed_name_(std::move(feed_name)), max_age_s_(max_age_s) {}
+  std::vector<SignalWindows> forecast(const std::vector<SignalAhead>& ahead, double t_now_s, double speed_mps,
+                                      const SpatOptions& options) override;
   long unknownReads() const { return unknown_reads_; }
 
  private:
   SignalWindows unknown(const SignalAhead& a, double t_now_s, const char* why);
   const SpatFeed& feed_;
-  SpatOptions options_;
   std::string feed_name_;  // for the notes on stderr
   double max_age_s_;
   long unknown_reads_ = 0;

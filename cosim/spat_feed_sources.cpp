@@ -66,8 +66,8 @@ void SpatFeedWriter::close() {
 }
 
 std::vector<SignalWindows> SpatRecorder::forecast(const std::vector<SignalAhead>& ahead, double t_now_s,
-                                                  double speed_mps) {
-  std::vector<SignalWindows> out = source_.forecast(ahead, t_now_s, speed_mps);
+                                                  double speed_mps, const SpatOptions& options) {
+  std::vector<SignalWindows> out = source_.forecast(ahead, t_now_s, speed_mps, options);
   writer_.add(t_now_s, out);
   return out;
 }
@@ -90,7 +90,7 @@ SignalWindows RecordedSpat::unknown(const SignalAhead& a, double t_now_s, const 
 }
 
 std::vector<SignalWindows> RecordedSpat::forecast(const std::vector<SignalAhead>& ahead, double t_now_s,
-                                                  double speed_mps) {
+                                                  double speed_mps, const SpatOptions& options) {
   std::vector<SignalWindows> out;
   out.reserve(ahead.size());
   for (const SignalAhead& a : ahead) {
@@ -121,7 +121,7 @@ std::vector<SignalWindows> RecordedSpat::forecast(const std::vector<SignalAhead>
     if (first != all.begin()) phases.front().start_s = kUnknownStart_s;
     const bool exact = exactPhases(phases);
     out.push_back(signalWindows(a.tls_id, a.link_index, std::move(phases), exact, t_now_s, a.distance_m, speed_mps,
-                                options_));
+                                options));
   }
   return out;
 }

@@ -288,12 +288,12 @@ SignalWindows forecastSignal(const SignalProgram& program, int link_index, doubl
 }
 
 std::vector<SignalWindows> LiveSpat::forecast(const std::vector<SignalAhead>& ahead, double t_now_s,
-                                              double speed_mps) {
+                                              double speed_mps, const SpatOptions& options) {
   std::vector<SignalWindows> out;
   out.reserve(ahead.size());
   for (const auto& a : ahead) {
     history_.observe(a.program, t_now_s);
-    out.push_back(forecastSignal(a.program, a.link_index, t_now_s, a.distance_m, speed_mps, options_, &history_));
+    out.push_back(forecastSignal(a.program, a.link_index, t_now_s, a.distance_m, speed_mps, options, &history_));
   }
   return out;
 }

@@ -164,28 +164,29 @@ std::vector<eco::route::GreenWindow> greenWindows(const std::vector<SpatEvent>& 
                                                   const SpatOptions& options);
 
 // Who fills the SPaT of the signals ahead: the live signal controllers (LiveSpat), or a feed of recorded
-// messages (RecordedSpat, spat_feed.hpp); both through signalWindows.
+// messages (RecordedSpat, spat_feed.hpp); both through signalWindows. The options, and so the span, are the
+// caller's: one source serves a short and a long forecast of the same signals at the same time alike, and the
+// windows of the short one are those of the long one up to its end (the phases beyond a span only add windows
+// that start after it).
 class SpatSource {
  public:
   virtual ~SpatSource() = default;
-  // All signals ahead, nearest first. speed_mps: the ego's now.
-  virtual std::vector<SignalWindows> forecast(const std::vector<SignalAhead>& ahead, double t_now_s,
-                                              double speed_mps) = 0;
+  // All signals ahead, nearest first. speed_mps: the ego's now; options.horizon_s: the span of their windows.
+  virtual std::vector<SignalWindows> forecast(const std::vector<SignalAhead>& ahead, double t_now_s, double speed_mps,
+                                              const SpatOptions& options) = 0;
 };
 
 // The live controllers: each program as SUMO holds it, and what each signal did since observing began.
 class LiveSpat final : public SpatSource {
  public:
-  explicit LiveSpat(const SpatOptions& options, SpatHistory history = {})
-      : options_(options), history_(std::move(history)) {}
-  std::vector<SignalWindows> forecast(const std::vector<SignalAhead>& ahead, double t_now_s,
-                                      double speed_mps) override;
+  explicit LiveSpat(SpatHistory history = {}) : history_(std::move(history)) {}
+  // Observes each program first (a second forecast at the same time learns nothing more).
+  std::vector<SignalWindows> forecast(const std::vector<SignalAhead>& ahead, double t_now_s, double speed_mps,
+                                      const SpatOptions& options) override;
   // Learn from a program read at t_now_s (forecast() does it for the signals it is given).
   void observe(const SignalProgram& program, double t_now_s) { history_.observe(program, t_now_s); }
-  const SpatOptions& options() const { return options_; }
 
  private:
-  SpatOptions options_;
   SpatHistory history_;
 };
 

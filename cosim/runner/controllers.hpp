@@ -15,6 +15,8 @@
 //            driver and the baseline split (counted), still capped by the safety filter.
 //  oracle    the full-information optimum (mpc/trip_oracle.hpp): the same DP over the whole trip with the
 //            signals' true timings, solved once at insertion, its policy driven like dp-mpc's.
+#include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -37,6 +39,19 @@ struct ControlInput {
   LeaderInfo leader;
   std::vector<SignalWindows> signals;  // ahead, nearest first, matched to route signal ids
   float soc = 0.5f;                    // the plant's
+  // The step's forecast may be shorter than the run's (the horizon DP's span, while only the corridor DP reads
+  // the whole one): the windows of `signals` are those of the whole span before signals_until_s (absolute, s),
+  // and full_span, where set, gives the same signals in the same order with their windows and phases over the
+  // whole span, forecast at its first call of the step. Unset: `signals` holds the whole span.
+  double signals_until_s = std::numeric_limits<double>::infinity();
+  std::function<const std::vector<SignalWindows>&()> full_span;
+
+  // The signals over the run's whole forecast span.
+  const std::vector<SignalWindows>& fullSpan() const { return full_span ? full_span() : signals; }
+  // The signals with their windows known before until_s: the step's where they reach it, else the whole span's.
+  const std::vector<SignalWindows>& signalsBefore(double until_s) const {
+    return until_s < signals_until_s ? signals : fullSpan();
+  }
 };
 
 struct ControlOutput {

@@ -42,18 +42,24 @@ using eco::route::Feature;
 using eco::route::GreenWindow;
 using eco::route::SpatForecast;
 
-const SignalWindows* signalAt(const ControlInput& in, int route_signal_id) {
-  for (const auto& w : in.signals) {
+const SignalWindows* signalAt(const std::vector<SignalWindows>& signals, int route_signal_id) {
+  for (const auto& w : signals) {
     if (w.route_signal_id == route_signal_id) return &w;
   }
   return nullptr;
 }
 
+// Whether the nearest signal shows green at t_s (absolute), from the whole span's windows where t_s lies beyond
+// the step's.
+bool nearestGreenAt(const ControlInput& in, double t_s) { return isGreenAt(in.signalsBefore(t_s).front(), t_s); }
+
 // Whether the nearest signal lets the car cross on arrival at its present speed (green at arrival, or
 // green now and a step away).
-bool passable(const ControlInput& in, const SignalWindows& w, double v_mps) {
+bool passable(const ControlInput& in, double v_mps) {
+  const SignalWindows& w = in.signals.front();
   const double t_arr = in.t_s + w.distance_m / std::max(v_mps, 0.1);
-  return isGreenAt(w, t_arr) || (isGreenState(w.state_now) && w.distance_m < std::max(v_mps, 0.1) * in.dt_s * 3.0);
+  return nearestGreenAt(in, t_arr) ||
+         (isGreenState(w.state_now) && w.distance_m < std::max(v_mps, 0.1) * in.dt_s * 3.0);
 }
 
 // The windows of ws before cut, clipped at it.
@@ -226,7 +232,7 @@ class DpMpcController final : public EgoController {
       stop_wait_s_ = 0.0;
       return false;
     }
-    const SignalWindows* w = signalAt(in, route_.signal_id[k]);
+    const SignalWindows* w = signalAt(in.signals, route_.signal_id[k]);
     return !(w && (isGreenState(w->state_now) || isGreenAt(*w, in.t_s)));
   }
 
@@ -314,32 +320,31 @@ class DpMpcController final : public EgoController {
 
   // The safety filter's signal rule: before the nearest signal within kFilterRange_m, stop unless the car
   // arrives inside a green window at its commanded speed (or it is green now and a few steps away, or
-  // yellow and too close to stop).
+  // yellow and too close to stop). The arrival is judged only where the stopping speed binds: a far arrival
+  // of a slow command would otherwise read past the step's forecast.
   void capForSignal(const ControlInput& in, double* v_cmd, std::string* filter) const {
     const double b = config_.filter_decel_mps2, v = in.ego.speed_mps;
     if (in.signals.empty() || in.signals.front().distance_m > kFilterRange_m) return;
     const SignalWindows& w = in.signals.front();  // the nearest only: the car must stop there first anyway
+    const double cap = stoppingSpeed(w.distance_m - kStopMargin_m, b, in.dt_s);
+    if (!(cap < *v_cmd)) return;
     const double t_arr = in.t_s + w.distance_m / std::max(*v_cmd, 0.1);
     const bool green_now =
         isGreenState(w.state_now) || (isYellowState(w.state_now) && v * v / (2.0 * b) >= w.distance_m);
-    const bool ok = isGreenAt(w, t_arr) || (green_now && w.distance_m < std::max(*v_cmd, v) * in.dt_s * 3.0);
+    const bool ok = nearestGreenAt(in, t_arr) || (green_now && w.distance_m < std::max(*v_cmd, v) * in.dt_s * 3.0);
     if (ok) return;
-    const double cap = stoppingSpeed(w.distance_m - kStopMargin_m, b, in.dt_s);
-    if (cap < *v_cmd) {
-      *v_cmd = cap;
-      *filter = "signal";
-    }
+    *v_cmd = cap;
+    *filter = "signal";
   }
 
   // The fallback's safe eco-approach: towards a signal the car cannot pass at its speed, cap the speed so that
   // braking at kEcoApproachDecel_mps2 stops it at the line (SUMO's driver would drive at the limit into the
-  // red until its own red-light check brakes). True when it capped v_cmd.
+  // red until its own red-light check brakes). True when it capped v_cmd. As in capForSignal, the arrival is
+  // judged only where the cap binds.
   bool ecoApproach(const ControlInput& in, double* v_cmd) const {
     if (in.signals.empty()) return false;
-    const SignalWindows& w = in.signals.front();
-    if (passable(in, w, std::max(in.ego.speed_mps, *v_cmd))) return false;
-    const double cap = stoppingSpeed(w.distance_m - kStopMargin_m, kEcoApproachDecel_mps2, in.dt_s);
-    if (cap >= *v_cmd) return false;
+    const double cap = stoppingSpeed(in.signals.front().distance_m - kStopMargin_m, kEcoApproachDecel_mps2, in.dt_s);
+    if (cap >= *v_cmd || passable(in, std::max(in.ego.speed_mps, *v_cmd))) return false;
     *v_cmd = cap;
     return true;
   }
@@ -347,7 +352,7 @@ class DpMpcController final : public EgoController {
   // Why the horizon had no feasible control (ControlOutput::infeasible_cause).
   std::string infeasibleCause(const ControlInput& in) const {
     const double reach_m = (mpc_->grid().n_steps + 1) * route_.dd_m;
-    for (const auto& w : in.signals) {
+    for (const auto& w : in.signalsBefore(in.t_s + config_.tf_s)) {
       if (w.route_signal_id < 0 || w.distance_m < 0.0) continue;
       if (w.distance_m > reach_m) break;
       const double v = in.ego.speed_mps;
@@ -369,7 +374,7 @@ class DpMpcController final : public EgoController {
   // Returns whether it solved, and its time in *ms_out.
   bool updateCorridor(const ControlInput& in, int st, double* ms_out) {
     const bool newly_reported = std::any_of(corridor_unreported_.begin(), corridor_unreported_.end(),
-                                            [&](int id) { return signalAt(in, id) != nullptr; });
+                                            [&](int id) { return signalAt(in.signals, id) != nullptr; });
     if (corridor_t_s_ > -1e8 && !newly_reported &&
         (!corridor_actuated_ || in.t_s - corridor_t_s_ < kCorridorResolve_s)) {
       return false;
@@ -403,7 +408,7 @@ class DpMpcController final : public EgoController {
   double solveOracle(const ControlInput& in, int st) {
     std::vector<dp::CorridorSignal> sigs = corridorSignals(in, st);
     for (dp::CorridorSignal& c : sigs) {
-      const SignalWindows* w = signalAt(in, c.signal_id);
+      const SignalWindows* w = signalAt(in.fullSpan(), c.signal_id);
       if (w && w->exact) {
         addYellowEntry(&c, yellowIntervals(w->phases, in.t_s), oracle_entry_s_.at(c.signal_id));
         continue;
@@ -439,16 +444,17 @@ class DpMpcController final : public EgoController {
   }
 
   // The route's signals after station st with their windows: a fixed-time signal's known over the bridge's
-  // whole forecast, an actuated one's over t_f; later, and for a signal not reported, the corridor DP counts
-  // it open. Notes which are actuated and which were not reported.
+  // whole forecast (ControlInput::fullSpan), an actuated one's over t_f; later, and for a signal not reported,
+  // the corridor DP counts it open. Notes which are actuated and which were not reported.
   std::vector<dp::CorridorSignal> corridorSignals(const ControlInput& in, int st) {
     std::vector<dp::CorridorSignal> sigs;
     corridor_actuated_ = false;
     corridor_unreported_.clear();
+    const std::vector<SignalWindows>& full = in.fullSpan();
     for (int k = st + 1; k < route_.stations(); ++k) {
       if (route_.feature[k] != Feature::kSignal) continue;
       dp::CorridorSignal c{route_.signal_id[k], {}, in.t_s};
-      if (const SignalWindows* w = signalAt(in, c.signal_id)) {
+      if (const SignalWindows* w = signalAt(full, c.signal_id)) {
         c.green = w->green;
         c.known_until_s = in.t_s + (w->exact ? corridor_forecast_s_ : config_.tf_s);
         corridor_actuated_ = corridor_actuated_ || !w->exact;
@@ -476,7 +482,8 @@ class DpMpcController final : public EgoController {
   // one SUMO did not report (it should not happen) goes in as red, the conservative reading. Signals beyond
   // the window are left out.
   SpatForecast forecastFor(const ControlInput& in, int st) {
-    SpatForecast f = toRouteForecast(in.signals, in.t_s, mpc_->forecastHorizon_s());
+    const double horizon_s = mpc_->forecastHorizon_s();
+    SpatForecast f = toRouteForecast(in.signalsBefore(in.t_s + horizon_s), in.t_s, horizon_s);
     const int end = std::min(st + std::max(mpc_->grid().n_steps, config_.lookahead_steps), route_.stations() - 1);
     const auto in_window = [&](int id) {
       for (int k = st + 1; k <= end; ++k) {

@@ -57,6 +57,9 @@ constexpr double kSignalRangeExtra_m = 50.0;     // signals reported beyond the 
 constexpr double kBeyondSumo_m = 1000.0;
 constexpr double kWarnEvery_s = 60.0;            // progress line period
 constexpr double kCorridorSlowest_mps = 5.0;     // the corridor DP's forecast covers a trip at this mean speed
+// A step's forecast, where the corridor DP alone reads the whole span, covers t_f and this more: t_f as the horizon
+// DP's float grid holds it (DpMpc::forecastHorizon_s) may round above the option.
+constexpr double kStepSpanBeyondTf_s = 1.0;
 
 // A signal (interrupt.hpp) ends the run at the step it is noticed.
 void throwIfInterrupted() {
@@ -99,26 +102,36 @@ double corridorForecast_s(const RouteGeometry& geom) {
   return dp::CorridorOptions{}.span_s + geom.length_m / kCorridorSlowest_mps;
 }
 
-// The SPaT forecast of the signals `ahead` of the ego at dist_m, each matched to its route signal.
-std::vector<SignalWindows> routeForecast(const std::vector<SignalAhead>& ahead, const RouteGeometry& geom,
-                                         double dist_m, double t_s, double speed_mps, SpatSource& spat) {
-  std::vector<SignalWindows> out = spat.forecast(ahead, t_s, speed_mps);
-  for (auto& w : out) w.route_signal_id = geom.matchSignal(w.tls_id, dist_m + w.distance_m);
+// The signals one step sees ahead of the ego, before their forecast.
+struct SignalsSeen {
+  std::vector<SignalAhead> sumo;    // SUMO's, within the signal range
+  std::vector<SignalAhead> beyond;  // the route's at least kBeyondSumo_m ahead that SUMO did not report or placed
+                                    // wrongly, read from their programs (routeSignalsBeyond), where read
+  double t_s = 0.0, dist_m = 0.0, speed_mps = 0.0;  // the step's time and the ego's route coordinate and speed
+};
+
+// The SPaT forecast over options' span of the signals `ahead` of the ego, each matched to its route signal.
+std::vector<SignalWindows> routeForecast(const std::vector<SignalAhead>& ahead, const SignalsSeen& at,
+                                         const RouteGeometry& geom, SpatSource& spat, const SpatOptions& options) {
+  std::vector<SignalWindows> out = spat.forecast(ahead, at.t_s, at.speed_mps, options);
+  for (auto& w : out) w.route_signal_id = geom.matchSignal(w.tls_id, at.dist_m + w.distance_m);
   return out;
 }
 
-// Adds to `signals` (SUMO's, matched to the route) the route signals at least kBeyondSumo_m ahead that SUMO
-// did not report or placed wrongly, read from their programs, and keeps the list nearest first.
-void addSignalsBeyondSumo(TrafficSim& sim, const RouteGeometry& geom, double dist_m, double speed_mps,
-                          SpatSource& spat, std::vector<SignalWindows>* signals) {
-  std::vector<int> known;
-  for (const auto& w : *signals) known.push_back(w.route_signal_id);
-  for (auto& w : routeForecast(routeSignalsBeyond(sim, geom, dist_m, known, kBeyondSumo_m), geom, dist_m, sim.time_s(),
-                               speed_mps, spat)) {
-    signals->push_back(std::move(w));
-  }
+// Adds the forecast of the signals beyond SUMO's reach to `signals` (SUMO's, matched to the route) and keeps
+// the list nearest first.
+void addSignalsBeyondSumo(const SignalsSeen& seen, const RouteGeometry& geom, SpatSource& spat,
+                          const SpatOptions& options, std::vector<SignalWindows>* signals) {
+  for (auto& w : routeForecast(seen.beyond, seen, geom, spat, options)) signals->push_back(std::move(w));
   std::stable_sort(signals->begin(), signals->end(),
                    [](const SignalWindows& a, const SignalWindows& b) { return a.distance_m < b.distance_m; });
+}
+
+// The route signal ids of `signals`.
+std::vector<int> routeSignalIds(const std::vector<SignalWindows>& signals) {
+  std::vector<int> ids;
+  for (const auto& w : signals) ids.push_back(w.route_signal_id);
+  return ids;
 }
 
 // The ego's route, checked against the network before anything runs: --ego-route, else --ego-from/--ego-to
@@ -302,28 +315,42 @@ struct RunParts {
   SpatFeedWriter* spat_record;  // --spat-record; null: none
 };
 
-// The SPaT forecast's span and the range of signals read, for the controller of this run.
-SpatOptions spatOptions(const ScenarioConfig& c, const RouteGeometry& geom, double* signal_range_m) {
+// The spans of a drive's SPaT forecast and the range of signals read, for the controller of this run.
+struct DriveSpans {
+  SpatOptions full;  // the run's whole span: the corridor DP's where the controller has one, else the horizon's
+  SpatOptions step;  // every step's: full, or the horizon DP's where the controller asks for full (lazy)
+  bool lazy = false;         // full is forecast only at the steps that read it (ControlInput::full_span)
+  bool beyond_sumo = false;  // the route's signals beyond SUMO's reach are read too (for the corridor DP)
+  double signal_range_m = 0.0;
+};
+
+DriveSpans driveSpans(const ScenarioConfig& c, const RouteGeometry& geom, bool spat_recorded) {
   const bool commands = commandsSpeed(c.controller);
   const mpc::DpMpcConfig& m = c.mpc;
   const bool lookahead = commands && m.lookahead_steps > 0;
   const bool corridor_dp = commands && m.corridor_dp;
-  *signal_range_m =
+  DriveSpans d;
+  d.beyond_sumo = corridor_dp;
+  d.signal_range_m =
       corridor_dp ? 1e9 : std::max(m.horizon_steps, lookahead ? m.lookahead_steps : 0) * m.dd_m + kSignalRangeExtra_m;
-  SpatOptions spat;
-  spat.horizon_s = lookahead ? std::max(m.tf_s, m.lookahead_tf_s - mpc::Lookahead::kOpenTail_s) : m.tf_s;
-  if (corridor_dp) spat.horizon_s = corridorForecast_s(geom);
-  spat.comfortable_decel_mps2 = 3.0;
-  spat.yellow_entry_decel_mps2 = kYellowEntryDecel_mps2;
-  return spat;
+  d.full.horizon_s = lookahead ? std::max(m.tf_s, m.lookahead_tf_s - mpc::Lookahead::kOpenTail_s) : m.tf_s;
+  if (corridor_dp) d.full.horizon_s = corridorForecast_s(geom);
+  d.full.comfortable_decel_mps2 = 3.0;
+  d.full.yellow_entry_decel_mps2 = kYellowEntryDecel_mps2;
+  d.step = d.full;
+  // dp-mpc and the oracle read the whole span only where their corridor (or trip) DP solves; eco-approach reads
+  // its windows at every step, and a recorded feed holds the whole span of every step for a replay's corridor DP.
+  d.lazy = corridor_dp && c.controller != "eco-approach" && !spat_recorded;
+  if (d.lazy) d.step.horizon_s = m.tf_s + kStepSpanBeyondTf_s;
+  return d;
 }
 
 // The SPaT source of a drive: the live controllers or the --spat-feed, written to --spat-record.
 class DriveSpat {
  public:
-  DriveSpat(const RunParts& r, const SpatOptions& options, SpatHistory history) : live_(options, std::move(history)) {
+  DriveSpat(const RunParts& r, SpatHistory history) : live_(std::move(history)) {
     source_ = &live_;
-    if (r.spat_feed) source_ = &recorded_.emplace(*r.spat_feed, options, r.c.spat_feed, r.c.spat_feed_max_age_s);
+    if (r.spat_feed) source_ = &recorded_.emplace(*r.spat_feed, r.c.spat_feed, r.c.spat_feed_max_age_s);
     if (r.spat_record) source_ = &recorder_.emplace(*source_, *r.spat_record);
   }
   SpatSource& source() { return *source_; }
@@ -335,28 +362,81 @@ class DriveSpat {
   SpatSource* source_;
 };
 
-// The controller's input at this step: the ego, its leader, and the signals ahead with their forecast (the route's
-// signals beyond SUMO's reach too where the corridor DP reads them).
-ControlInput measure(RunParts& r, const EgoState& s, double dist_m, double signal_range_m, bool corridor_dp,
-                     SpatSource& spat) {
+// The forecast over the run's whole span of the signals a step saw, made at the step's first request
+// (ControlInput::full_span) from the same source: the windows that the step's shorter forecast gave, and
+// those beyond it. Its time is the forecast's part of the summary's wall_split.
+class FullSpanForecast {
+ public:
+  FullSpanForecast(const RouteGeometry& geom, SpatSource& spat, const DriveSpans& spans, double* forecast_s)
+      : geom_(geom), spat_(spat), spans_(spans), forecast_s_(forecast_s) {}
+  void reset(SignalsSeen seen) {
+    seen_ = std::move(seen);
+    made_ = false;
+  }
+  const std::vector<SignalWindows>& signals() {
+    if (made_) return signals_;
+    timed(forecast_s_, [&] {
+      signals_ = routeForecast(seen_.sumo, seen_, geom_, spat_, spans_.full);
+      if (spans_.beyond_sumo) addSignalsBeyondSumo(seen_, geom_, spat_, spans_.full, &signals_);
+    });
+    made_ = true;
+    return signals_;
+  }
+
+ private:
+  const RouteGeometry& geom_;
+  SpatSource& spat_;
+  const DriveSpans& spans_;
+  double* forecast_s_;
+  SignalsSeen seen_;
+  bool made_ = false;
+  std::vector<SignalWindows> signals_;
+};
+
+// The controller's input at this step: the ego, its leader, and the signals ahead with their forecast over the
+// step's span (the route's signals beyond SUMO's reach too where the corridor DP reads them); full: the
+// whole span's forecast, made on request, or null where the step's span is the whole one.
+ControlInput measure(RunParts& r, const EgoState& s, double dist_m, const DriveSpans& spans, SpatSource& spat,
+                     FullSpanForecast* full) {
   TrafficSim& sim = r.sim;
   ControlInput in;
   in.t_s = sim.time_s();
   in.dt_s = sim.stepLength_s();
   in.distance_m = dist_m;
   in.ego = s;
-  std::vector<SignalAhead> ahead;
+  SignalsSeen seen;
+  seen.t_s = in.t_s;
+  seen.dist_m = dist_m;
+  seen.speed_mps = s.speed_mps;
   timed(&r.sum.wall_sumo_s, [&] {
     in.leader = sim.leader(r.c.leader_range_m);
-    ahead = sim.signalsAhead(signal_range_m);
+    seen.sumo = sim.signalsAhead(spans.signal_range_m);
   });
   timed(&r.sum.wall_forecast_s, [&] {
-    in.signals = routeForecast(ahead, r.geom, dist_m, in.t_s, s.speed_mps, spat);
+    in.signals = routeForecast(seen.sumo, seen, r.geom, spat, spans.step);
     r.signal_log.observe(in.t_s, in.dt_s, in.signals, r.geom);  // what SUMO reported: the plots' "in range"
-    if (corridor_dp) addSignalsBeyondSumo(sim, r.geom, dist_m, s.speed_mps, spat, &in.signals);
+    if (!spans.beyond_sumo) return;
+    seen.beyond = routeSignalsBeyond(sim, r.geom, dist_m, routeSignalIds(in.signals), kBeyondSumo_m);
+    addSignalsBeyondSumo(seen, r.geom, spat, spans.step, &in.signals);
   });
+  if (full) {
+    in.signals_until_s = in.t_s + spans.step.horizon_s;  // the end of the step's windows (greenWindows)
+    full->reset(std::move(seen));
+    in.full_span = [full]() -> const std::vector<SignalWindows>& { return full->signals(); };
+  }
   in.soc = r.plant.soc();
   return in;
+}
+
+// The controller's step; its time is the controller's part of wall_split, less the whole span's forecast that
+// the controller asked for.
+ControlOutput control(RunParts& r, const ControlInput& in, DriveTotals* t) {
+  const double forecast_before_s = r.sum.wall_forecast_s;
+  ControlOutput co;
+  timed(&r.sum.wall_controller_s, [&] { co = r.ctl.step(in); });
+  r.sum.wall_controller_s -= r.sum.wall_forecast_s - forecast_before_s;
+  countSolve(co, &r.sum, t);
+  return co;
 }
 
 // From the ego's departure to its arrival: measure, control, command, step, score, count, trace.
@@ -365,11 +445,11 @@ DriveTotals drive(RunParts& r, double t_depart_s, SpatHistory history) {
   TrafficSim& sim = r.sim;
   RunSummary& sum = r.sum;
   const bool commands = commandsSpeed(c.controller);
-  const bool corridor_dp = commands && c.mpc.corridor_dp;
   const double dt = sim.stepLength_s();
-  double signal_range = 0.0;
-  DriveSpat drive_spat(r, spatOptions(c, r.geom, &signal_range), std::move(history));
+  const DriveSpans spans = driveSpans(c, r.geom, r.spat_record != nullptr);
+  DriveSpat drive_spat(r, std::move(history));
   SpatSource& spat = drive_spat.source();
+  FullSpanForecast full(r.geom, spat, spans, &sum.wall_forecast_s);
   EgoState s = sim.egoState();
   double dist = r.geom.distanceOf(s.route_index, s.lane_id, s.lane_pos_m);
   DriveTotals t;
@@ -380,10 +460,8 @@ DriveTotals drive(RunParts& r, double t_depart_s, SpatHistory history) {
   LaneChoice lanes(c.lane_choice);
   while (true) {
     throwIfInterrupted();
-    const ControlInput in = measure(r, s, dist, signal_range, corridor_dp, spat);
-    ControlOutput co;
-    timed(&sum.wall_controller_s, [&] { co = r.ctl.step(in); });
-    countSolve(co, &sum, &t);
+    const ControlInput in = measure(r, s, dist, spans, spat, spans.lazy ? &full : nullptr);
+    const ControlOutput co = control(r, in, &t);
     const double v_prev = s.speed_mps;
     timed(&sum.wall_sumo_s, [&] {
       if (commands) {

@@ -116,9 +116,10 @@ struct RunSummary {
   double sim_end_s = 0.0;
   double wall_s = 0.0;
   // Where the wall time went: the drive (the ego's departure to its arrival) in SUMO's calls (the step, the
-  // ego's state, leader and signals, the commands), the SPaT forecast, the controller's steps (its horizon
-  // solves and corridor DP solves within) and the rest (the plant, the trace); before it, SUMO's start, the
-  // warm-up and the set-up (wall_s - wall_drive_s).
+  // ego's state, leader and signals, the commands), the SPaT forecast (the step's, and the whole span's that the
+  // controller asks for, which its steps' time leaves out), the controller's steps (its horizon solves and
+  // corridor DP solves within) and the rest (the plant, the trace); before it, SUMO's start, the warm-up and the
+  // set-up (wall_s - wall_drive_s).
   double wall_drive_s = 0.0, wall_sumo_s = 0.0, wall_forecast_s = 0.0, wall_controller_s = 0.0;
   double wall_solves_s = 0.0, wall_corridor_dp_s = 0.0;
   int corridor_solves = 0;

@@ -225,12 +225,28 @@ struct ClosedLoopResult {
   std::vector<EgoState> trace;  // the car's state after every step
 };
 
+// A step's forecast over a span shorter than the bridge's, with the whole span forecast on request, as the
+// scenario runner gives dp-mpc its signals (ControlInput::full_span).
+struct StepSpan {
+  double span_s = 0.0;
+  int steps_asking = 0;  // steps at which the whole span was asked for
+};
+
+// The signals ahead over options' span, matched to the route.
+std::vector<SignalWindows> routeSignals(const std::vector<SignalAhead>& ahead, const RouteGeometry& g, double t_s,
+                                        const EgoState& s, const SpatOptions& options) {
+  std::vector<SignalWindows> out = forecastSignals(ahead, t_s, s.speed_mps, options);
+  for (auto& w : out) w.route_signal_id = g.matchSignal(w.tls_id, s.distance_m + w.distance_m);
+  return out;
+}
+
 // Drives the scripted road with the dp-mpc controller and the plant adapter in closed loop, in strict speed
 // mode (nothing but the controller keeps the car out of the reds), the signals sensed within sensing_m.
 // corridor_forecast_s: the bridge's forecast span with the corridor DP on (SpatOptions::horizon_s).
 // lanes: the lane choice, asked at every step as the co-simulation does (none: the car keeps its lane).
+// step_span: each step's forecast over its span, the bridge's whole span on request (none: the whole span).
 ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, mpc::DpMpcConfig o, double corridor_forecast_s,
-                                 double sensing_m, LaneChoice* lanes = nullptr) {
+                                 double sensing_m, LaneChoice* lanes = nullptr, StepSpan* step_span = nullptr) {
   ScriptedTrafficSim sim(road);
   sim.start(SimStartSpec{});
   const RouteGeometry g = buildRouteGeometry(sim, sim.routeEdges("ego_route"));
@@ -258,8 +274,23 @@ ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, mpc::DpMpcConfig o, d
     in.distance_m = s.distance_m;
     in.ego = s;
     in.leader = sim.leader(150.0);
-    in.signals = forecastSignals(sim.signalsAhead(sensing_m), in.t_s, s.speed_mps, spat);
-    for (auto& w : in.signals) w.route_signal_id = g.matchSignal(w.tls_id, s.distance_m + w.distance_m);
+    const std::vector<SignalAhead> ahead = sim.signalsAhead(sensing_m);
+    std::vector<SignalWindows> whole;
+    if (step_span) {
+      SpatOptions step = spat;
+      step.horizon_s = step_span->span_s;
+      in.signals = routeSignals(ahead, g, in.t_s, s, step);
+      in.signals_until_s = in.t_s + step.horizon_s;
+      in.full_span = [&, t_s = in.t_s]() -> const std::vector<SignalWindows>& {
+        if (whole.empty()) {
+          whole = routeSignals(ahead, g, t_s, s, spat);
+          ++step_span->steps_asking;
+        }
+        return whole;
+      };
+    } else {
+      in.signals = routeSignals(ahead, g, in.t_s, s, spat);
+    }
     in.soc = plant.soc();
     const ControlOutput co = ctl->step(in);
     res.solves += co.solved ? 1 : 0;
@@ -402,6 +433,62 @@ TEST(ScriptedSim, CorridorDpIsSolvedAgainWhenASignalIsFirstReported) {
   };
   EXPECT_FALSE(knownB(corridor.front())) << "B is 800 m ahead at the start, beyond the 300 m sensing range";
   EXPECT_TRUE(std::any_of(corridor.begin(), corridor.end(), knownB)) << "no corridor solve with B's windows";
+}
+
+bool sameWindows(const std::vector<eco::route::GreenWindow>& a, const std::vector<eco::route::GreenWindow>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {
+    return x.start_s == y.start_s && x.end_s == y.end_s;
+  });
+}
+
+// The corridor DP reads the bridge's whole span, the rest of the controller the step's: a step's forecast over
+// t_f + 1 s with the whole span forecast only on request (as the scenario runner drives dp-mpc) gives the MPC
+// record of the whole span at every step, solve for solve, and the whole span is asked for at the corridor DP's
+// solves alone. A corridor DP that read the step's windows would know no green past t_f + 1 s.
+TEST(ScriptedSim, CorridorDpReadsTheWholeSpanOnlyWhereItSolves) {
+  mpc::DpMpcConfig o;
+  o.corridor_dp = true;
+  const ScriptedRoad road = twoSignalRoad(1000.0, 200.0, 800.0);
+  const std::string dir = std::string(ECO_BINARY_DIR) + "/tests/cosim/";
+  o.record_path = dir + "scripted_span_whole.mpc";
+  const ClosedLoopResult whole = driveClosedLoop(road, o, 600.0, 300.0);
+  o.record_path = dir + "scripted_span_step.mpc";
+  StepSpan step{o.tf_s + 1.0};
+  const ClosedLoopResult lazy = driveClosedLoop(road, o, 600.0, 300.0, nullptr, &step);
+  ASSERT_TRUE(whole.arrived);
+  ASSERT_EQ(lazy.trace.size(), whole.trace.size());
+  for (size_t k = 0; k < whole.trace.size(); ++k) ASSERT_EQ(lazy.trace[k].speed_mps, whole.trace[k].speed_mps) << k;
+  mpcrec::Header h;
+  std::vector<mpcrec::Solve> a, b;
+  mpcrec::read(dir + "scripted_span_whole.mpc", &h, &a);
+  mpcrec::read(dir + "scripted_span_step.mpc", &h, &b);
+  ASSERT_EQ(a.size(), b.size());
+  int corridor_solves = 0;
+  bool reaches_past_step = false;
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].t_eng_nm, b[k].t_eng_nm) << "solve " << k;
+    EXPECT_EQ(a[k].v_target_mps, b[k].v_target_mps) << "solve " << k;
+    ASSERT_EQ(a[k].in.spat.signals.size(), b[k].in.spat.signals.size()) << "solve " << k;
+    for (size_t j = 0; j < a[k].in.spat.signals.size(); ++j) {
+      EXPECT_TRUE(sameWindows(a[k].in.spat.signals[j].green, b[k].in.spat.signals[j].green)) << "solve " << k;
+    }
+    ASSERT_EQ(a[k].corridor_before.size(), b[k].corridor_before.size()) << "solve " << k;
+    for (size_t c = 0; c < a[k].corridor_before.size(); ++c) {
+      const mpcrec::CorridorSolve &ca = a[k].corridor_before[c], &cb = b[k].corridor_before[c];
+      ++corridor_solves;
+      EXPECT_EQ(ca.t_s, cb.t_s);
+      ASSERT_EQ(ca.signals.size(), cb.signals.size());
+      for (size_t j = 0; j < ca.signals.size(); ++j) {
+        EXPECT_TRUE(sameWindows(ca.signals[j].green, cb.signals[j].green))
+            << "corridor solve at t=" << ca.t_s << ", signal " << j;
+        EXPECT_EQ(ca.signals[j].known_until_s, cb.signals[j].known_until_s);
+        for (const auto& g : cb.signals[j].green) reaches_past_step |= g.end_s > cb.t_s + step.span_s;
+      }
+    }
+  }
+  EXPECT_GE(corridor_solves, 2) << "at the start, and when B is first reported";
+  EXPECT_EQ(step.steps_asking, corridor_solves);
+  EXPECT_TRUE(reaches_past_step) << "the corridor DP saw no window beyond the step's span";
 }
 
 }  // namespace

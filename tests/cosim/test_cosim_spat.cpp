@@ -2,7 +2,9 @@
 // paper's yellow rule, and the hand-over to the DP's SpatForecast.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <vector>
 
 #include "cosim/spat_forecast.hpp"
 #include "dp/transition.hpp"
@@ -376,6 +378,64 @@ TEST(SpatForecast, ToRouteForecastKeepsMatchedSignalsOnceAndSamplesLikeTheDp) {
   float rel[2 * eco::dp::kMaxGreenWindows];
   eco::route::relativeGreenWindows(*f.find(3), 180.0, 100.0, eco::dp::kMaxGreenWindows, rel);
   for (int z = 0; z < 80; ++z) EXPECT_EQ(eco::dp::greenAtTime(rel, static_cast<float>(z)), isGreenAt(w, 100.0 + z)) << z;
+}
+
+// The windows of w before t_end_s, clipped there.
+std::vector<eco::route::GreenWindow> windowsBefore(const SignalWindows& w, double t_end_s) {
+  std::vector<eco::route::GreenWindow> out;
+  for (const auto& g : w.green) {
+    if (g.start_s < t_end_s) out.push_back({g.start_s, std::min(g.end_s, t_end_s)});
+  }
+  return out;
+}
+
+// A short forecast's windows are the long one's before the short one's end, to the bit: the scenario runner
+// forecasts each step over the horizon DP's span and the corridor DP's long span only where it solves, and the
+// controller reads the step's windows wherever they reach. Fixed-time and actuated programs (the actuated red of
+// two phases is merged, the running green held by the car's detector), learned or not, robust and chance, with and
+// without the permissive yellow, at the line and far from it.
+TEST(SpatForecast, AShortSpanGivesTheLongSpansWindowsUpToItsEnd) {
+  std::vector<SignalProgram> programs;
+  for (int j = 0; j < 3; ++j) programs.push_back(fixedProgram(j, 1.5 + 7.0 * j));
+  for (int j = 0; j < 4; ++j) {
+    SignalProgram a = actuatedProgram(j, 3.0 + j, 1.0 + 0.5 * j);
+    a.detector_lead_s = {j % 2 == 0 ? 2.5 : 0.0};
+    programs.push_back(a);
+  }
+  const SpatHistory taught = learned(6, 22.0, 15.0);
+  int compared = 0;
+  for (const SignalProgram& p : programs) {
+    for (const SpatHistory* history : {static_cast<const SpatHistory*>(nullptr), &taught}) {
+      for (const bool chance : {false, true}) {
+        for (const double entry_decel : {0.0, kYellowEntryDecel_mps2}) {
+          for (const double distance_m : {8.0, 300.0}) {
+            SpatOptions whole = opts(2400.0);
+            whole.chance = chance;
+            whole.yellow_entry_decel_mps2 = entry_decel;
+            const double t_now = 1234.5, v = 12.0;
+            const SignalWindows w_whole = forecastSignal(p, 0, t_now, distance_m, v, whole, history);
+            for (const double span_s : {1.0, 9.0, 33.3, 81.0, 160.0}) {
+              SpatOptions step = whole;
+              step.horizon_s = span_s;
+              const SignalWindows w_step = forecastSignal(p, 0, t_now, distance_m, v, step, history);
+              const auto want = windowsBefore(w_whole, t_now + span_s);
+              const std::string where = p.tls_id + " phase " + std::to_string(p.current_phase) + " span " +
+                                        std::to_string(span_s) + " at " + std::to_string(distance_m) + " m";
+              ASSERT_EQ(w_step.green.size(), want.size()) << where;
+              for (size_t k = 0; k < want.size(); ++k) {
+                EXPECT_EQ(w_step.green[k].start_s, want[k].start_s) << where << ", window " << k;
+                EXPECT_EQ(w_step.green[k].end_s, want[k].end_s) << where << ", window " << k;
+              }
+              EXPECT_EQ(w_step.state_now, w_whole.state_now);
+              EXPECT_EQ(w_step.exact, w_whole.exact);
+              ++compared;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 7 * 2 * 2 * 2 * 2 * 5);
 }
 
 }  // namespace

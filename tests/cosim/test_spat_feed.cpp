@@ -67,10 +67,10 @@ void expectSameWindows(const SignalWindows& a, const SignalWindows& b) {
 // What the live forecast sent at t_s, written as a feed and read back.
 SpatFeed recordedAt(const std::string& name, const std::vector<SignalAhead>& signals, double t_s, double speed_mps) {
   const std::string path = feedFile(name, {});
-  LiveSpat live(options());
+  LiveSpat live;
   SpatFeedWriter writer(path);
   SpatRecorder recorder(live, writer);
-  recorder.forecast(signals, t_s, speed_mps);
+  recorder.forecast(signals, t_s, speed_mps, options());
   writer.close();
   return readSpatFeed(path);
 }
@@ -85,9 +85,9 @@ TEST(SpatFeed, ARecordedMessageGivesTheLiveWindowsAtAnySpeed) {
   // The replay judges the yellows against its own car: at 16 m/s the fixed-time yellow 25 m ahead cannot be
   // stopped for (16^2 / 6 = 42.7 m), at 5 m/s it can.
   for (double speed : {16.0, 5.0}) {
-    RecordedSpat recorded(feed, options(), "live.jsonl", 1.0);
+    RecordedSpat recorded(feed, "live.jsonl", 1.0);
     const auto want = forecastSignals(signals, t, speed, options());
-    const auto got = recorded.forecast(signals, t, speed);
+    const auto got = recorded.forecast(signals, t, speed, options());
     ASSERT_EQ(got.size(), want.size());
     for (size_t k = 0; k < got.size(); ++k) expectSameWindows(got[k], want[k]);
     EXPECT_EQ(got[1].yellow_as_green, speed > 10.0);
@@ -221,10 +221,10 @@ TEST(SpatFeed, UnknownAndStaleSignalsGetNoGreen) {
   const SignalProgram p = fixedProgram(0, 10.0);  // green now
   const std::vector<SignalAhead> signals = {ahead(p, 100.0)};
   const SpatFeed feed = recordedAt("stale.jsonl", signals, 50.0, 10.0);
-  RecordedSpat recorded(feed, options(), "stale.jsonl", 1.0);
+  RecordedSpat recorded(feed, "stale.jsonl", 1.0);
   // Before the first message, and 1.5 s after it (older than the 1 s limit): unknown, the light as seen.
   for (double t : {49.0, 51.5}) {
-    const auto w = recorded.forecast(signals, t, 10.0);
+    const auto w = recorded.forecast(signals, t, 10.0, options());
     ASSERT_EQ(w.size(), 1u);
     EXPECT_TRUE(w[0].green.empty());
     EXPECT_TRUE(w[0].phases.empty());
@@ -232,13 +232,13 @@ TEST(SpatFeed, UnknownAndStaleSignalsGetNoGreen) {
   }
   EXPECT_EQ(recorded.unknownReads(), 2);
   // 0.8 s after it: the message holds (fixed-time: the same windows the live program gives then).
-  const auto fresh = recorded.forecast(signals, 50.8, 10.0);
+  const auto fresh = recorded.forecast(signals, 50.8, 10.0, options());
   ASSERT_FALSE(fresh[0].green.empty());
   EXPECT_DOUBLE_EQ(fresh[0].green[0].end_s, 60.0 + 10.0 / (2.0 * 4.5));  // the green, then the permissive yellow
   // A signal the feed does not know at all.
   SignalProgram other = p;
   other.tls_id = "X";
-  EXPECT_TRUE(recorded.forecast({ahead(other, 50.0)}, 50.0, 10.0)[0].green.empty());
+  EXPECT_TRUE(recorded.forecast({ahead(other, 50.0)}, 50.0, 10.0, options())[0].green.empty());
   EXPECT_EQ(recorded.unknownReads(), 3);
 }
 
@@ -252,9 +252,9 @@ TEST(SpatFeed, PhasesThatEndedAreDroppedFromAnOlderMessage) {
   const SpatFeed feed = readSpatFeed(feedFile("older.jsonl", {line}));
   SpatOptions o = options();
   o.chance = false;
-  RecordedSpat recorded(feed, o, "older.jsonl", 5.0);
+  RecordedSpat recorded(feed, "older.jsonl", 5.0);
   // At 13 s the green has ended: the yellow runs (its start not known), far from the line it is red.
-  const auto w = recorded.forecast({ahead(fixedProgram(1, 3.0), 200.0)}, 13.0, 10.0);
+  const auto w = recorded.forecast({ahead(fixedProgram(1, 3.0), 200.0)}, 13.0, 10.0, o);
   ASSERT_EQ(w[0].phases.size(), 3u);
   EXPECT_EQ(w[0].state_now, 'y');
   EXPECT_TRUE(std::isnan(w[0].phases[0].start_s));

@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   eco::cosim::SpatOptions options;
   options.yellow_entry_decel_mps2 = 4.5;
-  eco::cosim::RecordedSpat recorded(feed, options, path, 1.0);
+  eco::cosim::RecordedSpat recorded(feed, path, 1.0);
   for (const auto& [key, track] : feed) {
     eco::cosim::SignalAhead a;
     a.tls_id = key.first;
@@ -41,7 +41,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (double dt : {0.0, 0.7}) {
         for (double distance_m : {5.0, 200.0}) {
           a.distance_m = distance_m;
-          for (const auto& w : recorded.forecast({a}, t + dt, 12.0)) checkWindows(w, t + dt, options.horizon_s);
+          for (const auto& w : recorded.forecast({a}, t + dt, 12.0, options)) {
+            checkWindows(w, t + dt, options.horizon_s);
+          }
         }
       }
     }
