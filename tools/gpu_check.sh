@@ -137,7 +137,7 @@ grep -E '^\S*[0-9]+: (full route|120 random|bench sequence|corridor DP|bench run
 # Sanitizers (after the timings: they are the slow part): memcheck on the paper-grid bench (tables off, the
 # default) and on the tables-off test (the host-layer copy), racecheck (much slower: it tracks every
 # shared-memory access) on the coarse grid, which runs the same kernels with fewer blocks, with the tables off
-# and on, and on one paper-grid problem.
+# and on, and on one paper-grid problem; both on the corridor DP's kernel (urban's recorded solves).
 {
   echo "== memcheck: bench --grid paper --problems 2"
   compute-sanitizer --tool memcheck --error-exitcode 9 "$bench" bench --grid paper --backend cuda --problems 2 2>&1 \
@@ -153,6 +153,11 @@ grep -E '^\S*[0-9]+: (full route|120 random|bench sequence|corridor DP|bench run
   echo "== racecheck: bench --grid paper --problems 1"
   timeout 90 compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench \
     --grid paper --backend cuda --problems 1 2>&1 || status=1
+  for tool in memcheck racecheck; do  # the corridor DP's kernel on urban's recorded solves
+    echo "== $tool: test_cuda_corridor_dp --gtest_filter=*UrbanSolves*"
+    timeout 120 compute-sanitizer --tool $tool --error-exitcode 9 "$build/tests/test_cuda_corridor_dp" \
+      --gtest_filter='*UrbanSolves*' 2>&1 || status=1
+  done
 } > "$OUT/sanitizers.log"
 grep -E '^== |ERROR SUMMARY|RACECHECK SUMMARY|PASSED|FAILED' "$OUT/sanitizers.log"
 
