@@ -31,6 +31,14 @@ CorridorDp benchCorridor(const BenchScenario& sc, const GridSpec& g, float span_
   return CorridorDp(sc.route, g, vehicle(), DpSettings{}, o);
 }
 
+// The bench corridor (four fixed-time signals, a stop sign) on the coarse grid, which most tests here solve.
+class CorridorDpOnBench : public ::testing::Test {
+ protected:
+  const GridSpec g = coarseGrid();
+  const BenchScenario sc = makeBenchScenario(g, vehicle());
+  const DpSettings st;
+};
+
 // Phase of a fixed-time signal at t: true when green.
 bool greenAt(const route::FixedTimeSignal& sig, double t) {
   const double u = std::fmod(std::fmod(t - sig.offset_s, sig.cycle_s()) + sig.cycle_s(), sig.cycle_s());
@@ -40,9 +48,7 @@ bool greenAt(const route::FixedTimeSignal& sig, double t) {
 // With every signal green for ever, time does not matter: J(s, v, t) is the signal-free value wherever a car
 // can be, to the last bit (the interpolation in t of equal values is exact) unless a stop at a green line
 // were cheaper than driving through, which it is not.
-TEST(CorridorDp, AlwaysGreenSignalsGiveTheOpenValue) {
-  const GridSpec g = coarseGrid();
-  const BenchScenario sc = makeBenchScenario(g, vehicle());
+TEST_F(CorridorDpOnBench, AlwaysGreenSignalsGiveTheOpenValue) {
   CorridorDp c = benchCorridor(sc, g, 300.0f);
   std::vector<CorridorSignal> green;
   for (const auto& s : sc.signals) green.push_back({s.id, {{0.0, 1e7}}, 1e7});
@@ -65,10 +71,7 @@ TEST(CorridorDp, AlwaysGreenSignalsGiveTheOpenValue) {
 
 // The fixed-time signals of the bench corridor: the value depends on the arrival time and is never below the
 // signal-free value; the DP's own plan from rest crosses every signal in green (or waits for it) and arrives.
-TEST(CorridorDp, SignalsMakeTheValueTimeDependentAndThePlanKeepsThem) {
-  const GridSpec g = coarseGrid();
-  const BenchScenario sc = makeBenchScenario(g, vehicle());
-  const DpSettings st;
+TEST_F(CorridorDpOnBench, SignalsMakeTheValueTimeDependentAndThePlanKeepsThem) {
   CorridorDp c = benchCorridor(sc, g, 400.0f);
   c.solve(0, 0.0, windowsOf(sc, st, 2000.0));
   // 100 m before signal 3 (1000 m) at 12 m/s: the arrival time decides between crossing and a wait.
@@ -103,10 +106,7 @@ TEST(CorridorDp, SignalsMakeTheValueTimeDependentAndThePlanKeepsThem) {
 // lateness is priced at late_cost_per_s a second at the route's end. The hurried plan aims 2 s inside each
 // green (green_end_margin_s): at the window's very end, a continuous plan between a node that crosses and one
 // that stops at the line can keep neither (measured at a_max 2.5: it ended 10 m before signal 3).
-TEST(CorridorDp, ArrivalDeadlineHurriesThePlan) {
-  const GridSpec g = coarseGrid();
-  const BenchScenario sc = makeBenchScenario(g, vehicle());
-  const DpSettings st;
+TEST_F(CorridorDpOnBench, ArrivalDeadlineHurriesThePlan) {
   const std::vector<CorridorSignal> sigs = windowsOf(sc, st, 2000.0);
   CorridorOptions o;
   o.span_s = 400.0f;
@@ -136,10 +136,7 @@ TEST(CorridorDp, ArrivalDeadlineHurriesThePlan) {
 // With a deadline every arrival is late and the value at the horizon's end grows with the arrival time
 // without bound; an end from which the corridor has no way on (a red it cannot stop for) must still cost more
 // than every end with one, or the horizon would aim at it.
-TEST(CorridorDp, AnEndWithNoWayOnCostsMoreThanAnyLateEnd) {
-  const GridSpec g = coarseGrid();
-  const BenchScenario sc = makeBenchScenario(g, vehicle());
-  const DpSettings st;
+TEST_F(CorridorDpOnBench, AnEndWithNoWayOnCostsMoreThanAnyLateEnd) {
   const RouteValue rv = benchRouteValue(sc, g, st);
   CorridorDp c = benchCorridor(sc, g, 400.0f);
   c.solve(0, 0.0, windowsOf(sc, st, 2000.0), 0.0);
@@ -261,10 +258,7 @@ TEST(CorridorDp, TheWindowSearchIsTheLinearWalk) {
 
 // The table the solve leaves is J at the nodes (value() at a node reads it alone); the CPU backends keep the
 // recursion on the CPU's cores.
-TEST(CorridorDp, TheTableIsTheValueAtTheNodes) {
-  const GridSpec g = coarseGrid();
-  const BenchScenario sc = makeBenchScenario(g, vehicle());
-  const DpSettings st;
+TEST_F(CorridorDpOnBench, TheTableIsTheValueAtTheNodes) {
   CorridorDp c = benchCorridor(sc, g, 300.0f);
   EXPECT_EQ(c.table(), nullptr);
   const int station = 20;
@@ -289,10 +283,7 @@ TEST(CorridorDp, TheTableIsTheValueAtTheNodes) {
 #endif
 }
 
-TEST(CorridorDp, RejectsAMissingSignalAndBadOptions) {
-  const GridSpec g = coarseGrid();
-  const BenchScenario sc = makeBenchScenario(g, vehicle());
-  const DpSettings st;
+TEST_F(CorridorDpOnBench, RejectsAMissingSignalAndBadOptions) {
   CorridorDp c(sc.route, g, vehicle(), st, CorridorOptions{});
   std::vector<CorridorSignal> sigs = windowsOf(sc, st, 600.0);
   sigs.pop_back();
