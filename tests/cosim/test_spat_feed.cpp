@@ -168,7 +168,7 @@ TEST(SpatFeed, EachBadLineNamesFileLineFieldValueAndExpectation) {
     std::string line, says;
   };
   const std::vector<Case> cases = {
-      {"{\"time\": 1,", "not one JSON object"},
+      {message().substr(0, 12), "not one JSON object"},  // a line cut off after its time
       {"[1, 2]", "the line = [1,2]: expected an object {time, intersection, states}"},
       {R"({"intersection": "J1", "states": []})", "time is missing: expected a time in seconds"},
       {message(kEvent, "2", "\"soon\""), R"(time = "soon": expected a time in seconds)"},
