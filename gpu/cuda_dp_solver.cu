@@ -74,7 +74,9 @@ constexpr int kRelaxThreadsBatch = 256;
 // keeps one block an SM; 64 spill one word).
 constexpr int kRelaxMaxThreads = 512;
 constexpr int kRelaxMinBlocks = 2;
-constexpr int kMaxRelaxGroups = 64;    // bounds the atomics on one time node's key
+constexpr int kMaxRelaxGroups = 256;   // bounds the atomics on one time node's key
+constexpr int kRelaxRun = 2;  // time nodes a relax thread takes at most (moveCandidateRun)
+constexpr int kNodesPerRunStep = 8;  // a box of 8 k time nodes gives a thread k of them, up to kRelaxRun
 constexpr int kForwardThreads = 768;  // one block per problem, a thread per control (690 on the paper grid)
 constexpr int kWarp = 32;
 constexpr int kMaxBatch = 65535;  // the problem is a grid dimension y or z of the launches
@@ -222,6 +224,31 @@ __device__ size_t stepTableOffset(const GridSpec& g, int problem, int k) {
 // The lower of two candidates (F, control): lower F, then lower index. A control is only ever recorded with
 // F < kInfeasibleCost, so equal F means both hold a control or neither does: this is the order in which the
 // host's ascending strict-< loop keeps its first minimum.
+__device__ unsigned long long globalTimerNs() {
+  unsigned long long t;
+  asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(t));
+  return t;
+}
+
+// Kernel spans (ECO_CUDA_PROFILE): per launch of the graph, the earliest block start and the latest block end
+// of each kernel, as [begins of kSpanSlots][ends of kSpanSlots] in device memory; slot 0 initKernel, 1
+// transitionKernel, 2 + k the relax step k, 2 + n_steps the forward kernel. spans == nullptr: not measured.
+constexpr int kSpanInit = 0;
+constexpr int kSpanTransition = 1;
+constexpr int kSpanRelax0 = 2;
+__host__ __device__ int spanSlots(const GridSpec& g) { return kSpanRelax0 + g.n_steps + 1; }
+
+__device__ void spanBegin(unsigned long long* spans, int slot) {
+  if (spans != nullptr && threadIdx.x == 0) atomicMin(&spans[slot], globalTimerNs());
+}
+
+// Called by every thread of the block (a barrier first, so that thread 0's clock reads the block's end).
+__device__ void spanEnd(unsigned long long* spans, int slots, int slot) {
+  if (spans == nullptr) return;
+  __syncthreads();
+  if (threadIdx.x == 0) atomicMax(&spans[slots + slot], globalTimerNs());
+}
+
 __device__ bool lowerCandidate(float f, int c, float best_f, int best_c) {
   return f < best_f || (f == best_f && c < best_c);
 }
@@ -229,7 +256,8 @@ __device__ bool lowerCandidate(float f, int c, float best_f, int best_c) {
 // J_N of each problem at its own n_steps (solver_common's initTerminal), and J = kInfeasibleCost at every
 // node of positions 0 .. n_steps-1, which the relax kernel then overwrites inside the reach boxes.
 __global__ void initKernel(GridSpec g, PackedLayout pl, OutLayout ol, const unsigned char* __restrict__ packed,
-                           unsigned char* __restrict__ out) {
+                           unsigned char* __restrict__ out, unsigned long long* spans) {
+  spanBegin(spans, kSpanInit);
   const int problem = blockIdx.y;
   const int ns = g.nStates();
   const ProblemView pv = viewOf(packed, pl, problem);
@@ -239,24 +267,28 @@ __global__ void initKernel(GridSpec g, PackedLayout pl, OutLayout ol, const unsi
   for (int s = blockIdx.x * blockDim.x + threadIdx.x; s < n_nodes; s += gridDim.x * blockDim.x) {
     j[s] = s >= n * ns ? pv.terminal[s - n * ns] : dp::kInfeasibleCost;
   }
+  spanEnd(spans, spanSlots(g), kSpanInit);
 }
 
 // Kernel 1 of every step in one launch (blockIdx.y = step k): the transition table over (v, T_eng, T_bsg)
 // does not depend on J, so the recursion need not wait for it step by step (20 launches fewer).
 __global__ void transitionKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl,
-                                 const unsigned char* __restrict__ packed, Transition* __restrict__ tables) {
+                                 const unsigned char* __restrict__ packed, Transition* __restrict__ tables,
+                                 unsigned long long* spans) {
+  spanBegin(spans, kSpanTransition);
   const int k = blockIdx.y;
   const int problem = blockIdx.z;
   const int nc = g.nControls();
   const int e = blockIdx.x * blockDim.x + threadIdx.x;
-  if (e >= g.n_v * nc) return;
   const ProblemView pv = viewOf(packed, pl, problem);
-  if (k >= pv.header->n_steps) return;
   const int iv = e / nc, c = e % nc;
-  if (!pv.reach[k].hasSpeed(iv)) return;  // no block of step k reads this row
-  const dp::StepLimits lim = stepLimitsOf(pv, k);
-  tables[stepTableOffset(g, problem, k) + e] =
-      dp::evalTransition(*vp, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
+  // no block of step k reads a row outside its box
+  if (e < g.n_v * nc && k < pv.header->n_steps && pv.reach[k].hasSpeed(iv)) {
+    const dp::StepLimits lim = stepLimitsOf(pv, k);
+    tables[stepTableOffset(g, problem, k) + e] =
+        dp::evalTransition(*vp, g, lim, g.v(iv), g.tEng(c / g.n_tb), g.tBsg(c % g.n_tb));
+  }
+  spanEnd(spans, spanSlots(g), kSpanTransition);
 }
 
 // A candidate (F, control) as one 64-bit key whose unsigned order is the recursion's: lower F, then lower
@@ -327,28 +359,46 @@ __device__ void controlRecords(const model::VehicleParams& vp, const GridSpec& g
   }
 }
 
-// Phase B for one (group, time node it): the lowest candidateKey over the records group, group + groups, ...
-// windows != nullptr: a signal at this step.
-__device__ unsigned long long bestOfRecords(const float* j_next, const model::VehicleParams& vp, const GridSpec& g,
-                                            const dp::StepLimits& lim, const float* windows, const ControlRecord* rec,
-                                            int n_rec, int group, int groups, int it) {
-  float best = dp::kInfeasibleCost;
-  int best_c = dp::kNoControl;
+// Phase B for one (group, run of n <= kMaxMoveRun time nodes from it): per node the lowest candidateKey over
+// the records group, group + groups, ...; windows != nullptr: a signal at this step.
+__device__ void bestOfRecords(const float* j_next, const model::VehicleParams& vp, const GridSpec& g,
+                              const dp::StepLimits& lim, const float* windows, const ControlRecord* rec, int n_rec,
+                              int group, int groups, int it, int n, unsigned long long* key) {
+  float best[kRelaxRun];
+  int best_c[kRelaxRun];
+#pragma unroll
+  for (int q = 0; q < kRelaxRun; ++q) {
+    best[q] = dp::kInfeasibleCost;
+    best_c[q] = dp::kNoControl;
+  }
   for (int i = group; i < n_rec; i += groups) {
     const ControlRecord& r = rec[i];
     Transition tr;
     tr.stage_cost = r.stage_cost;
     tr.it_shift = r.it_shift;
     tr.ft_shift = r.ft_shift;
-    const float f = (windows != nullptr && r.stops)
-                        ? dp::signalStopCandidate(j_next, vp, g, lim, windows, tr, r.soc_next, r.i_aux_a, it)
-                        : dp::moveCandidate(j_next, g, tr, r.rows, it, windows);
-    if (lowerCandidate(f, r.control, best, best_c)) {
-      best = f;
-      best_c = r.control;
+    float f[kRelaxRun];
+    if (windows != nullptr && r.stops) {
+#pragma unroll
+      for (int q = 0; q < kRelaxRun; ++q) {
+        f[q] = q < n ? dp::signalStopCandidate(j_next, vp, g, lim, windows, tr, r.soc_next, r.i_aux_a, it + q)
+                     : dp::kInfeasibleCost;
+      }
+    } else {
+      dp::moveCandidateRun(j_next, g, tr, r.rows, it, n, windows, f);
+    }
+#pragma unroll
+    for (int q = 0; q < kRelaxRun; ++q) {
+      if (q < n && lowerCandidate(f[q], r.control, best[q], best_c[q])) {
+        best[q] = f[q];
+        best_c[q] = r.control;
+      }
     }
   }
-  return best_c == dp::kNoControl ? kNoCandidate : candidateKey(best, best_c);
+#pragma unroll
+  for (int q = 0; q < kRelaxRun; ++q) {
+    key[q] = best_c[q] == dp::kNoControl ? kNoCandidate : candidateKey(best[q], best_c[q]);
+  }
 }
 
 // The shared memory of a relax block: one merged key per time node, the records, the step's green windows
@@ -370,12 +420,12 @@ __device__ RelaxShared relaxShared(unsigned char* smem, const GridSpec& g) {
 }
 
 // J_k (and mu_k where the problem keeps it) of one (v, xi) pair over the box's time nodes it_lo .. it_lo +
-// n_box - 1, by the whole block: records, then n_box nodes x groups control groups try them, merged per node
-// by a shared atomicMin of their keys. It starts with a barrier: the block's previous pair (or the windows'
+// n_box - 1, by the whole block: records, then runs of `run` nodes x groups control groups try them, merged
+// per node by a shared atomicMin of their keys. It starts with a barrier: the block's previous pair (or the windows'
 // copy) is done with sh before it is reused.
 __device__ void relaxPair(const model::VehicleParams& vp, const GridSpec& g, const dp::StepLimits& lim,
                           const float* windows, const Transition* row, const float* j_next, float* j,
-                          std::int16_t* mu, int iv, int isoc, int it_lo, int n_box, int groups,
+                          std::int16_t* mu, int iv, int isoc, int it_lo, int n_box, int run, int groups,
                           const RelaxShared& sh) {
   __syncthreads();
   for (int slot = threadIdx.x; slot < n_box; slot += blockDim.x) sh.best[slot] = kNoCandidate;
@@ -384,11 +434,16 @@ __device__ void relaxPair(const model::VehicleParams& vp, const GridSpec& g, con
   controlRecords(vp, g, lim, row, g.soc(isoc), windows != nullptr, sh.rec, sh.count);
   __syncthreads();
   const int n_rec = *sh.count;
-  for (int item = threadIdx.x; item < n_box * groups; item += blockDim.x) {
-    const int slot = item % n_box, group = item / n_box;
-    const unsigned long long key =
-        bestOfRecords(j_next, vp, g, lim, windows, sh.rec, n_rec, group, groups, it_lo + slot);
-    if (key != kNoCandidate) atomicMin(&sh.best[slot], key);
+  const int n_runs = (n_box + run - 1) / run;
+  for (int item = threadIdx.x; item < n_runs * groups; item += blockDim.x) {
+    const int first = (item % n_runs) * run, group = item / n_runs;
+    const int n = min(run, n_box - first);
+    unsigned long long key[kRelaxRun];
+    bestOfRecords(j_next, vp, g, lim, windows, sh.rec, n_rec, group, groups, it_lo + first, n, key);
+#pragma unroll
+    for (int q = 0; q < kRelaxRun; ++q) {
+      if (q < n && key[q] != kNoCandidate) atomicMin(&sh.best[first + q], key[q]);
+    }
   }
   __syncthreads();
   for (int slot = threadIdx.x; slot < n_box; slot += blockDim.x) {
@@ -406,7 +461,7 @@ __device__ void relaxPair(const model::VehicleParams& vp, const GridSpec& g, con
 __global__ void __launch_bounds__(kRelaxMaxThreads, kRelaxMinBlocks)
     relaxKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol, int k,
                 const unsigned char* __restrict__ packed, const Transition* __restrict__ tables,
-                unsigned char* __restrict__ out) {
+                unsigned char* __restrict__ out, unsigned long long* spans) {
   extern __shared__ __align__(16) unsigned char smem[];
   const int problem = blockIdx.y;
   const ProblemView pv = viewOf(packed, pl, problem);
@@ -417,6 +472,7 @@ __global__ void __launch_bounds__(kRelaxMaxThreads, kRelaxMinBlocks)
   const int is_lo = max(box.is_lo, 0), n_sbox = max(0, min(box.is_hi, g.n_soc - 1) - is_lo + 1);
   const int n_pairs = n_box == 0 ? 0 : n_vbox * n_sbox;
   if (static_cast<int>(blockIdx.x) >= n_pairs) return;
+  spanBegin(spans, kSpanRelax0 + k);
   const RelaxShared sh = relaxShared(smem, g);
   const float* windows = signalWindowsOf(pv, k);  // read from shared memory: every candidate tests them
   if (windows != nullptr) {
@@ -428,12 +484,16 @@ __global__ void __launch_bounds__(kRelaxMaxThreads, kRelaxMinBlocks)
   const float* j_next = jOf(out, ol, problem, k + 1, ns);
   float* j = jOf(out, ol, problem, k, ns);
   std::int16_t* mu = pv.header->keep_mu ? muOf(out, ol, problem, k, ns) : nullptr;
-  const int groups = max(1, min(kMaxRelaxGroups, static_cast<int>(blockDim.x) / n_box));
+  // A wide box gives each thread a run of nodes (their interpolations share reads, moveCandidateRun); a
+  // narrow one (the first steps of a horizon, a node or two) gives each node more groups of fewer controls.
+  const int run = min(kRelaxRun, max(1, n_box / kNodesPerRunStep));
+  const int groups = max(1, min(kMaxRelaxGroups, static_cast<int>(blockDim.x) / ((n_box + run - 1) / run)));
   for (int pair = blockIdx.x; pair < n_pairs; pair += gridDim.x) {
     const int iv = iv_lo + pair / n_sbox, isoc = is_lo + pair % n_sbox;
     const Transition* row = tables + stepTableOffset(g, problem, k) + static_cast<size_t>(iv) * g.nControls();
-    relaxPair(*vp, g, lim, windows, row, j_next, j, mu, iv, isoc, it_lo, n_box, groups, sh);
+    relaxPair(*vp, g, lim, windows, row, j_next, j, mu, iv, isoc, it_lo, n_box, run, groups, sh);
   }
+  spanEnd(spans, spanSlots(g), kSpanRelax0 + k);
 }
 
 // The lowest candidateKey of the block's threads, in every thread (every thread calls it); *slot (shared)
@@ -445,19 +505,15 @@ __device__ unsigned long long blockMinKey(unsigned long long key, unsigned long 
   return *slot;
 }
 
-__device__ unsigned long long globalTimerNs() {
-  unsigned long long t;
-  asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(t));
-  return t;
-}
-
 // The forward simulation of finishPolicy (solver_common.cpp: forwardSummary) for one problem per block,
 // from its measured state over its own n_steps, on the J tables the recursion left in `out`; first the
 // copy of the J layer the host asked for (tables off), which needs nothing of the simulation.
 // blockDim.x: a whole number of warps, at most kForwardThreads.
 __global__ void __launch_bounds__(kForwardThreads)
     forwardKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
-                  const unsigned char* __restrict__ packed, unsigned char* __restrict__ out) {
+                  const unsigned char* __restrict__ packed, unsigned char* __restrict__ out,
+                  unsigned long long* spans) {
+  spanBegin(spans, kSpanRelax0 + g.n_steps);
   // Step k merges into best_key[k % 2]; thread 0 resets the other, which every thread last read before the
   // previous step's closing barrier.
   __shared__ unsigned long long best_key[2];
@@ -536,6 +592,7 @@ __global__ void __launch_bounds__(kForwardThreads)
     r->begin_ns = begin_ns;
     r->end_ns = globalTimerNs();
   }
+  spanEnd(spans, spanSlots(g), kSpanRelax0 + g.n_steps);
 }
 
 // Pinned host memory, freed with cudaFreeHost.
@@ -600,13 +657,16 @@ class CudaDpSolver final : public dp::DpSolver {
     ECO_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
     ECO_CUDA_CHECK(cudaEventCreate(&start_));
     ECO_CUDA_CHECK(cudaEventCreate(&stop_));
+    if (profiling_) spans_dev_ = deviceAlloc<unsigned long long>(2 * spanSlots(grid_) * sizeof(unsigned long long));
     vp_dev_ = deviceAlloc<model::VehicleParams>(sizeof(model::VehicleParams));
     ECO_CUDA_CHECK(cudaMemcpy(vp_dev_.get(), &vp_, sizeof(model::VehicleParams), cudaMemcpyHostToDevice));
     reserve(1);
   }
 
   ~CudaDpSolver() override {
-    if (profile_.calls > 0 && std::getenv("ECO_CUDA_PROFILE")) profile_.print();
+    if (profiling_) {
+      for (const auto& [batch, profile] : profiles_) profile.print(grid_, batch);
+    }
     for (auto& [key, exec] : graphs_) cudaGraphExecDestroy(exec);
     if (start_) cudaEventDestroy(start_);
     if (stop_) cudaEventDestroy(stop_);
@@ -673,12 +733,18 @@ class CudaDpSolver final : public dp::DpSolver {
   // run (a spike of about a millisecond).
   void enqueueSteps(int batch) {
     const GridSpec g = grid_;
+    unsigned long long* spans = spans_dev_.get();
+    if (spans != nullptr) {  // begins at the largest value (atomicMin), ends at 0 (atomicMax)
+      const size_t bytes = spanSlots(g) * sizeof(unsigned long long);
+      ECO_CUDA_CHECK(cudaMemsetAsync(spans, 0xff, bytes, stream_));
+      ECO_CUDA_CHECK(cudaMemsetAsync(spans + spanSlots(g), 0, bytes, stream_));
+    }
     initKernel<<<dim3(kInitBlocksPerProblem, batch), kInitThreads, 0, stream_>>>(g, packed_layout_, out_layout_,
-                                                                                packed_dev_.get(), out_dev_.get());
+                                                                                packed_dev_.get(), out_dev_.get(), spans);
     ECO_CUDA_CHECK_LAUNCH();
     const dim3 tr_grid((g.n_v * g.nControls() + kTransitionThreads - 1) / kTransitionThreads, g.n_steps, batch);
     transitionKernel<<<tr_grid, kTransitionThreads, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, packed_dev_.get(),
-                                                                  table_dev_.get());
+                                                                  table_dev_.get(), spans);
     ECO_CUDA_CHECK_LAUNCH();
     // The blocks of a problem: one problem's, as many as stay resident, at most one per pair; a batch's, one
     // per pair, so that the device is full whatever the boxes (at K = 64 a fixed share of the resident
@@ -689,12 +755,12 @@ class CudaDpSolver final : public dp::DpSolver {
     for (int k = g.n_steps - 1; k >= 0; --k) {
       relaxKernel<<<relax_grid, relax_threads, smem_bytes_, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_, k,
                                                                        packed_dev_.get(), table_dev_.get(),
-                                                                       out_dev_.get());
+                                                                       out_dev_.get(), spans);
       ECO_CUDA_CHECK_LAUNCH();
     }
     const int forward_threads = std::min(kForwardThreads, (g.nControls() + kWarp - 1) / kWarp * kWarp);
     forwardKernel<<<batch, forward_threads, 0, stream_>>>(vp_dev_.get(), g, packed_layout_, out_layout_,
-                                                          packed_dev_.get(), out_dev_.get());
+                                                          packed_dev_.get(), out_dev_.get(), spans);
     ECO_CUDA_CHECK_LAUNCH();
   }
 
@@ -764,15 +830,32 @@ class CudaDpSolver final : public dp::DpSolver {
       forward_end = std::max(forward_end, r.end_ns);
     }
     const double forward_ms = 1e-6 * static_cast<double>(forward_end - forward_begin);
-    profile_.add(std::chrono::duration<double, std::milli>(t1 - t0).count(),
+    Profile& profile = profiles_[batch];
+    profile.add(std::chrono::duration<double, std::milli>(t1 - t0).count(),
                  std::chrono::duration<double, std::milli>(t2 - t1).count(), graph_ms, forward_ms,
                  std::chrono::duration<double, std::milli>(Clock::now() - t2).count(), to - from);
+    if (profiling_) addSpans(&profile);
   }
 
-  // Where a solve's time goes (ECO_CUDA_PROFILE=1 prints the means when the solver is destroyed).
+
+  // Where a solve's time goes, per batch size (ECO_CUDA_PROFILE=1 prints the means when the solver is
+  // destroyed).
   struct Profile {
     long calls = 0;
     double enqueue_ms = 0, wait_ms = 0, graph_ms = 0, forward_ms = 0, unpack_ms = 0, download_bytes = 0;
+    std::vector<double> span_us;  // per kernel slot: the sum of its spans
+    std::vector<long> span_calls;
+    double chain_us = 0;  // from initKernel's first block start to the forward kernel's end
+    void addSpans(const unsigned long long* spans, int slots) {
+      span_us.resize(slots);
+      span_calls.resize(slots);
+      for (int i = 0; i < slots; ++i) {
+        if (spans[slots + i] < spans[i]) continue;  // the kernel had no block at work (a step beyond n_steps)
+        span_us[i] += 1e-3 * static_cast<double>(spans[slots + i] - spans[i]);
+        ++span_calls[i];
+      }
+      chain_us += 1e-3 * static_cast<double>(spans[2 * slots - 1] - spans[0]);
+    }
     void add(double enq, double wait, double graph, double forward, double unpack, size_t bytes) {
       ++calls;
       enqueue_ms += enq;
@@ -782,16 +865,34 @@ class CudaDpSolver final : public dp::DpSolver {
       unpack_ms += unpack;
       download_bytes += static_cast<double>(bytes);
     }
-    void print() const {
+    void print(const GridSpec& g, int batch) const {
       const double n = static_cast<double>(calls);
       std::fprintf(stderr,
-                   "cuda profile, mean of %ld calls [ms]: pack+upload+launch %.3f, wait for device and download %.3f "
+                   "cuda profile, batches of %d, mean of %ld calls [ms]: pack+upload+launch %.3f, wait for device and download %.3f "
                    "(graph on device %.3f, of which forward simulation %.3f; %.0f bytes downloaded), copy into "
                    "Policy %.3f\n",
-                   calls, enqueue_ms / n, wait_ms / n, graph_ms / n, forward_ms / n, download_bytes / n, unpack_ms / n);
+                   batch, calls, enqueue_ms / n, wait_ms / n, graph_ms / n, forward_ms / n, download_bytes / n, unpack_ms / n);
+      if (span_us.empty()) return;
+      const auto mean = [&](int slot) { return span_calls[slot] > 0 ? span_us[slot] / span_calls[slot] : 0.0; };
+      double kernels_us = 0;
+      for (size_t i = 0; i < span_us.size(); ++i) kernels_us += span_us[i] / n;
+      std::fprintf(stderr, "cuda kernel spans, mean [us]: init %.1f, transition tables %.1f, forward %.1f, relax k =",
+                   mean(kSpanInit), mean(kSpanTransition), mean(kSpanRelax0 + g.n_steps));
+      for (int k = 0; k < g.n_steps; ++k) std::fprintf(stderr, " %d: %.1f", k, mean(kSpanRelax0 + k));
+      std::fprintf(stderr, "; init start to forward end %.1f, of it between kernels %.1f\n", chain_us / n,
+                   chain_us / n - kernels_us);
     }
   };
-  Profile profile_;
+  std::map<int, Profile> profiles_;  // by batch size
+
+  void addSpans(Profile* profile) {
+    const int slots = spanSlots(grid_);
+    std::vector<unsigned long long> spans(2 * slots);
+    ECO_CUDA_CHECK(cudaMemcpy(spans.data(), spans_dev_.get(), spans.size() * sizeof(spans[0]), cudaMemcpyDeviceToHost));
+    profile->addSpans(spans.data(), slots);
+  }
+  const bool profiling_ = std::getenv("ECO_CUDA_PROFILE") != nullptr;
+  DeviceBuffer<unsigned long long> spans_dev_;  // kernel spans, only while profiling
   cudaEvent_t start_ = nullptr;
   cudaEvent_t stop_ = nullptr;
 

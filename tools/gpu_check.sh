@@ -10,6 +10,7 @@
 #   bash tools/gpu_check.sh            # everything
 #   ECO_GPU_QUICK=1 bash tools/gpu_check.sh   # fewer bench problems (a smoke run)
 #   ECO_GPU_ALL_TESTS=1 bash tools/gpu_check.sh   # build everything and run the CPU tests there too
+#   ECO_GPU_BENCH_ONLY=1 bash tools/gpu_check.sh  # the benchmarks alone (no tests, no sanitizers)
 #   ECO_GPU_COMPARE="base=DIR ..." bash tools/gpu_check.sh   # also bench other versions of gpu/ on this card
 #                                   (default: each folder of .deps/gpu-variants/, by its name)
 #   ECO_GPU_NCU=1 bash tools/gpu_check.sh   # also each kernel's time (Nsight Compute) -> ncu.txt
@@ -28,6 +29,7 @@ OUT=${OUT:-out/gpu}
 mkdir -p "$OUT"
 build=build/gpu-check
 quick=${ECO_GPU_QUICK:-0}
+bench_only=${ECO_GPU_BENCH_ONLY:-0}
 
 {
   date -u
@@ -126,40 +128,43 @@ cat "$OUT/bench.txt"
 grep -q 'cuda profile' "$OUT/bench.txt" || status=1
 
 : > "$OUT/ctest.log"
-if [[ ${ECO_GPU_ALL_TESTS:-0} == 1 ]]; then  # the CPU suite too (CI runs it anyway)
-  ctest --test-dir "$build" --output-on-failure -j4 -LE gpu >> "$OUT/ctest.log" 2>&1 || status=1
-  tail -5 "$OUT/ctest.log"
-fi
-ctest --test-dir "$build" --output-on-failure -V -L gpu >> "$OUT/ctest.log" 2>&1 || status=1
-grep -E '^\S*[0-9]+: (full route|120 random|bench sequence|corridor DP|bench run)|tests passed|Failed|FAILED|Passed|Skipped' \
-  "$OUT/ctest.log" | head -40
+: > "$OUT/sanitizers.log"
+if [[ $bench_only != 1 ]]; then
+  if [[ ${ECO_GPU_ALL_TESTS:-0} == 1 ]]; then  # the CPU suite too (CI runs it anyway)
+    ctest --test-dir "$build" --output-on-failure -j4 -LE gpu >> "$OUT/ctest.log" 2>&1 || status=1
+    tail -5 "$OUT/ctest.log"
+  fi
+  ctest --test-dir "$build" --output-on-failure -V -L gpu >> "$OUT/ctest.log" 2>&1 || status=1
+  grep -E '^\S*[0-9]+: (full route|120 random|bench sequence|corridor DP|bench run)|tests passed|Failed|FAILED|Passed|Skipped' \
+    "$OUT/ctest.log" | head -40
 
-# Sanitizers (after the timings: they are the slow part): memcheck on the paper-grid bench (tables off, the
-# default) and on the tables-off test (the host-layer copy), racecheck (much slower: it tracks every
-# shared-memory access) on the coarse grid, which runs the same kernels with fewer blocks, with the tables off
-# and on, and on one paper-grid problem; both on the corridor DP's kernel (urban's recorded solves).
-{
-  echo "== memcheck: bench --grid paper --problems 2"
-  compute-sanitizer --tool memcheck --error-exitcode 9 "$bench" bench --grid paper --backend cuda --problems 2 2>&1 \
-    || status=1
-  echo "== memcheck: test_cuda_equivalence --gtest_filter=*TablesOff*"
-  compute-sanitizer --tool memcheck --error-exitcode 9 "$build/tests/test_cuda_equivalence" \
-    --gtest_filter='*TablesOff*' 2>&1 || status=1
-  for tables in "" --full-tables; do
-    echo "== racecheck: bench --grid coarse --problems 2 $tables"
-    compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench --grid coarse \
-      --backend cuda --problems 2 $tables 2>&1 || status=1
-  done
-  echo "== racecheck: bench --grid paper --problems 1"
-  timeout 90 compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench \
-    --grid paper --backend cuda --problems 1 2>&1 || status=1
-  for tool in memcheck racecheck; do  # the corridor DP's kernel on urban's recorded solves
-    echo "== $tool: test_cuda_corridor_dp --gtest_filter=*UrbanSolves*"
-    timeout 120 compute-sanitizer --tool $tool --error-exitcode 9 "$build/tests/test_cuda_corridor_dp" \
-      --gtest_filter='*UrbanSolves*' 2>&1 || status=1
-  done
-} > "$OUT/sanitizers.log"
-grep -E '^== |ERROR SUMMARY|RACECHECK SUMMARY|PASSED|FAILED' "$OUT/sanitizers.log"
+  # Sanitizers (after the timings: they are the slow part): memcheck on the paper-grid bench (tables off, the
+  # default) and on the tables-off test (the host-layer copy), racecheck (much slower: it tracks every
+  # shared-memory access) on the coarse grid, which runs the same kernels with fewer blocks, with the tables off
+  # and on, and on one paper-grid problem; both on the corridor DP's kernel (urban's recorded solves).
+  {
+    echo "== memcheck: bench --grid paper --problems 2"
+    compute-sanitizer --tool memcheck --error-exitcode 9 "$bench" bench --grid paper --backend cuda --problems 2 2>&1 \
+      || status=1
+    echo "== memcheck: test_cuda_equivalence --gtest_filter=*TablesOff*"
+    compute-sanitizer --tool memcheck --error-exitcode 9 "$build/tests/test_cuda_equivalence" \
+      --gtest_filter='*TablesOff*' 2>&1 || status=1
+    for tables in "" --full-tables; do
+      echo "== racecheck: bench --grid coarse --problems 2 $tables"
+      compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench --grid coarse \
+        --backend cuda --problems 2 $tables 2>&1 || status=1
+    done
+    echo "== racecheck: bench --grid paper --problems 1"
+    timeout 90 compute-sanitizer --tool racecheck --racecheck-report all --error-exitcode 9 "$bench" bench \
+      --grid paper --backend cuda --problems 1 2>&1 || status=1
+    for tool in memcheck racecheck; do  # the corridor DP's kernel on urban's recorded solves
+      echo "== $tool: test_cuda_corridor_dp --gtest_filter=*UrbanSolves*"
+      timeout 120 compute-sanitizer --tool $tool --error-exitcode 9 "$build/tests/test_cuda_corridor_dp" \
+        --gtest_filter='*UrbanSolves*' 2>&1 || status=1
+    done
+  } > "$OUT/sanitizers.log"
+  grep -E '^== |ERROR SUMMARY|RACECHECK SUMMARY|PASSED|FAILED' "$OUT/sanitizers.log"
+fi
 
 {
   echo "{"
@@ -195,6 +200,10 @@ if [[ ${ECO_GPU_NCU:-0} == 1 ]] && command -v ncu > /dev/null; then
     ncu --section SpeedOfLight --section Occupancy --section LaunchStats --section WarpStateStats \
       --section SchedulerStats -k regex:relaxKernel --launch-skip 28 --launch-count 1 "$bench" bench --grid paper \
       --backend cuda --problems 2 2>&1 | grep -vE '^==PROF==|^\s*$'
+    echo "== ncu this: forwardKernel of the second solve"
+    ncu --section SpeedOfLight --section WarpStateStats --section SchedulerStats -k regex:forwardKernel \
+      --launch-skip 1 --launch-count 1 "$bench" bench --grid paper --backend cuda --problems 2 2>&1 \
+      | grep -vE '^==PROF==|^\s*$'
   } > "$OUT/ncu.txt" 2>&1
 fi
 

@@ -328,6 +328,30 @@ ECO_HD float moveCandidate(const float* j_next, const GridSpec& g, const Transit
   return tr.stage_cost + interpNext(j_next, rows, it0, tr.ft_shift);
 }
 
+// Longest run of moveCandidateRun.
+constexpr int kMaxMoveRun = 4;
+
+// moveCandidate at the n <= kMaxMoveRun consecutive time nodes it .. it + n - 1 into f[0 .. n-1], each to the
+// bit: where the arrival has a fraction (ft_shift > 0) the bilinear value a node interpolates towards is the
+// one its successor starts from, so n nodes read n + 1 of them instead of 2n (the GPU's relax kernel).
+ECO_HD void moveCandidateRun(const float* j_next, const GridSpec& g, const Transition& tr, const CellRows& rows, int it,
+                             int n, const float* windows, float* f) {
+  const bool frac = tr.ft_shift > 0.0f;
+  float j_carry = 0.0f;  // bilerp at the previous node's it0 + 1
+  for (int q = 0; q < n; ++q) {
+    const int it0 = it + q + tr.it_shift;
+    if (it0 + (frac ? 1 : 0) > g.n_t - 1) {
+      f[q] = kInfeasibleCost;
+      continue;
+    }
+    const float j0 = (q > 0 && frac) ? j_carry : bilerp(j_next, rows, it0);
+    const float j1 = frac ? bilerp(j_next, rows, it0 + 1) : j0;
+    j_carry = j1;
+    const bool red = windows && !greenAtTime(windows, arrivalTime(g, it + q, tr.it_shift, tr.ft_shift));
+    f[q] = red ? kInfeasibleCost : tr.stage_cost + tlerp(j0, j1, tr.ft_shift);
+  }
+}
+
 // Stopping at a signal (tr.stops at a kEndSignal position with green windows `windows`) from time node it
 // with SoC soc_next on arrival and auxiliary current i_aux_a (auxCurrent at soc_next): F = (stage + waitCost)
 // + J_{k+1}(v = 0, SoC after the wait, departure time); kInfeasibleCost when no green comes within the

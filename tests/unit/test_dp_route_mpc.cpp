@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <random>
+#include <vector>
 
 #include "dp/problem_builder.hpp"
 #include "dp/route_dp.hpp"
@@ -91,6 +94,38 @@ TEST(Transition, LerpFeasibleRoundsTheBoundaryToTheNearerNode) {
   EXPECT_FLOAT_EQ(lerpFeasible(kInfeasibleCost, 20.0f, 0.6f), 20.0f);
   EXPECT_EQ(lerpFeasible(kInfeasibleCost, kInfeasibleCost, 0.5f), kInfeasibleCost);
   EXPECT_FLOAT_EQ(lerpFeasible(kPenalty, 0.0f, 0.5f), 0.5f * kPenalty) << "a penalised node is feasible";
+}
+
+TEST(Transition, MoveCandidateRunIsMoveCandidateAtEachNode) {
+  const GridSpec g = coarseGrid();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> cost(0.0f, 50.0f), unit(0.0f, 1.0f);
+  std::vector<float> j(static_cast<size_t>(g.nStates()));
+  for (float& x : j) x = unit(rng) < 0.2f ? kInfeasibleCost : cost(rng);  // infeasible nodes among them
+  float windows[kGreenWindowFloats];
+  for (int w = 0; w < kMaxGreenWindows; ++w) windows[2 * w] = windows[2 * w + 1] = 0.0f;
+  windows[0] = 6.0f, windows[1] = 31.0f, windows[2] = 52.0f, windows[3] = 70.0f;
+  int compared = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Transition tr{};
+    tr.stage_cost = cost(rng);
+    tr.it_shift = static_cast<int>(unit(rng) * 8.0f);
+    tr.ft_shift = unit(rng) < 0.3f ? 0.0f : unit(rng);  // whole-node shifts too
+    const int iv = static_cast<int>(unit(rng) * (g.n_v - 1)), is = static_cast<int>(unit(rng) * (g.n_soc - 1));
+    const CellRows rows = cellRows(g, iv, unit(rng) < 0.3f ? 0.0f : unit(rng), is, unit(rng));
+    const float* win = trial % 2 ? windows : nullptr;
+    const int n = 1 + trial % kMaxMoveRun;
+    for (int it = 0; it + n <= g.n_t; ++it) {
+      float f[kMaxMoveRun];
+      moveCandidateRun(j.data(), g, tr, rows, it, n, win, f);
+      for (int q = 0; q < n; ++q, ++compared) {
+        const float one = moveCandidate(j.data(), g, tr, rows, it + q, win);
+        ASSERT_EQ(std::memcmp(&f[q], &one, sizeof one), 0)
+            << "trial " << trial << " node " << it + q << ": run " << f[q] << ", one node " << one;
+      }
+    }
+  }
+  EXPECT_GT(compared, 10000);
 }
 
 TEST(RouteDp, CachedByRouteAndParameters) {
