@@ -8,12 +8,13 @@
 //   relaxKernel, per step k: the problem's blocks share out the (v, xi) pairs of the step's reach box. For
 //     each pair the block turns its speed's row of step k's table into records of the candidate controls in
 //     shared memory (SoC transition at its xi, the four J_{k+1} rows and the weights; the ~50 % of controls
-//     that are pruned leave none), then its threads, as box time nodes x control groups, try their group's
-//     records at their time node: the interpolation weights and the time shift of a control are shared by
-//     the whole time axis, and neighbouring threads read neighbouring J_{k+1} entries (coalesced). The
-//     partial minima meet in one 64-bit key per time node (the cost's bits, then the control index) by a
-//     shared atomicMin, so the argmin is that of cpu-serial, the lowest index among the minimal costs,
-//     whatever the order.
+//     that are pruned leave none), then its threads, as runs of the box's time nodes x control groups, try
+//     their group's records at their run's one or two nodes (dp::moveCandidateRun: the second node's time
+//     interpolation starts from the value the first ends on): the interpolation weights and the time shift
+//     of a control are shared by the whole time axis, and neighbouring threads read neighbouring J_{k+1}
+//     entries. The partial minima meet in one 64-bit key per time node (the cost's bits, then the control
+//     index) by a shared atomicMin, so the argmin is that of cpu-serial, the lowest index among the minimal
+//     costs, whatever the order.
 //   forwardKernel, one block per problem: the policy simulated forward from the measured state, as
 //     finishPolicy does on the host: per step its threads evaluate the controls at the continuous state
 //     (dp::forwardCandidate), the same keys pick the lowest F (ties: the lowest index), and one thread
