@@ -268,18 +268,21 @@ void CorridorDp::gatherWindows(int station, double t_s, const std::vector<Corrid
   }
 }
 
-void CorridorDp::fillEndValue(double t_s, double arrival_deadline_s, float* j_end) const {
+void CorridorDp::fillEndValue(double t_s, double arrival_deadline_s, double reference_arrival_s,
+                              float* j_end) const {
   const int nt = grid_.n_t, nv = grid_.n_v;
   const float dt = grid_.dt_grid_s;
   for (int it = 0; it < nt; ++it) {
     const double late_s = std::max(0.0, t_s + dt * it - arrival_deadline_s);
-    const float late_cost = opt_.late_cost_per_s * static_cast<float>(late_s);
-    for (int iv = 0; iv < nv; ++iv) j_end[static_cast<size_t>(iv) * nt + it] = late_cost;
+    const double early_s = std::max(0.0, reference_arrival_s - (t_s + dt * it));
+    const float end_cost = opt_.late_cost_per_s * static_cast<float>(late_s) +
+                           (1.0f - settings_.gamma) * static_cast<float>(early_s);
+    for (int iv = 0; iv < nv; ++iv) j_end[static_cast<size_t>(iv) * nt + it] = end_cost;
   }
 }
 
 void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal>& signals,
-                       double arrival_deadline_s) {
+                       double arrival_deadline_s, double reference_arrival_s) {
   const int last = route_.stations() - 1;
   if (station < 0 || station >= last) {
     throw std::invalid_argument("corridor DP: station " + std::to_string(station) + " outside 0 .. " +
@@ -294,11 +297,11 @@ void CorridorDp::solve(int station, double t_s, const std::vector<CorridorSignal
   const size_t per_station = static_cast<size_t>(grid_.n_v) * grid_.n_t;
   if (relax_) {
     j_end_.resize(per_station);
-    fillEndValue(t_s, arrival_deadline_s, j_end_.data());
+    fillEndValue(t_s, arrival_deadline_s, reference_arrival_s, j_end_.data());
     relax_table_ = relax_->solve(CorridorSolveInput{station, last, grid_, j_end_.data(), &windows_});
   } else {
     value_.resize(per_station * n_st);  // every layer is written: the end here, the others by relaxStation
-    fillEndValue(t_s, arrival_deadline_s, value_.data() + per_station * (n_st - 1));
+    fillEndValue(t_s, arrival_deadline_s, reference_arrival_s, value_.data() + per_station * (n_st - 1));
     // One team of threads for the whole recursion: each station's rows are shared out by relaxStation's `omp
     // for`, whose barrier ends the station, instead of a team started per station (750 a solve on urban).
 #pragma omp parallel

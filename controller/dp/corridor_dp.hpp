@@ -54,6 +54,8 @@ struct CorridorOptions {
 
 // solve()'s deadline when the trip has none.
 constexpr double kNoDeadline_s = 1.0e30;
+// solve()'s reference arrival when the trip has none (no second is free).
+constexpr double kNoReference_s = -1.0e30;
 
 // One signal's green windows, absolute time, sorted [start, end); open from known_until_s on.
 struct CorridorSignal {
@@ -74,9 +76,11 @@ class CorridorDp {
   // Solves J for stations station .. last from absolute time t_s on. Every signal of the route at or beyond
   // station + 1 must be in signals (std::invalid_argument otherwise, naming it). Arriving at the route's end
   // after arrival_deadline_s (absolute) costs late_cost_per_s a second: the trip's time budget, met where
-  // the fuel it takes is worth it at that price.
+  // the fuel it takes is worth it at that price. Arriving before reference_arrival_s (absolute) costs the
+  // stage's time price, (1 - gamma) a second, up to it: a second saved before the reference trip's arrival
+  // (dp/reference_trip.hpp) is worth nothing, so the plan spends it on fuel.
   void solve(int station, double t_s, const std::vector<CorridorSignal>& signals,
-             double arrival_deadline_s = kNoDeadline_s);
+             double arrival_deadline_s = kNoDeadline_s, double reference_arrival_s = kNoReference_s);
   // Solves the recursion with relax from now on (dp/corridor_relax.hpp: the GPU's; it gets the timed steps at
   // once), nullptr: on the CPU's cores. Throws what relax->setSteps throws.
   void setRelax(std::unique_ptr<CorridorRelax> relax);
@@ -145,7 +149,8 @@ class CorridorDp {
   // The time axis from station on (grid_.n_t) and the signals' windows relative to t_s (windows_).
   void setTimeAxis(int station);
   void gatherWindows(int station, double t_s, const std::vector<CorridorSignal>& signals);
-  void fillEndValue(double t_s, double arrival_deadline_s, float* j_end) const;  // J at the route's end
+  // J at the route's end: the lateness past the deadline, the time before the reference arrival
+  void fillEndValue(double t_s, double arrival_deadline_s, double reference_arrival_s, float* j_end) const;
   void relaxStation(int s, const std::vector<route::GreenWindow>& win, const float* jn, float* jh) const;
   bool insideTimeAxis(const Step& st) const;  // its arrival on this solve's time axis (axisPos' `inside`)
   float waitAt(float wait_s) const;  // cost of standing wait_s at a line (time, restart, auxiliary load)

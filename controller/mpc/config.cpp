@@ -88,6 +88,14 @@ void DpMpcConfig::validate() const {
     throw std::invalid_argument("arrival_slack " + params::showNumber(arrival_slack) +
                                 ": expected a share <= 10 (negative: no arrival target)");
   }
+  if (!(std::isfinite(reference_tolerance) && reference_tolerance <= 10.0)) {
+    throw std::invalid_argument("reference_tolerance " + params::showNumber(reference_tolerance) +
+                                ": expected a share <= 10 (negative: no reference trip)");
+  }
+  if ((arrival_slack >= 0.0 || trip_time_budget_s > 0.0) && reference_tolerance >= 0.0) {
+    throw std::invalid_argument("reference_tolerance " + params::showNumber(reference_tolerance) +
+                                ": a trip-time budget or arrival target is given too; expected one of them");
+  }
   if (lookahead_steps != 0 && (lookahead_steps < horizon_steps || lookahead_tf_s < tf_s + 60.0)) {
     throw std::invalid_argument(
         "--lookahead-steps / --lookahead-tf: expected 0 (off) or at least --horizon-steps / --tf + 60 s");

@@ -11,6 +11,7 @@
 #include "dp/corridor_dp.hpp"
 #include "dp/grid.hpp"
 #include "dp/horizon_problem.hpp"
+#include "dp/reference_trip.hpp"
 #include "dp/time_price.hpp"
 #include "model/vehicle_params.hpp"
 #include "mpc/dp_mpc.hpp"
@@ -55,6 +56,10 @@ struct DpMpcConfig {
   // (1 + arrival_slack) (dp/arrival_target.hpp; --trip-time-budget free-flow[+P%]); negative: no target
   // (--trip-time-budget none, the default: in traffic the minimum-time trip ignores the queues, docs/CONTROLLER.md).
   double arrival_slack = -1.0;
+  // The reference trip (dp/reference_trip.hpp) from the first corridor solve: the corridor DP counts no second
+  // before its arrival, and each second past its trip times (1 + reference_tolerance) as late
+  // (--trip-time-budget reference[+P%]; the default with no traffic); negative: no reference.
+  double reference_tolerance = -1.0;
   double resolve_interval_s = 1.0;  // re-solve at most this often while standing (at a signal, behind a car)
   // The safety filter's braking and the yellow rule's a_comf.
   double filter_decel_mps2 = dp::DpSettings{}.yellow_decel_mps2;

@@ -39,9 +39,9 @@ double DpMpc::minimumTimeArrival_s(int station, float v_mps, double t_s,
 }
 
 double DpMpc::solveCorridor(int station, double t_s, const std::vector<dp::CorridorSignal>& signals,
-                            double arrival_deadline_s) {
+                            double arrival_deadline_s, double reference_arrival_s) {
   if (!corridor_) throw std::logic_error("dp-mpc: solveCorridor without a corridor DP");
-  corridor_->solve(station, t_s, signals, arrival_deadline_s);
+  corridor_->solve(station, t_s, signals, arrival_deadline_s, reference_arrival_s);
   return corridor_->lastSolveMs();
 }
 

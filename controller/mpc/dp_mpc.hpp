@@ -71,10 +71,11 @@ class DpMpc {
   MpcOutput step(const MpcInput& in);
   // The price of falling behind a moving leader (mpc/leader_constraint.hpp, PaceCost); its default unless set.
   void setPaceCost(const PaceCost& pace) { pace_ = pace; }
-  // (Re-)solves the corridor DP from (station, t_s) with these signal windows and the trip's arrival deadline
-  // (dp::CorridorDp::solve); returns its wall time, ms.
+  // (Re-)solves the corridor DP from (station, t_s) with these signal windows, the trip's arrival deadline and
+  // its reference arrival (dp::CorridorDp::solve); returns its wall time, ms.
   double solveCorridor(int station, double t_s, const std::vector<dp::CorridorSignal>& signals,
-                       double arrival_deadline_s = dp::kNoDeadline_s);
+                       double arrival_deadline_s = dp::kNoDeadline_s,
+                       double reference_arrival_s = dp::kNoReference_s);
   // The minimum-time arrival at the route's end from (station, v_mps, t_s) under these signals
   // (dp::minimumTimeArrival_s on the corridor DP's grid and options). Requires the corridor DP.
   double minimumTimeArrival_s(int station, float v_mps, double t_s,

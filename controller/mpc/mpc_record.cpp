@@ -42,7 +42,7 @@ void writeGridLine(std::ostream& o, const Header& h) {
 
 void writeHeader(std::ostream& o, const Header& h) {
   char b[160];
-  o << "ecodrive-mpc-record 8\n";
+  o << "ecodrive-mpc-record 9\n";
   writeGridLine(o, h);
   std::snprintf(b, sizeof b, "route %s %.9g %.9g\n", h.route.name.c_str(), h.route.length_m, h.route.dd_m);
   o << b << "speed " << h.route.speed.size() << "\n";
@@ -68,8 +68,9 @@ void writeHeader(std::ostream& o, const Header& h) {
 }
 
 void writeCorridor(std::ostream& o, const CorridorSolve& c) {
-  char b[96];
-  std::snprintf(b, sizeof b, "corridor %d %.17g %.17g %zu", c.station, c.t_s, c.arrival_deadline_s, c.signals.size());
+  char b[128];
+  std::snprintf(b, sizeof b, "corridor %d %.17g %.17g %.17g %zu", c.station, c.t_s, c.arrival_deadline_s,
+                c.reference_arrival_s, c.signals.size());
   o << b;
   for (const auto& sig : c.signals) {
     std::snprintf(b, sizeof b, " %d %.17g %zu", sig.signal_id, sig.known_until_s, sig.green.size());
@@ -159,8 +160,8 @@ int readVersion(LineReader& r) {
   auto is = r.next();
   std::string word;
   int version = 0;
-  if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version < 3 || version > 8)
-    r.fail("not an ecodrive MPC record of versions 3 to 8: record it again with this build");
+  if (!(is >> word >> version) || word != "ecodrive-mpc-record" || version < 3 || version > 9)
+    r.fail("not an ecodrive MPC record of versions 3 to 9: record it again with this build");
   return version;
 }
 
@@ -256,7 +257,8 @@ CorridorSolve readCorridorLine(LineReader& r, std::istringstream& is, int versio
   CorridorSolve c;
   std::string word;
   size_t nsig = 0;
-  if (!(is >> word >> c.station >> c.t_s) || (version >= 5 && !(is >> c.arrival_deadline_s)) || !(is >> nsig)) {
+  if (!(is >> word >> c.station >> c.t_s) || (version >= 5 && !(is >> c.arrival_deadline_s)) ||
+      (version >= 9 && !(is >> c.reference_arrival_s)) || !(is >> nsig)) {
     r.fail("bad corridor line");
   }
   for (size_t i = 0; i < nsig; ++i) {

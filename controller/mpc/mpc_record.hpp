@@ -6,7 +6,7 @@
 // reads it with or without SUMO.
 //
 // Text, one item per line; floats with %.9g (exact for float) and times with %.17g (exact for double):
-//   ecodrive-mpc-record 8
+//   ecodrive-mpc-record 9
 //   grid <paper|coarse|NV,...>  horizon_steps <N>  dd <m>  tf <s>  v_max <m/s>  yellow_decel <m/s2>  soc_start <x>
 //        gamma <g>  accel_max <m/s2>  lookahead_steps <N>  lookahead_tf <s>  v_min_moving <m/s>
 //        corridor_dp <0|1>  corridor_margin <s>  soc_correction_efficiency <x>  late_cost <per s (format 5)>
@@ -16,7 +16,8 @@
 //   grade <n>      then n lines: from_m grade_rad
 //   signals <n>    then n lines: id position_m
 //   stops <n>      then n lines: position_m
-//   corridor <station> <t_s> <deadline_s (format 5)> <n_signals> {<id> <known_until_s> <n_windows> {<start_s> <end_s>}}
+//   corridor <station> <t_s> <deadline_s (format 5)> <reference_s (format 9)> <n_signals>
+//         {<id> <known_until_s> <n_windows> {<start_s> <end_s>}}
 //         (the corridor DP solved before the next solve; formats 3, without the corridor DP, and 4, without the
 //         trip-time budget, are read too)
 //   solve <station> <t_s> <v_mps> <soc> <use_corridor 0|1 (format 4)> <horizon_s> <n_signals>
@@ -56,6 +57,7 @@ struct CorridorSolve {
   double t_s = 0.0;
   std::vector<dp::CorridorSignal> signals;
   double arrival_deadline_s = dp::kNoDeadline_s;
+  double reference_arrival_s = dp::kNoReference_s;  // the reference trip's arrival (format 9; none before)
 };
 
 struct Solve {

@@ -380,25 +380,57 @@ class DpMpcController final : public EgoController {
       return false;
     }
     const std::vector<dp::CorridorSignal> sigs = corridorSignals(in, st);
-    if (deadline_s_ < 0.0) deadline_s_ = tripDeadline(in, st, sigs);
-    const double ms = mpc_->solveCorridor(st, in.t_s, sigs, deadline_s_);
+    if (deadline_s_ < 0.0) setTripTimes(in, st, sigs);
+    const double ms = mpc_->solveCorridor(st, in.t_s, sigs, deadline_s_, reference_s_);
     corridor_t_s_ = in.t_s;
-    if (record_.is_open()) mpcrec::writeCorridor(record_, mpcrec::CorridorSolve{st, in.t_s, sigs, deadline_s_});
+    if (record_.is_open()) {
+      mpcrec::writeCorridor(record_, mpcrec::CorridorSolve{st, in.t_s, sigs, deadline_s_, reference_s_});
+    }
     if (std::getenv("ECO_DEBUG_CORRIDOR")) printCorridorPlan(in, st, ms);
     *ms_out = ms;
     return true;
   }
 
-  // The trip's arrival deadline, set at the first corridor solve: the budget when one is given, else the
-  // arrival target (the minimum-time trip from here plus the slack, dp/arrival_target.hpp), else none.
-  double tripDeadline(const ControlInput& in, int st, const std::vector<dp::CorridorSignal>& sigs) const {
-    if (config_.trip_time_budget_s > 0.0) return in.t_s + config_.trip_time_budget_s;
-    if (config_.arrival_slack < 0.0) return dp::kNoDeadline_s;
-    const double t_min_s = mpc_->minimumTimeArrival_s(st, static_cast<float>(in.ego.speed_mps), in.t_s, sigs);
-    const double target_s = dp::arrivalTarget_s(in.t_s, t_min_s, config_.arrival_slack);
-    std::fprintf(stderr, "dp-mpc: arrival target %.1f s from t=%.1f s (minimum-time trip %.1f s, slack %.0f %%)\n",
-                 target_s - in.t_s, in.t_s, t_min_s - in.t_s, 100.0 * config_.arrival_slack);
-    return target_s;
+  // The trip's arrival deadline and reference arrival, set at the first corridor solve: the budget when one is
+  // given; the arrival target (the minimum-time trip from here plus the slack, dp/arrival_target.hpp); the
+  // reference trip (an ordinary driver's through these signals, dp/reference_trip.hpp: no second before its
+  // arrival counts, the deadline its trip plus the tolerance); else none.
+  void setTripTimes(const ControlInput& in, int st, const std::vector<dp::CorridorSignal>& sigs) {
+    deadline_s_ = dp::kNoDeadline_s;
+    if (config_.trip_time_budget_s > 0.0) {
+      deadline_s_ = in.t_s + config_.trip_time_budget_s;
+    } else if (config_.arrival_slack >= 0.0) {
+      const double t_min_s =
+          mpc_->minimumTimeArrival_s(st, static_cast<float>(in.ego.speed_mps), in.t_s, sigs);
+      deadline_s_ = dp::arrivalTarget_s(in.t_s, t_min_s, config_.arrival_slack);
+      std::fprintf(stderr, "dp-mpc: arrival target %.1f s from t=%.1f s (minimum-time trip %.1f s, slack %.0f %%)\n",
+                   deadline_s_ - in.t_s, in.t_s, t_min_s - in.t_s, 100.0 * config_.arrival_slack);
+    } else if (config_.reference_tolerance >= 0.0) {
+      setReferenceTrip(in, st, sigs);
+    }
+  }
+
+  // The reference trip from here (dp/reference_trip.hpp) and its deadline, where it tells the plan something:
+  // known at every signal it meets, and slower than the fastest trip plus the tolerance (no plan can beat a
+  // reference within it by more than that).
+  void setReferenceTrip(const ControlInput& in, int st, const std::vector<dp::CorridorSignal>& sigs) {
+    const float v_mps = static_cast<float>(in.ego.speed_mps);
+    const dp::ReferenceTrip ref = dp::referenceTrip(route_, line_m_, st, v_mps, in.t_s, sigs);
+    if (!ref.known) {  // early by the waits it did not know: a price against it would hurry the car
+      std::fprintf(stderr, "dp-mpc: no reference trip (%.1f s from t=%.1f s, past a signal's known windows)\n",
+                   ref.arrival_s - in.t_s, in.t_s);
+      return;
+    }
+    const double t_min_s = mpc_->minimumTimeArrival_s(st, v_mps, in.t_s, sigs);
+    if (ref.arrival_s <= dp::arrivalTarget_s(in.t_s, t_min_s, config_.reference_tolerance)) {
+      std::fprintf(stderr, "dp-mpc: no reference trip (%.1f s from t=%.1f s, within %.0f %% of the fastest, %.1f s)\n",
+                   ref.arrival_s - in.t_s, in.t_s, 100.0 * config_.reference_tolerance, t_min_s - in.t_s);
+      return;
+    }
+    reference_s_ = ref.arrival_s;
+    deadline_s_ = dp::arrivalTarget_s(in.t_s, reference_s_, config_.reference_tolerance);
+    std::fprintf(stderr, "dp-mpc: reference trip %.1f s from t=%.1f s, late after %.1f s (+%.0f %%)\n",
+                 reference_s_ - in.t_s, in.t_s, deadline_s_ - in.t_s, 100.0 * config_.reference_tolerance);
   }
 
   // The oracle's whole-trip DP from here, once: every signal's true timings (a fixed-time program's from the
@@ -553,6 +585,7 @@ class DpMpcController final : public EgoController {
   bool corridor_actuated_ = false;        // an actuated signal was ahead at that solve
   std::vector<int> corridor_unreported_;  // route signals ahead that SUMO did not report at that solve
   double deadline_s_ = -1.0;              // the trip's arrival deadline (set at the first corridor solve)
+  double reference_s_ = dp::kNoReference_s;  // the reference trip's arrival (the same)
   std::ofstream record_;                  // --record-mpc
   long recorded_solves_ = 0;              // solve lines written to it
   bool have_plan_ = false;

@@ -83,10 +83,14 @@ eco_run_option_error(cosim_run_lookahead_shorter_than_horizon "--lookahead-steps
 eco_run_option_error(cosim_run_accel_max_out_of_range "--accel-max 9: expected a finite value in (0, 2.5]" --accel-max 9)
 eco_run_option_error(cosim_run_corridor_dp_with_lookahead "--corridor-dp on (the default) and --lookahead-steps: give one or the other"
                      --corridor-dp on --lookahead-steps 80)
-eco_run_option_error(cosim_run_trip_time_budget_malformed "--trip-time-budget 'baseline+x%': expected none, seconds"
+eco_run_option_error(cosim_run_trip_time_budget_malformed "--trip-time-budget 'baseline+x%': expected auto, none, seconds"
                      --trip-time-budget baseline+x%)
-eco_run_option_error(cosim_run_trip_time_budget_free_flow_malformed "--trip-time-budget 'free-flow5%': expected none, seconds"
+eco_run_option_error(cosim_run_trip_time_budget_free_flow_malformed "--trip-time-budget 'free-flow5%': expected auto, none, seconds"
                      --trip-time-budget free-flow5%)
+eco_run_option_error(cosim_run_trip_time_budget_reference_malformed "--trip-time-budget 'reference5%': expected auto, none, seconds"
+                     --trip-time-budget reference5%)
+eco_run_option_error(cosim_run_trip_time_budget_reference_without_corridor
+                     "--trip-time-budget reference needs --corridor-dp on" --trip-time-budget reference --corridor-dp off)
 eco_run_option_error(cosim_run_trip_time_budget_baseline_in_run "only `ecodrive compare` runs a baseline"
                      --trip-time-budget baseline+5%)
 eco_run_option_error(cosim_run_trip_time_budget_without_corridor "--trip-time-budget needs --corridor-dp on"

@@ -146,3 +146,36 @@ TEST(MpcConfig, RecordCarriesTheOptions) {
   }
   std::filesystem::remove(path);
 }
+
+// A corridor solve's trip times, the deadline and the reference trip's arrival (format 9), read back exactly, so
+// that `mpc-replay` prices the trip's time as the run did.
+TEST(MpcConfig, RecordCarriesTheCorridorSolvesTripTimes) {
+  eco::mpcrec::Header h;
+  h.config = parsed({"--grid", "coarse"});
+  h.config.gamma_auto = false;
+  h.route.name = "r";
+  h.route.length_m = 100.0f;
+  h.route.dd_m = 10.0f;
+  const std::string path = std::string(ECO_BINARY_DIR) + "/tests/mpc_config_corridor.mpc";
+  eco::mpcrec::CorridorSolve c;
+  c.station = 2;
+  c.t_s = 120.1;
+  c.arrival_deadline_s = 574.71234567890123;
+  c.reference_arrival_s = 553.01234567890123;
+  {
+    std::ofstream o(path);
+    eco::mpcrec::writeHeader(o, h);
+    eco::mpcrec::writeCorridor(o, c);
+    eco::mpcrec::writeSolve(o, eco::mpcrec::Solve{});
+    eco::mpcrec::writeEnd(o, 1);
+  }
+  eco::mpcrec::Header r;
+  std::vector<eco::mpcrec::Solve> solves;
+  eco::mpcrec::read(path, &r, &solves);
+  ASSERT_EQ(solves.size(), 1u);
+  ASSERT_EQ(solves[0].corridor_before.size(), 1u);
+  EXPECT_EQ(solves[0].corridor_before[0].t_s, c.t_s);
+  EXPECT_EQ(solves[0].corridor_before[0].arrival_deadline_s, c.arrival_deadline_s);
+  EXPECT_EQ(solves[0].corridor_before[0].reference_arrival_s, c.reference_arrival_s);
+  std::filesystem::remove(path);
+}

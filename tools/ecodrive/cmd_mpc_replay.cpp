@@ -76,7 +76,7 @@ ReplayTally replaySolves(mpc::DpMpc& mpc, const std::vector<mpcrec::Solve>& solv
       if (!h.config.corridor_dp) {
         throw std::runtime_error(record + ": corridor lines in a record without the corridor DP");
       }
-      t.corridor_ms += mpc.solveCorridor(c.station, c.t_s, c.signals, c.arrival_deadline_s);
+      t.corridor_ms += mpc.solveCorridor(c.station, c.t_s, c.signals, c.arrival_deadline_s, c.reference_arrival_s);
       ++t.corridor_solves;
     }
     const mpc::MpcOutput o = mpc.step(s.in);

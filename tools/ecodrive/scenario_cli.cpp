@@ -55,15 +55,21 @@ bool parseSharePercent(const std::string& text, double* share) {
 TripTimeBudget parseTripTimeBudget(const std::string& text) {
   const auto bad = [&]() {
     return std::invalid_argument("--trip-time-budget '" + text +
-                                 "': expected none, seconds in (0, 86400], baseline[+P%] or free-flow[+P%] "
-                                 "(0 <= P <= 1000)");
+                                 "': expected auto, none, seconds in (0, 86400], baseline[+P%], free-flow[+P%] "
+                                 "or reference[+P%] (0 <= P <= 1000)");
   };
   TripTimeBudget b;
   if (text == "none") return b;
-  for (const std::string form : {"baseline", "free-flow"}) {
+  if (text == "auto") {
+    b.automatic = true;
+    return b;
+  }
+  for (const std::string form : {"baseline", "free-flow", "reference"}) {
     if (text.rfind(form, 0) != 0) continue;
-    double* share = form == "baseline" ? &b.baseline_share : &b.free_flow_slack;
-    (form == "baseline" ? b.from_baseline : b.from_free_flow) = true;
+    double* share = form == "baseline" ? &b.baseline_share
+                    : form == "free-flow" ? &b.free_flow_slack
+                                          : &b.reference_tolerance;
+    (form == "baseline" ? b.from_baseline : form == "free-flow" ? b.from_free_flow : b.from_reference) = true;
     if (text.size() != form.size() && !parseSharePercent(text.substr(form.size()), share)) throw bad();
     return b;
   }
@@ -127,7 +133,11 @@ static void addControllerOptions(po::options_description& desc, cosim::ScenarioC
   desc.add_options()(
       "trip-time-budget", po::value(&text.trip_time_budget)->default_value(text.trip_time_budget),
       (std::string("dp-mpc arrives within this after departing, or pays for each second late in the corridor DP "
-      "(docs/CONTROLLER.md): free-flow[+P%] (the corridor DP's minimum-time trip plus P %; without +P%, " +
+      "(docs/CONTROLLER.md): auto (reference with --density none, else none) | reference[+P%] (an ordinary "
+      "driver's trip through the same signals: no second before its arrival counts, late past it plus P %; "
+      "without +P%, " +
+          std::to_string(static_cast<int>(std::lround(100.0 * dp::kDefaultReferenceTolerance))) +
+          " %) | free-flow[+P%] (the corridor DP's minimum-time trip plus P %; without +P%, " +
           std::to_string(static_cast<int>(std::lround(100.0 * dp::kDefaultArrivalSlack))) +
           " %) | none | SECONDS | baseline[+P%] (compare: the baseline run's travel time plus P %)").c_str()))(
       "eco-range", po::value(&c.eco.range_m)->default_value(c.eco.range_m),
@@ -208,9 +218,15 @@ TripTimeBudget finishScenarioConfig(cosim::ScenarioConfig& c, const ScenarioText
   }
   cosim::checkEcoApproachOptions(c.eco);
   c.glosa_range_m = c.mpc.horizon_steps * c.mpc.dd_m;
-  const TripTimeBudget budget = parseTripTimeBudget(text.trip_time_budget);
+  TripTimeBudget budget = parseTripTimeBudget(text.trip_time_budget);
   if (!budget.from_baseline && budget.seconds > 0.0 && !c.mpc.corridor_dp) {
     throw std::invalid_argument("--trip-time-budget needs --corridor-dp on (the corridor DP prices the lateness)");
+  }
+  // auto: the reference where the corridor DP prices it and no traffic delays the car behind it
+  if (budget.automatic) budget.from_reference = c.density == "none" && c.mpc.corridor_dp;
+  if (budget.from_reference && !c.mpc.corridor_dp) {
+    throw std::invalid_argument("--trip-time-budget " + text.trip_time_budget +
+                                " needs --corridor-dp on (the corridor DP prices the reference trip)");
   }
   c.mpc.trip_time_budget_s = budget.seconds;
   if (!budget.from_free_flow) {
@@ -218,6 +234,9 @@ TripTimeBudget finishScenarioConfig(cosim::ScenarioConfig& c, const ScenarioText
   } else {
     c.mpc.arrival_slack = budget.free_flow_slack >= 0.0 ? budget.free_flow_slack : dp::kDefaultArrivalSlack;
   }
+  c.mpc.reference_tolerance = !budget.from_reference           ? -1.0
+                              : budget.reference_tolerance >= 0.0 ? budget.reference_tolerance
+                                                                 : dp::kDefaultReferenceTolerance;
   return budget;
 }
 

@@ -13,21 +13,27 @@ namespace eco::cli {
 // The options read as text and parsed by finishScenarioConfig.
 struct ScenarioText {
   std::string ego_route;
-  std::string trip_time_budget = "none";
+  std::string trip_time_budget = "auto";
   bool ego_route_given = false;  // --ego-route was given (an empty list is an error)
 };
 
-// dp-mpc's trip-time budget: none, seconds, the baseline's travel time plus a share (compare only), or the
-// arrival target (the corridor DP's minimum-time trip plus a slack: dp/arrival_target.hpp).
+// dp-mpc's trip-time budget: none, seconds, the baseline's travel time plus a share (compare only), the
+// arrival target (the corridor DP's minimum-time trip plus a slack: dp/arrival_target.hpp), or the reference
+// trip (an ordinary driver's through the same signals plus a tolerance: dp/reference_trip.hpp); auto (the
+// default): the reference trip with no traffic, none in traffic (the reference knows the signals, not the
+// queues: docs/CONTROLLER.md, "The time price").
 struct TripTimeBudget {
   double seconds = 0.0;  // 0: none
   bool from_baseline = false;
   double baseline_share = 0.0;  // budget = baseline travel time x (1 + baseline_share)
   bool from_free_flow = false;
   double free_flow_slack = -1.0;  // < 0: mpc::DpMpcConfig's default slack
+  bool automatic = false;         // auto: the reference trip where --density is none, else none
+  bool from_reference = false;
+  double reference_tolerance = -1.0;  // < 0: dp::kDefaultReferenceTolerance
 };
-// Parses "none", "S" (seconds > 0), "baseline[+P%]" or "free-flow[+P%]"; std::invalid_argument naming the
-// option.
+// Parses "auto", "none", "S" (seconds > 0), "baseline[+P%]", "free-flow[+P%]" or "reference[+P%]";
+// std::invalid_argument naming the option.
 TripTimeBudget parseTripTimeBudget(const std::string& text);
 
 // Adds the scenario options to desc, writing into cfg and text (controller excluded: run and compare differ
