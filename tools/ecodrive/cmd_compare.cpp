@@ -116,7 +116,7 @@ CompareRuns runControllers(const std::vector<std::string>& controllers, const co
                       ? "dp-mpc arrival target: the minimum-time trip + " +
                             std::to_string(static_cast<int>(std::lround(100.0 * cfg.mpc.arrival_slack))) + " %"
                   : cfg.mpc.reference_tolerance >= 0.0 && cfg.mpc.corridor_dp
-                      ? "dp-mpc reference trip: an ordinary driver's + " +
+                      ? "dp-mpc reference trip + " +
                             std::to_string(static_cast<int>(std::lround(100.0 * cfg.mpc.reference_tolerance))) + " %"
                       : "no trip-time budget";
   for (const auto& c : controllers) {

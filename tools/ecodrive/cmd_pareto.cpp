@@ -106,17 +106,22 @@ std::string summaryText(const std::vector<pareto::Point>& points, const pareto::
   return o.str();
 }
 
-// The `ecodrive run` options given to pareto, passed to every run; those it sets per run are refused.
+// The `ecodrive run` options given to pareto, passed to every run; those it sets per run are refused. Without a
+// --trip-time-budget of the user's the runs get none: the front is the time weights' own trade-off, not the
+// reference trip's (run's default, docs/CONTROLLER.md "The time price").
 std::vector<std::string> passThrough(const po::parsed_options& parsed) {
   std::vector<std::string> extra = po::collect_unrecognized(parsed.options, po::include_positional);
   static const std::set<std::string> owned = {"controller", "density", "seed", "out", "gamma"};
+  bool budget_given = false;
   for (const auto& a : extra) {
     const std::string name = a.rfind("--", 0) == 0 ? a.substr(2, a.find('=') - 2) : "";
     if (owned.count(name) || name.rfind("eco-", 0) == 0) {
       throw std::invalid_argument("--" + name + ": pareto sets it for each run (use --gammas, --eco-grid, --density, "
                                   "--seed, --out)");
     }
+    budget_given = budget_given || name == "trip-time-budget";
   }
+  if (!budget_given) extra.insert(extra.end(), {"--trip-time-budget", "none"});
   return extra;
 }
 
