@@ -9,10 +9,11 @@ namespace eco::dp {
 namespace {
 
 constexpr double kMaxTrip_s = 86400.0;
-constexpr double kAtLine_m = 0.05;  // closer than this at a standstill: stopped at the line
+constexpr double kAtLine_m = 0.05;  // closer than this to its stop point, nearly at rest: stopped there
 
-// Times within this of a window's bound count as at it: the steps' sum of 0.1 s falls either side of a phase
-// change SUMO makes at that step (mixed TL01's green ends at 152.0 s, which 320 steps from 120.1 s miss by 1e-13).
+// Times within this of a window's bound count as at it: the sum of 0.1 s steps falls either side of a phase change
+// SUMO makes at that step (mixed TL01's green ends at 152.0 s; the steps from 120.1 s reached it a hair below and
+// judged the yellow a step, 2 m, late: crossed instead of stopped for).
 constexpr double kTimeTolerance_s = 1e-6;
 
 bool greenAt(const CorridorSignal* sig, double t_s) {
@@ -39,8 +40,8 @@ struct Drive {
   const ReferenceDriver& d;
   double x_m = 0.0, v_mps = 0.0, t_s = 0.0;
   double a_mps2 = 0.0;     // the last step's acceleration (the jerk limit's start)
-  int feature = -1;        // station of the next feature ahead, -1: none
-  bool committed = false;  // it crosses the signal ahead whatever it shows (too near to stop when it changed)
+  int feature = -1;        // station of the next feature ahead; -1 before the first search, stations(): none left
+  bool committed = false;  // it goes through the feature ahead (too near to stop when it changed; stood there)
   bool met_unknown = false;  // a signal it drove towards was past its known span there
 
   double lineOf(int k) const { return !line_m.empty() && line_m[k] >= 0.0 ? line_m[k] : k * route.dd_m; }
