@@ -61,6 +61,9 @@ struct ControlOutput {
   double solve_ms = 0.0;
   bool corridor_solved = false;  // the corridor DP was solved this step (dp-mpc), in corridor_ms
   double corridor_ms = 0.0;
+  // With corridor_solved: the trip's arrival deadline and reference trip arrival it priced (absolute s; NaN: none)
+  double arrival_deadline_s = std::numeric_limits<double>::quiet_NaN();
+  double reference_arrival_s = std::numeric_limits<double>::quiet_NaN();
   bool infeasible = false;     // that horizon had no feasible solution (fallback this step)
   // Why, with the next signal of the horizon: "signal_cannot_stop" (the car cannot stop before its line at
   // the DP's comfort deceleration and no green window is reachable), "signal_no_green" (no green window in

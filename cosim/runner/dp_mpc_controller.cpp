@@ -254,6 +254,8 @@ class DpMpcController final : public EgoController {
       if (!mpc_->trip()) oracle_ms = solveOracle(in, st);
     } else if (mpc_->corridor()) {
       out->corridor_solved = updateCorridor(in, st, &out->corridor_ms);
+      if (out->corridor_solved && deadline_s_ < dp::kNoDeadline_s) out->arrival_deadline_s = deadline_s_;
+      if (out->corridor_solved && reference_s_ > dp::kNoReference_s) out->reference_arrival_s = reference_s_;
     }
     mpc::MpcInput mi;
     mi.station = st;

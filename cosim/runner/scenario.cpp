@@ -240,6 +240,8 @@ void countSolve(const ControlOutput& co, RunSummary* sum, DriveTotals* t) {
   if (co.corridor_solved) {
     ++sum->corridor_solves;
     sum->wall_corridor_dp_s += co.corridor_ms / 1000.0;
+    sum->arrival_deadline_s = co.arrival_deadline_s;
+    sum->reference_arrival_s = co.reference_arrival_s;
   }
   if (co.solved) {
     sum->wall_solves_s += co.solve_ms / 1000.0;
@@ -573,7 +575,8 @@ std::string summaryJson(const RunSummary& s) {
       {"distance_m", s.distance_m}, {"fuel_g", s.fuel_g}, {"fuel_l_per_100km", s.fuel_l_per_100km}, {"mpg", s.mpg},
       {"fuel_corrected_g", s.fuel_corrected_g}, {"fuel_corrected_l_per_100km", s.fuel_corrected_l_per_100km},
       {"travel_time_s", s.travel_time_s}, {"trip_time_budget_s", s.trip_time_budget_s},
-      {"late_cost_per_s", s.late_cost_per_s}, {"gamma", s.gamma}, {"stops", s.stops}, {"soc_start", s.soc_start},
+      {"late_cost_per_s", s.late_cost_per_s}, {"arrival_deadline_s", s.arrival_deadline_s},
+      {"reference_arrival_s", s.reference_arrival_s}, {"gamma", s.gamma}, {"stops", s.stops}, {"soc_start", s.soc_start},
       {"soc_end", s.soc_end}, {"soc_min", s.soc_min}, {"soc_max", s.soc_max}, {"soc_in_window", s.soc_in_window},
       // safety and what the controller and SUMO did
       {"red_light_violations", s.red_light_violations}, {"yellow_entries", s.yellow_entries},

@@ -90,6 +90,10 @@ struct RunSummary {
   double travel_time_s = 0.0;
   double trip_time_budget_s = 0.0;  // dp-mpc's (DpMpcConfig::trip_time_budget_s); 0: none
   double late_cost_per_s = 0.0;     // dp-mpc's price of a second late (DpMpcConfig::late_cost_per_s)
+  // dp-mpc's trip times as its corridor DP priced them (absolute s; NaN, null in JSON: none): the deadline (the
+  // budget, the arrival target or the reference trip's + tolerance) and the reference trip's arrival
+  double arrival_deadline_s = std::numeric_limits<double>::quiet_NaN();
+  double reference_arrival_s = std::numeric_limits<double>::quiet_NaN();
   double gamma = 0.0;               // dp-mpc's and the oracle's time weight (--gamma auto: as calibrated); 0: none
   int stops = 0;
   double soc_start = 0.0, soc_end = 0.0, soc_min = 0.0, soc_max = 0.0;

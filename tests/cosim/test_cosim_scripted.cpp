@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <vector>
 
 #include "cosim/route_geometry.hpp"
@@ -223,6 +225,9 @@ struct ClosedLoopResult {
   double soc_min = 1.0, soc_max = 0.0;
   std::vector<double> halts_m;  // where the command fell to 0 from a speed (the car told to stop)
   std::vector<EgoState> trace;  // the car's state after every step
+  // the trip times the last corridor solve priced (ControlOutput's; NaN: none)
+  double arrival_deadline_s = std::numeric_limits<double>::quiet_NaN();
+  double reference_arrival_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 // A step's forecast over a span shorter than the bridge's, with the whole span forecast on request, as the
@@ -294,6 +299,10 @@ ClosedLoopResult driveClosedLoop(const ScriptedRoad& road, mpc::DpMpcConfig o, d
     in.soc = plant.soc();
     const ControlOutput co = ctl->step(in);
     res.solves += co.solved ? 1 : 0;
+    if (co.corridor_solved) {
+      res.arrival_deadline_s = co.arrival_deadline_s;
+      res.reference_arrival_s = co.reference_arrival_s;
+    }
     if (co.speed_cmd_mps == 0.0 && last_cmd_mps > 0.0) res.halts_m.push_back(s.distance_m);
     last_cmd_mps = co.speed_cmd_mps;
     sim.setEgoSpeed(co.speed_cmd_mps);
@@ -328,6 +337,26 @@ TEST(ScriptedSim, DpMpcClosedLoopInStrictMode) {
   EXPECT_LE(res.not_met, 5);
   EXPECT_GE(res.soc_min, cfg.vehicle.soc_min);
   EXPECT_LE(res.soc_max, cfg.vehicle.soc_max);
+}
+
+// The reference trip on a road of two fixed-time signals, from rest (98.6 s, slower than the fastest trip by more
+// than 5 %, so it applies): the deadline the corridor DP prices is its trip plus the tolerance after the first
+// corridor solve, and the controller reports both; without it (none) no trip time is priced.
+TEST(ScriptedSim, TheReferenceTripSetsTheDeadline) {
+  mpc::DpMpcConfig o;
+  o.reference_tolerance = 0.05;
+  const ScriptedRoad road = twoSignalRoad(800.0, 250.0, 560.0);
+  const ClosedLoopResult res = driveClosedLoop(road, o, 600.0, 1000.0);
+  EXPECT_TRUE(res.arrived);
+  EXPECT_EQ(res.red, 0);
+  std::printf("reference %.2f s, deadline %.2f s\n", res.reference_arrival_s, res.arrival_deadline_s);
+  ASSERT_TRUE(std::isfinite(res.reference_arrival_s));
+  EXPECT_GT(res.arrival_deadline_s, res.reference_arrival_s);
+  EXPECT_LT(res.arrival_deadline_s - res.reference_arrival_s, 0.06 * res.reference_arrival_s);
+  o.reference_tolerance = -1.0;
+  const ClosedLoopResult none = driveClosedLoop(road, o, 600.0, 1000.0);
+  EXPECT_TRUE(std::isnan(none.reference_arrival_s));
+  EXPECT_TRUE(std::isnan(none.arrival_deadline_s));
 }
 
 // A stop sign is served once: the car is told to stop at its line once, then creeps over it and leaves
