@@ -268,15 +268,20 @@ void CorridorDp::gatherWindows(int station, double t_s, const std::vector<Corrid
   }
 }
 
+float tripEndCost(double t_s, double arrival_deadline_s, double reference_arrival_s, float late_cost_per_s,
+                  float gamma) {
+  const double late_s = std::max(0.0, t_s - arrival_deadline_s);
+  const double early_s = std::max(0.0, reference_arrival_s - t_s);
+  return late_cost_per_s * static_cast<float>(late_s) + (1.0f - gamma) * static_cast<float>(early_s);
+}
+
 void CorridorDp::fillEndValue(double t_s, double arrival_deadline_s, double reference_arrival_s,
                               float* j_end) const {
   const int nt = grid_.n_t, nv = grid_.n_v;
   const float dt = grid_.dt_grid_s;
   for (int it = 0; it < nt; ++it) {
-    const double late_s = std::max(0.0, t_s + dt * it - arrival_deadline_s);
-    const double early_s = std::max(0.0, reference_arrival_s - (t_s + dt * it));
-    const float end_cost = opt_.late_cost_per_s * static_cast<float>(late_s) +
-                           (1.0f - settings_.gamma) * static_cast<float>(early_s);
+    const float end_cost =
+        tripEndCost(t_s + dt * it, arrival_deadline_s, reference_arrival_s, opt_.late_cost_per_s, settings_.gamma);
     for (int iv = 0; iv < nv; ++iv) j_end[static_cast<size_t>(iv) * nt + it] = end_cost;
   }
 }

@@ -57,6 +57,12 @@ constexpr double kNoDeadline_s = 1.0e30;
 // solve()'s reference arrival when the trip has none (no second is free).
 constexpr double kNoReference_s = -1.0e30;
 
+// The value of arriving at the route's end at absolute time t_s: late_cost_per_s a second past
+// arrival_deadline_s, and (1 - gamma) a second before reference_arrival_s (a second saved before the reference
+// trip's arrival is worth nothing). The corridor DP's end value, and the oracle's, so that both price the trip alike.
+float tripEndCost(double t_s, double arrival_deadline_s, double reference_arrival_s, float late_cost_per_s,
+                  float gamma);
+
 // One signal's green windows, absolute time, sorted [start, end); open from known_until_s on.
 struct CorridorSignal {
   int signal_id = -1;

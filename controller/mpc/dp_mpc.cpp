@@ -70,6 +70,13 @@ bool signalWithin(const route::Route& route, int first, double last) {
 
 void DpMpc::buildProblem(const MpcInput& in, bool follow_leader, MpcOutput* out) {
   const dp::CarState x{in.v_mps, in.soc, 0.0f};
+  if (trip_) {  // the oracle: its true windows, its whole-trip value beyond the horizon
+    dp::buildHorizonProblem(route_, in.station, in.t_s, trip_->forecastAt(in.t_s, in.spat.horizon_s), terminal_,
+                            grid_, settings_, x, &problem_);
+    trip_->setTerminal(&problem_);
+    out->leader_positions = 0;
+    return;
+  }
   dp::buildHorizonProblem(route_, in.station, in.t_s, in.spat, terminal_, grid_, settings_, x, &problem_);
   if (lookahead_) lookahead_->setTerminal(in.station, in.t_s, in.spat, x, &problem_);
   if (corridor_ && corridor_->solved() && in.use_corridor) corridor_->addToTerminal(&problem_);
@@ -90,17 +97,6 @@ void DpMpc::buildProblem(const MpcInput& in, bool follow_leader, MpcOutput* out)
 
 MpcOutput DpMpc::step(const MpcInput& in) {
   MpcOutput out;
-  if (trip_) {  // the oracle: its whole-trip policy at the measured state
-    out.cmd = trip_->commandAt(in.station, in.t_s, in.v_mps, in.soc);
-    out.status = out.cmd.feasible ? dp::SolveStatus::kOk : dp::SolveStatus::kInfeasible;
-    if (out.cmd.feasible) {
-      const model::StepResult r =
-          model::spatialStep(vp_, in.v_mps, out.cmd.t_eng_nm, out.cmd.t_bsg_nm, route_.grade_rad[in.station],
-                             grid_.dd_m, route_.feature[in.station + 1] != route::Feature::kNone);
-      out.v_target_mps = r.v_next_mps;
-    }
-    return out;
-  }
   const auto t0 = std::chrono::steady_clock::now();
   buildProblem(in, in.leader.present, &out);
   solver_->solveInto(problem_, &policy_);

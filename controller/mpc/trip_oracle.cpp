@@ -7,6 +7,7 @@
 #include <string>
 
 #include "dp/problem_builder.hpp"
+#include "dp/transition.hpp"
 
 namespace eco::mpc {
 
@@ -76,12 +77,27 @@ void TripOracle::buildProblem(int station, double t_s, float v_mps, float soc,
   }
   dp::buildHorizonProblem(route_, station, t_s, spat, terminal_, g, settings_, dp::CarState{v_mps, soc, 0.0f},
                           &problem_);
+  addTripEndCost(t_s);
+}
+
+void TripOracle::addTripEndCost(double t_s) {
+  const dp::GridSpec& g = problem_.grid;
+  if (options_.arrival_deadline_s >= dp::kNoDeadline_s && options_.reference_arrival_s <= dp::kNoReference_s) return;
+  for (int it = 0; it < g.n_t; ++it) {
+    const float end_cost = dp::tripEndCost(t_s + g.t(it), options_.arrival_deadline_s, options_.reference_arrival_s,
+                                           options_.late_cost_per_s, settings_.gamma);
+    for (int pair = 0; pair < g.nVSoc(); ++pair) {
+      float& j = problem_.terminal_cost[static_cast<size_t>(pair) * g.n_t + it];
+      if (j < dp::kFeasibleLimit) j += end_cost;  // an infeasible SoC stays infeasible
+    }
+  }
 }
 
 double TripOracle::solve(int station, double t_s, float v_mps, float soc,
                          const std::vector<dp::CorridorSignal>& signals) {
   const auto t0 = std::chrono::steady_clock::now();
   buildProblem(station, t_s, v_mps, soc, signals);
+  signals_ = signals;
   std::unique_ptr<dp::DpSolver> solver = dp::makeSolver(backend_, problem_.grid, vp_);
   solver->solveInto(problem_, &policy_);  // every layer kept: commandAt reads the station's
   solved_ = true;
@@ -99,6 +115,47 @@ dp::Command TripOracle::commandAt(int station, double t_s, float v_mps, float so
   const dp::CarState x{v_mps, soc, static_cast<float>(t_s - problem_.t_start_s)};
   if (x.t_rel_s < 0.0f || x.t_rel_s > problem_.grid.t(problem_.grid.n_t - 1)) return dp::Command{};
   return dp::controlAt(problem_, policy_, vp_, k, x);
+}
+
+route::SpatForecast TripOracle::forecastAt(double t_now_s, double horizon_s) const {
+  route::SpatForecast spat;
+  spat.t_now_s = t_now_s;
+  spat.horizon_s = horizon_s;
+  for (const dp::CorridorSignal& c : signals_) {
+    route::SignalForecast f{c.signal_id, {}};
+    for (const route::GreenWindow& w : c.green) {
+      const double end_s = std::min(w.end_s, c.known_until_s);
+      const bool within = end_s > t_now_s && w.start_s < end_s && w.start_s < t_now_s + horizon_s;
+      if (within) f.green.push_back({w.start_s, end_s});
+    }
+    spat.signals.push_back(std::move(f));
+  }
+  return spat;
+}
+
+void TripOracle::setTerminal(dp::HorizonProblem* h) const {
+  if (!solved_) throw std::logic_error("oracle: setTerminal before solve");
+  const int k = h->start_station + h->n_steps - problem_.start_station;
+  if (k < 0 || k > problem_.n_steps) {
+    throw std::invalid_argument("oracle: terminal station " + std::to_string(h->start_station + h->n_steps) +
+                                " outside the solved trip");
+  }
+  const dp::GridSpec& og = problem_.grid;
+  const dp::GridSpec& hg = h->grid;
+  const float* j = policy_.cost_to_go.data() + static_cast<size_t>(k) * og.nStates();
+  // Both axes have the same step: one fraction for every node of the horizon's.
+  const double pos = (h->t_start_s - problem_.t_start_s) / og.dt_grid_s;
+  const int i0 = static_cast<int>(std::floor(pos));
+  const float f = static_cast<float>(pos - i0);
+  for (int pair = 0; pair < hg.nVSoc(); ++pair) {
+    const float* row = j + static_cast<size_t>(pair) * og.n_t;
+    for (int it = 0; it < hg.n_t; ++it) {
+      const int a = i0 + it;
+      const bool inside = a >= 0 && a + 1 < og.n_t;
+      h->terminal_cost[static_cast<size_t>(pair) * hg.n_t + it] =
+          inside ? dp::lerpFeasible(row[a], row[a + 1], f) : dp::kInfeasibleCost;
+    }
+  }
 }
 
 dp::HorizonTrajectory TripOracle::plan() const {

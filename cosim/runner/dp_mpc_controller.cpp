@@ -405,8 +405,8 @@ class DpMpcController final : public EgoController {
       const double t_min_s =
           mpc_->minimumTimeArrival_s(st, static_cast<float>(in.ego.speed_mps), in.t_s, sigs);
       deadline_s_ = dp::arrivalTarget_s(in.t_s, t_min_s, config_.arrival_slack);
-      std::fprintf(stderr, "dp-mpc: arrival target %.1f s from t=%.1f s (minimum-time trip %.1f s, slack %.0f %%)\n",
-                   deadline_s_ - in.t_s, in.t_s, t_min_s - in.t_s, 100.0 * config_.arrival_slack);
+      std::fprintf(stderr, "%s: arrival target %.1f s from t=%.1f s (minimum-time trip %.1f s, slack %.0f %%)\n",
+                   name(), deadline_s_ - in.t_s, in.t_s, t_min_s - in.t_s, 100.0 * config_.arrival_slack);
     } else if (config_.reference_tolerance >= 0.0) {
       setReferenceTrip(in, st, sigs);
     }
@@ -419,19 +419,19 @@ class DpMpcController final : public EgoController {
     const float v_mps = static_cast<float>(in.ego.speed_mps);
     const dp::ReferenceTrip ref = dp::referenceTrip(route_, line_m_, st, v_mps, in.t_s, sigs);
     if (!ref.known) {  // early by the waits it did not know: a price against it would hurry the car
-      std::fprintf(stderr, "dp-mpc: no reference trip (%.1f s from t=%.1f s, past a signal's known windows)\n",
+      std::fprintf(stderr, "%s: no reference trip (%.1f s from t=%.1f s, past a signal's known windows)\n", name(),
                    ref.arrival_s - in.t_s, in.t_s);
       return;
     }
     const double t_min_s = mpc_->minimumTimeArrival_s(st, v_mps, in.t_s, sigs);
     if (ref.arrival_s <= dp::arrivalTarget_s(in.t_s, t_min_s, config_.reference_tolerance)) {
-      std::fprintf(stderr, "dp-mpc: no reference trip (%.1f s from t=%.1f s, within %.0f %% of the fastest, %.1f s)\n",
-                   ref.arrival_s - in.t_s, in.t_s, 100.0 * config_.reference_tolerance, t_min_s - in.t_s);
+      std::fprintf(stderr, "%s: no reference trip (%.1f s from t=%.1f s, within %.0f %% of the fastest, %.1f s)\n",
+                   name(), ref.arrival_s - in.t_s, in.t_s, 100.0 * config_.reference_tolerance, t_min_s - in.t_s);
       return;
     }
     reference_s_ = ref.arrival_s;
     deadline_s_ = dp::arrivalTarget_s(in.t_s, reference_s_, config_.reference_tolerance);
-    std::fprintf(stderr, "dp-mpc: reference trip %.1f s from t=%.1f s, late after %.1f s (+%.0f %%)\n",
+    std::fprintf(stderr, "%s: reference trip %.1f s from t=%.1f s, late after %.1f s (+%.0f %%)\n", name(),
                  reference_s_ - in.t_s, in.t_s, deadline_s_ - in.t_s, 100.0 * config_.reference_tolerance);
   }
 
@@ -441,6 +441,14 @@ class DpMpcController final : public EgoController {
   // driving a wrong optimum. Returns its wall time, ms.
   double solveOracle(const ControlInput& in, int st) {
     std::vector<dp::CorridorSignal> sigs = corridorSignals(in, st);
+    // dp-mpc's trip times from the same start and the same forecast: its price of time, the oracle's too
+    mpc::TripOracleOptions options;
+    if (mpc_->corridor()) {
+      setTripTimes(in, st, sigs);
+      options.arrival_deadline_s = deadline_s_;
+      options.reference_arrival_s = reference_s_;
+      options.late_cost_per_s = static_cast<float>(config_.late_cost_per_s);
+    }
     for (dp::CorridorSignal& c : sigs) {
       const SignalWindows* w = signalAt(in.fullSpan(), c.signal_id);
       if (w && w->exact) {
@@ -459,7 +467,7 @@ class DpMpcController final : public EgoController {
                                  " logged");
       }
     }
-    const double ms = mpc_->solveTrip(st, in.t_s, static_cast<float>(in.ego.speed_mps), in.soc, sigs);
+    const double ms = mpc_->solveTrip(st, in.t_s, static_cast<float>(in.ego.speed_mps), in.soc, sigs, options);
     const mpc::TripOracle& t = *mpc_->trip();
     const dp::HorizonTrajectory plan = t.plan();
     std::fprintf(stderr, "oracle: trip DP of %d steps x %d time nodes solved in %.1f s; its plan: cost %.2f, "

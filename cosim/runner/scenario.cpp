@@ -744,7 +744,8 @@ void checkOracle(const ScenarioConfig& c) {
   }
   if (c.mpc.trip_time_budget_s > 0.0) {
     throw ScenarioError(
-        "--controller oracle: --trip-time-budget: the oracle prices time by --gamma alone; expected none");
+        "--controller oracle: --trip-time-budget of seconds: the oracle takes dp-mpc's trip times from its own "
+        "start; expected auto, none, reference[+P%] or free-flow[+P%]");
   }
   if (!c.mpc.record_path.empty()) {
     throw ScenarioError("--controller oracle: --record-mpc " + c.mpc.record_path +

@@ -101,6 +101,83 @@ TEST(TripOracle, ItsPlanIsFeasibleAndItsCommandIsThePolicys) {
   EXPECT_FALSE(o.commandAt(1, 10.0 + 1e5, 5.0f, sc.soc_start).feasible);
 }
 
+// With dp-mpc's trip times the oracle's end layer is the corridor DP's end value on top of the SoC terminal
+// (dp::tripEndCost at each time node, an infeasible node left so), and its plan stays feasible.
+TEST(TripOracle, ItsEndLayerPricesTheTripAsTheCorridorDpDoes) {
+  const TripBench b;
+  const auto& [g, sc, st, rv] = b;
+  const double t0_s = 10.0;
+  const std::vector<dp::CorridorSignal> sigs =
+      dp::corridorSignals(dp::forecastFixedTime(sc.route, sc.signals, 0, t0_s, 0.0f, 2000.0, st));
+  TripOracle free_trip(sc.route, g, dp::vehicle(), st, rv, Backend::kCpuParallel);
+  free_trip.solve(0, t0_s, 0.0f, sc.soc_start, sigs);
+  const dp::HorizonTrajectory free_plan = free_trip.plan();
+  ASSERT_TRUE(free_plan.feasible) << free_plan.violation;
+  TripOracleOptions opt;
+  opt.reference_arrival_s = t0_s + free_plan.points.back().t_rel_s + 30.0;
+  opt.arrival_deadline_s = opt.reference_arrival_s + 10.0;
+  TripOracle priced(sc.route, g, dp::vehicle(), st, rv, Backend::kCpuParallel, opt);
+  priced.solve(0, t0_s, 0.0f, sc.soc_start, sigs);
+  const dp::HorizonProblem& a = free_trip.problem();
+  const dp::HorizonProblem& p = priced.problem();
+  ASSERT_EQ(a.terminal_cost.size(), p.terminal_cost.size());
+  int feasible = 0;
+  for (int pair = 0; pair < g.nVSoc(); ++pair) {
+    for (int it = 0; it < a.grid.n_t; ++it) {
+      const size_t i = static_cast<size_t>(pair) * a.grid.n_t + it;
+      if (!(a.terminal_cost[i] < dp::kFeasibleLimit)) {
+        EXPECT_EQ(p.terminal_cost[i], a.terminal_cost[i]) << "an infeasible end node stays infeasible";
+        continue;
+      }
+      ++feasible;
+      const float end = dp::tripEndCost(t0_s + a.grid.t(it), opt.arrival_deadline_s, opt.reference_arrival_s,
+                                        opt.late_cost_per_s, st.gamma);
+      ASSERT_EQ(p.terminal_cost[i], a.terminal_cost[i] + end) << "pair " << pair << " node " << it;
+    }
+  }
+  EXPECT_GT(feasible, 0);
+  const dp::HorizonTrajectory plan = priced.plan();
+  ASSERT_TRUE(plan.feasible) << plan.violation;
+  EXPECT_LT(t0_s + plan.points.back().t_rel_s, opt.arrival_deadline_s);
+}
+
+// A horizon's terminal is the oracle's J at the horizon's end station, interpolated in time at the horizon's
+// nodes: its own nodes where the horizon starts on one, lerpFeasible half-way where it starts half a step later;
+// its windows are the solve's.
+TEST(TripOracle, TheHorizonEndsOnItsValue) {
+  const TripBench b;
+  const auto& [g, sc, st, rv] = b;
+  TripOracle o(sc.route, g, dp::vehicle(), st, rv, Backend::kCpuParallel);
+  const double t0_s = 10.0;
+  const std::vector<dp::CorridorSignal> sigs =
+      dp::corridorSignals(dp::forecastFixedTime(sc.route, sc.signals, 0, t0_s, 0.0f, 2000.0, st));
+  o.solve(0, t0_s, 0.0f, sc.soc_start, sigs);
+  const dp::HorizonProblem& trip = o.problem();
+  const int station = 30, nt = trip.grid.n_t;
+  for (const double shift : {0.0, 0.5}) {
+    const double t_s = t0_s + g.dt_grid_s * (12 + shift);
+    const route::SpatForecast spat = o.forecastAt(t_s, 81.0);
+    ASSERT_EQ(spat.signals.size(), sigs.size());
+    dp::HorizonProblem h;
+    dp::buildHorizonProblem(sc.route, station, t_s, spat, rv, g, st, dp::CarState{8.0f, sc.soc_start, 0.0f}, &h);
+    o.setTerminal(&h);
+    const int k = station + h.n_steps;  // the trip starts at station 0
+    ASSERT_LE(k, trip.n_steps);
+    const float* j = o.policy().cost_to_go.data() + static_cast<size_t>(k) * trip.grid.nStates();
+    int compared = 0;
+    for (int pair = 0; pair < g.nVSoc(); pair += 7) {
+      for (int it = 0; it + 13 < nt && it < g.n_t; ++it) {
+        const float got = h.terminal_cost[static_cast<size_t>(pair) * g.n_t + it];
+        const float j0 = j[pair * nt + 12 + it], j1 = j[pair * nt + 13 + it];
+        const float want = shift == 0.0 ? j0 : dp::lerpFeasible(j0, j1, 0.5f);
+        ASSERT_EQ(got, want) << "shift " << shift << " pair " << pair << " node " << it;
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 100);
+  }
+}
+
 // Every signal's timings must be given: one missing is named.
 TEST(TripOracle, ASignalWithoutTimingsIsNamed) {
   const TripBench b;
