@@ -99,22 +99,9 @@ double TripOracle::solve(int station, double t_s, float v_mps, float soc,
   buildProblem(station, t_s, v_mps, soc, signals);
   signals_ = signals;
   std::unique_ptr<dp::DpSolver> solver = dp::makeSolver(backend_, problem_.grid, vp_);
-  solver->solveInto(problem_, &policy_);  // every layer kept: commandAt reads the station's
+  solver->solveInto(problem_, &policy_);  // every layer kept: setTerminal reads any station's
   solved_ = true;
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-dp::Command TripOracle::commandAt(int station, double t_s, float v_mps, float soc) const {
-  if (!solved_) throw std::logic_error("oracle: commandAt before solve");
-  const int k = station - problem_.start_station;
-  if (k < 0 || k >= problem_.n_steps) {
-    throw std::invalid_argument("oracle: station " + std::to_string(station) + " outside the solved trip (stations " +
-                                std::to_string(problem_.start_station) + " .. " +
-                                std::to_string(problem_.start_station + problem_.n_steps - 1) + ")");
-  }
-  const dp::CarState x{v_mps, soc, static_cast<float>(t_s - problem_.t_start_s)};
-  if (x.t_rel_s < 0.0f || x.t_rel_s > problem_.grid.t(problem_.grid.n_t - 1)) return dp::Command{};
-  return dp::controlAt(problem_, policy_, vp_, k, x);
 }
 
 route::SpatForecast TripOracle::forecastAt(double t_now_s, double horizon_s) const {

@@ -58,10 +58,6 @@ class TripOracle {
   double solve(int station, double t_s, float v_mps, float soc, const std::vector<dp::CorridorSignal>& signals);
   bool solved() const { return solved_; }
 
-  // The policy's control at `station` (>= the solve's station, < the last) for the measured state at absolute
-  // time t_s; not feasible where no control keeps the state feasible (outside the time axis among others).
-  dp::Command commandAt(int station, double t_s, float v_mps, float soc) const;
-
   // The windows of every route signal as the solve had them (each green with its permissive yellow), as a
   // forecast made at t_now_s over horizon_s.
   route::SpatForecast forecastAt(double t_now_s, double horizon_s) const;

@@ -81,9 +81,8 @@ TEST(TripOracle, CostsNoMoreThanTheRecedingHorizonAndRunsNoRed) {
   EXPECT_LE(j_oracle, 1.005 * j_mpc);
 }
 
-// The oracle's own plan (the policy simulated on the model from the solve's state) is feasible and its cost agrees
-// with J_0 at that state to within the interpolation; commandAt at the plan's first state is the plan's command.
-TEST(TripOracle, ItsPlanIsFeasibleAndItsCommandIsThePolicys) {
+// The oracle's own plan (the policy simulated on the model from the solve's state) is feasible and spans the trip.
+TEST(TripOracle, ItsPlanIsFeasibleOverTheWholeTrip) {
   const TripBench b;
   const auto& [g, sc, st, rv] = b;
   TripOracle o(sc.route, g, dp::vehicle(), st, rv, Backend::kCpuParallel);
@@ -94,11 +93,7 @@ TEST(TripOracle, ItsPlanIsFeasibleAndItsCommandIsThePolicys) {
   ASSERT_TRUE(plan.feasible) << plan.violation;
   EXPECT_EQ(o.problem().n_steps, sc.route.stations() - 1);
   EXPECT_EQ(o.droppedWindows(), 0);
-  const dp::Command c = o.commandAt(0, 10.0, 0.0f, sc.soc_start);
-  ASSERT_TRUE(c.feasible);
-  EXPECT_EQ(c.control, plan.points.front().cmd.control);
-  // Outside the time axis there is no command (the caller falls back).
-  EXPECT_FALSE(o.commandAt(1, 10.0 + 1e5, 5.0f, sc.soc_start).feasible);
+  EXPECT_EQ(static_cast<int>(plan.points.size()), sc.route.stations());
 }
 
 // With dp-mpc's trip times the oracle's end layer is the corridor DP's end value on top of the SoC terminal
