@@ -508,15 +508,16 @@ __device__ unsigned long long blockMinKey(unsigned long long key, unsigned long 
 
 // The forward simulation of finishPolicy (solver_common.cpp: forwardSummary) for one problem per block,
 // from its measured state over its own n_steps, on the J tables the recursion left in `out`; first the
-// copy of the J layer the host asked for (tables off), which needs nothing of the simulation.
+// copy of the J layer the host asked for (tables off), which needs nothing of the simulation. Step k merges
+// into best_key[k % 2]; thread 0 resets the other, which every thread last read before the previous step's
+// closing barrier. The thread that evaluated the winner drives on from its model step (advanceCar's own first
+// half), so the step's chain holds one model evaluation; thread 0 reports when there is no candidate.
 // blockDim.x: a whole number of warps, at most kForwardThreads.
 __global__ void __launch_bounds__(kForwardThreads)
     forwardKernel(const model::VehicleParams* __restrict__ vp, GridSpec g, PackedLayout pl, OutLayout ol,
                   const unsigned char* __restrict__ packed, unsigned char* __restrict__ out,
                   unsigned long long* spans) {
   spanBegin(spans, kSpanRelax0 + g.n_steps);
-  // Step k merges into best_key[k % 2]; thread 0 resets the other, which every thread last read before the
-  // previous step's closing barrier.
   __shared__ unsigned long long best_key[2];
   __shared__ dp::CarState car;
   __shared__ dp::ForwardSummary summary;
@@ -562,8 +563,6 @@ __global__ void __launch_bounds__(kForwardThreads)
         blockMinKey(c_min == dp::kNoControl ? kNoCandidate : candidateKey(f_min, c_min), &best_key[k % 2]);
     const int best_c = keyControl(key);
     if (threadIdx.x == 0) best_key[(k + 1) % 2] = kNoCandidate;
-    // The thread that evaluated the winner drives on from its model step (advanceCar's own first half), so
-    // the step's chain holds one model evaluation; thread 0 reports when there is no candidate.
     if (best_c == dp::kNoControl ? threadIdx.x == 0 : c_min == best_c) {
       if (k == 0) {
         summary.first_control = best_c;
