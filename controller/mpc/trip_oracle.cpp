@@ -137,10 +137,10 @@ void TripOracle::setTerminal(dp::HorizonProblem* h) const {
   for (int pair = 0; pair < hg.nVSoc(); ++pair) {
     const float* row = j + static_cast<size_t>(pair) * og.n_t;
     for (int it = 0; it < hg.n_t; ++it) {
-      const int a = i0 + it;
-      const bool inside = a >= 0 && a + 1 < og.n_t;
+      const int a = i0 + it, b = f > 0.0f ? a + 1 : a;  // the node after a is read only with a fraction
+      const bool inside = a >= 0 && b < og.n_t;
       h->terminal_cost[static_cast<size_t>(pair) * hg.n_t + it] =
-          inside ? dp::lerpFeasible(row[a], row[a + 1], f) : dp::kInfeasibleCost;
+          inside ? dp::tlerp(row[a], row[b], f) : dp::kInfeasibleCost;
     }
   }
 }
