@@ -2,7 +2,8 @@
 // Per step k:
 //  1. transition table over (v, T_eng, T_bsg) (the paper's kernel 1), one work item per v, with the list of
 //     the feasible controls of each v (typically 15 % of them: the rest is pruned before any SoC work);
-//     kept per set of step limits across steps and solves, each row built when a reach box first needs it;
+//     kept per set of step limits across steps and solves (dp/table_slots.hpp), each row built when a reach
+//     box first needs it;
 //  2. one work item per (v, xi) pair; the battery current once per distinct battery power (kept with the
 //     table), the SoC cell of every listed control (vectorized across controls), then the time stencils
 //     of the controls whose next state lies on the grid, over the time axis (all of it, or the nodes of
@@ -19,6 +20,7 @@
 #include "dp/cpu_backends.hpp"
 #include "dp/reach.hpp"
 #include "dp/solver_common.hpp"
+#include "dp/table_slots.hpp"
 #include "dp/time_stencil.hpp"
 
 namespace eco::dp {
@@ -34,6 +36,8 @@ class CpuParallelSolver final : public DpSolver {
   CpuParallelSolver(const GridSpec& grid, const model::VehicleParams& vp)
       : grid_(grid),
         vp_(vp),
+        slots_(std::max(kKeptTables, grid.n_steps), grid.n_v),
+        cache_(static_cast<size_t>(slots_.capacity())),
         lims_(grid.n_steps),
         n_threads_(omp_get_max_threads()),
         parallel_(static_cast<double>(grid.nVSoc()) * grid.nControls() * grid.n_t >= kMinParallelWork),
@@ -142,63 +146,43 @@ class CpuParallelSolver final : public DpSolver {
   // The transition table of one set of step limits, its rows built on demand.
   // The battery currents depend on the pair only through (v's power slots, SoC node): kept with the table.
   struct CachedTable {
-    StepLimits lim;
     StepTable table;
-    std::vector<std::uint8_t> built;             // per v
     std::vector<std::vector<float>> cur;         // per v: per SoC node, the current of each power slot
     std::vector<std::vector<std::int32_t>> ok;   // per v: likewise, 1 within the current limits
     std::vector<std::uint8_t> cur_done;          // per (v, xi)
-    std::uint64_t last_solve = 0;                // the solve that used it last
   };
 
-  static bool sameLimits(const StepLimits& a, const StepLimits& b) {
-    return a.grade_rad == b.grade_rad && a.v_min_next_mps == b.v_min_next_mps && a.v_max_next_mps == b.v_max_next_mps &&
-           a.end_feature == b.end_feature && a.gamma == b.gamma && a.accel_min_mps2 == b.accel_min_mps2 &&
-           a.accel_max_mps2 == b.accel_max_mps2 && a.snap == b.snap;
-  }
-
-  // step_table_[k] for every step: a kept table of the same limits, else a new one or the one least recently
-  // used by earlier solves (never one this solve uses).
+  // step_table_[k] for every step: the kept table of its limits (dp/table_slots.hpp), and build_ the rows
+  // that step k builds into it; assigned in the order the steps are solved, so that a row which two steps of
+  // one table need is built for the first of them.
   void assignTables(int n_steps) {
-    ++solve_count_;
+    slots_.begin();
     step_table_.assign(n_steps, nullptr);
-    for (int k = 0; k < n_steps; ++k) {
-      CachedTable* hit = nullptr;
-      CachedTable* oldest = nullptr;
-      for (const auto& c : cache_) {
-        if (sameLimits(c->lim, lims_[k])) hit = c.get();
-        if (c->last_solve != solve_count_ && (!oldest || c->last_solve < oldest->last_solve)) oldest = c.get();
+    build_.resize(static_cast<size_t>(n_steps) * grid_.n_v);
+    for (int k = n_steps - 1; k >= 0; --k) {
+      const int slot = slots_.assign(lims_[k], reach_[k], build_.data() + static_cast<size_t>(k) * grid_.n_v);
+      std::unique_ptr<CachedTable>& c = cache_[slot];
+      if (!c) {
+        c = std::make_unique<CachedTable>();
+        c->table.resize(grid_);
+        c->cur.resize(grid_.n_v);
+        c->ok.resize(grid_.n_v);
+        c->cur_done.assign(grid_.nVSoc(), 0);
       }
-      if (!hit) {
-        if (cache_.size() < kMaxCachedTables || !oldest) {
-          cache_.push_back(std::make_unique<CachedTable>());
-          cache_.back()->table.resize(grid_);
-          hit = cache_.back().get();
-        } else {
-          hit = oldest;
-        }
-        hit->lim = lims_[k];
-        hit->built.assign(grid_.n_v, 0);
-        hit->cur.resize(grid_.n_v);
-        hit->ok.resize(grid_.n_v);
-        hit->cur_done.assign(grid_.nVSoc(), 0);  // here, not per row: rows are built by several threads
-      }
-      hit->last_solve = solve_count_;
-      step_table_[k] = hit;
+      step_table_[k] = c.get();
     }
   }
 
-  // Row iv of step k's table, when step k's box holds speed iv (one work item per row: no two threads build
-  // the same row, and no thread reads a row before the barrier after it was built).
+  // Row iv of step k's table where step k builds it (one work item per row: no two threads build the same
+  // row, and no thread reads a row before the barrier after it was built).
   void ensureRow(int k, int iv) {
+    if (!build_[static_cast<size_t>(k) * grid_.n_v + iv]) return;
     CachedTable* c = step_table_[k];
-    if (!reach_[k].hasSpeed(iv) || c->built[iv]) return;
-    buildRow(c->lim, iv, &c->table);
+    buildRow(lims_[k], iv, &c->table);
     const size_t n = static_cast<size_t>(grid_.n_soc) * c->table.n_slots[iv] + kMaxStencilLanes;
     c->cur[iv].assign(n, 0.0f);
     c->ok[iv].assign(n, 0);
     std::fill_n(c->cur_done.begin() + static_cast<std::ptrdiff_t>(iv) * grid_.n_soc, grid_.n_soc, 0);
-    c->built[iv] = 1;
   }
 
   void buildRow(const StepLimits& lim, int iv, StepTable* t) {
@@ -320,12 +304,13 @@ class CpuParallelSolver final : public DpSolver {
 
   GridSpec grid_;
   model::VehicleParams vp_;
-  static constexpr size_t kMaxCachedTables = 32;  // tables kept (~2 MB each on the paper grid)
-  std::vector<std::unique_ptr<CachedTable>> cache_;
-  std::vector<CachedTable*> step_table_;  // per step of the solve
-  std::uint64_t solve_count_ = 0;
-  std::vector<StepLimits> lims_;          // per step
-  std::vector<ReachBox> reach_;           // per step: the nodes solved (reach.hpp)
+  static constexpr int kKeptTables = 32;  // tables kept at least (~2 MB each on the paper grid)
+  TableSlots slots_;
+  std::vector<std::unique_ptr<CachedTable>> cache_;  // by slot, made when first used
+  std::vector<CachedTable*> step_table_;             // per step of the solve
+  std::vector<std::uint8_t> build_;                  // per step and speed: 1 where the step builds the row
+  std::vector<StepLimits> lims_;                     // per step
+  std::vector<ReachBox> reach_;                      // per step: the nodes solved (reach.hpp)
   const HorizonProblem* problem_ = nullptr;  // the problem being solved (its green windows)
   int n_threads_;
   bool parallel_;               // grids too small to pay for a barrier per step run on one thread

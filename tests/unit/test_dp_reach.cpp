@@ -1,16 +1,20 @@
 // Reachable-only solves (dp/reach.hpp): a solver whose caller keeps no tables solves only the nodes the
 // measured state can reach. Its first command, status and forward simulation, and the cost-to-go and controls
 // inside the boxes, must be those of the whole grid to the bit, on both CPU backends; and the boxes must
-// leave out what the car cannot reach.
+// leave out what the car cannot reach. The transition tables kept from solve to solve (dp/table_slots.hpp)
+// build the rows of the boxes they lack.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "dp/dp_solver.hpp"
 #include "dp/policy_use.hpp"
 #include "dp/problem_builder.hpp"
 #include "dp/reach.hpp"
+#include "dp/table_slots.hpp"
 #include "dp_test_fixtures.hpp"
 
 namespace eco::dp {
@@ -152,4 +156,54 @@ TEST(DpReach, BoxesFollowTheKinematics) {
 }
 
 }  // namespace
+
+namespace {
+
+StepLimits limitsOfGrade(float grade_rad) {
+  return makeStepLimits(grade_rad, 0.0f, 14.0f, kEndNone, 0.5f, -2.5f, 2.5f, kSnapFraction);
+}
+
+ReachBox speeds(int iv_lo, int iv_hi) { return ReachBox{iv_lo, iv_hi, 0, 0, 0, 0}; }
+
+int rowsToBuild(const std::vector<std::uint8_t>& build) { return static_cast<int>(std::count(build.begin(), build.end(), 1)); }
+
+}  // namespace
+
+TEST(TableSlots, KnownLimitsBuildOnlyTheRowsTheirTableLacks) {
+  TableSlots slots(4, 10);
+  std::vector<std::uint8_t> build(10);
+  slots.begin();
+  const int a = slots.assign(limitsOfGrade(0.01f), speeds(2, 5), build.data());
+  EXPECT_EQ(rowsToBuild(build), 4);
+  EXPECT_EQ(build[1], 0);
+  EXPECT_EQ(build[2], 1);
+  EXPECT_EQ(slots.assign(limitsOfGrade(0.01f), speeds(4, 6), build.data()), a) << "the same limits in one call";
+  EXPECT_EQ(rowsToBuild(build), 1) << "row 6 alone";
+  EXPECT_EQ(build[6], 1);
+  slots.begin();
+  EXPECT_EQ(slots.assign(limitsOfGrade(0.01f), speeds(2, 6), build.data()), a) << "kept by the next call";
+  EXPECT_EQ(rowsToBuild(build), 0);
+  EXPECT_NE(slots.assign(limitsOfGrade(0.02f), speeds(2, 6), build.data()), a) << "other limits, another table";
+  EXPECT_EQ(rowsToBuild(build), 5);
+}
+
+TEST(TableSlots, NewLimitsTakeTheLeastRecentlyUsedTableOfAnEarlierCall) {
+  TableSlots slots(2, 4);
+  std::vector<std::uint8_t> build(4);
+  slots.begin();
+  const int first = slots.assign(limitsOfGrade(0.01f), speeds(0, 3), build.data());
+  slots.begin();
+  const int second = slots.assign(limitsOfGrade(0.02f), speeds(0, 3), build.data());
+  slots.begin();
+  EXPECT_EQ(slots.assign(limitsOfGrade(0.02f), speeds(0, 3), build.data()), second);
+  EXPECT_EQ(slots.assign(limitsOfGrade(0.03f), speeds(0, 3), build.data()), first) << "the older table goes";
+  EXPECT_EQ(rowsToBuild(build), 4) << "and is built anew";
+  EXPECT_THROW(slots.assign(limitsOfGrade(0.04f), speeds(0, 3), build.data()), std::length_error)
+      << "both tables are this call's";
+  slots.clear();
+  slots.begin();
+  slots.assign(limitsOfGrade(0.02f), speeds(0, 3), build.data());
+  EXPECT_EQ(rowsToBuild(build), 4) << "cleared: nothing kept";
+}
+
 }  // namespace eco::dp
