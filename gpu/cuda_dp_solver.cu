@@ -525,9 +525,7 @@ __global__ void __launch_bounds__(kForwardThreads)
   __shared__ unsigned long long begin_ns;
   const int problem = blockIdx.x;
   const ProblemView pv = viewOf(packed, pl, problem);
-  const int n = pv.header->n_steps;
-  const int nc = g.nControls();
-  const int ns = g.nStates();
+  const int n = pv.header->n_steps, nc = g.nControls(), ns = g.nStates();
   if (pv.header->host_layer >= 0) {
     const float* j = jOf(out, ol, problem, pv.header->host_layer, ns);
     float* layer = hostLayerOf(out, ol, problem);
