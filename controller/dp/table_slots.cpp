@@ -6,11 +6,16 @@
 
 namespace eco::dp {
 
+namespace {
+
+// The same limits to the bit: a table built for one serves the other.
 bool sameStepLimits(const StepLimits& a, const StepLimits& b) {
   return a.grade_rad == b.grade_rad && a.v_min_next_mps == b.v_min_next_mps && a.v_max_next_mps == b.v_max_next_mps &&
          a.end_feature == b.end_feature && a.gamma == b.gamma && a.accel_min_mps2 == b.accel_min_mps2 &&
          a.accel_max_mps2 == b.accel_max_mps2 && a.snap == b.snap;
 }
+
+}  // namespace
 
 TableSlots::TableSlots(int capacity, int n_v) : slots_(static_cast<size_t>(capacity)), n_v_(n_v) {
   if (capacity < 1 || n_v < 1) throw std::invalid_argument("TableSlots: capacity and n_v must be >= 1");
@@ -18,10 +23,6 @@ TableSlots::TableSlots(int capacity, int n_v) : slots_(static_cast<size_t>(capac
 }
 
 void TableSlots::begin() { ++call_; }
-
-void TableSlots::clear() {
-  for (Slot& s : slots_) s.last_call = 0;
-}
 
 int TableSlots::assign(const StepLimits& lim, const ReachBox& box, std::uint8_t* build) {
   Slot* hit = nullptr;

@@ -13,9 +13,6 @@
 
 namespace eco::dp {
 
-// The same limits to the bit: a table built for one serves the other.
-bool sameStepLimits(const StepLimits& a, const StepLimits& b);
-
 class TableSlots {
  public:
   TableSlots(int capacity, int n_v);
@@ -26,8 +23,6 @@ class TableSlots {
   // caller must build into the slot before the call reads it, 0 elsewhere. Throws std::length_error when
   // every slot is this call's already.
   int assign(const StepLimits& lim, const ReachBox& box, std::uint8_t* build);
-  // Forgets every table (the device's copy may be incomplete after a failed call).
-  void clear();
 
  private:
   struct Slot {

@@ -200,10 +200,6 @@ TEST(TableSlots, NewLimitsTakeTheLeastRecentlyUsedTableOfAnEarlierCall) {
   EXPECT_EQ(rowsToBuild(build), 4) << "and is built anew";
   EXPECT_THROW(slots.assign(limitsOfGrade(0.04f), speeds(0, 3), build.data()), std::length_error)
       << "both tables are this call's";
-  slots.clear();
-  slots.begin();
-  slots.assign(limitsOfGrade(0.02f), speeds(0, 3), build.data());
-  EXPECT_EQ(rowsToBuild(build), 4) << "cleared: nothing kept";
 }
 
 }  // namespace eco::dp
